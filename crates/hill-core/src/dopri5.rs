@@ -1,0 +1,1 @@
+//! Dormand–Prince 5(4) integrator (work in progress by the integrator helper).

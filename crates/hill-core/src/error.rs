@@ -1,0 +1,191 @@
+//! Typed errors: every message names the quantity, its value and the allowed range.
+
+use core::fmt;
+
+/// The values a quantity may take, as printed in error messages.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Allowed {
+    /// Any finite number.
+    Finite,
+    /// Finite and strictly greater than the bound.
+    Above(f64),
+    /// Finite and at least the bound.
+    AtLeast(f64),
+    /// Finite and strictly below the bound.
+    Below(f64),
+    /// Finite and in the closed interval `[lo, hi]`.
+    Closed(f64, f64),
+    /// Finite and strictly below another quantity (its name and value).
+    BelowQuantity(&'static str, f64),
+}
+
+impl fmt::Display for Allowed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Allowed::Finite => write!(f, "must be finite"),
+            Allowed::Above(b) => write!(f, "must be finite and > {b}"),
+            Allowed::AtLeast(b) => write!(f, "must be finite and >= {b}"),
+            Allowed::Below(b) => write!(f, "must be finite and < {b}"),
+            Allowed::Closed(lo, hi) => write!(f, "must be in [{lo}, {hi}]"),
+            Allowed::BelowQuantity(name, v) => write!(f, "must be finite and < {name} = {v}"),
+        }
+    }
+}
+
+impl Allowed {
+    /// Return whether `value` lies in the allowed range (NaN and ±∞ never do).
+    pub fn admits(&self, value: f64) -> bool {
+        value.is_finite()
+            && match *self {
+                Allowed::Finite => true,
+                Allowed::Above(b) => value > b,
+                Allowed::AtLeast(b) => value >= b,
+                Allowed::Below(b) => value < b,
+                Allowed::Closed(lo, hi) => (lo..=hi).contains(&value),
+                Allowed::BelowQuantity(_, v) => value < v,
+            }
+    }
+}
+
+/// Everything that can go wrong in hill-core.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum HillError {
+    /// A muscle, activation or scenario parameter is non-finite or physically impossible.
+    InvalidParameter {
+        /// Parameter name as in model.md's "code name" column (e.g. `F_max`).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range.
+        allowed: Allowed,
+    },
+    /// An input of a model evaluation (state, length, velocity, activity) is out of range.
+    InvalidInput {
+        /// Quantity name (e.g. `l_CE`, `q`).
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range.
+        allowed: Allowed,
+    },
+    /// Both `C_2` and `C_1` of Eq. 16 vanish: `l̇_CE` is not determined.
+    SingularContraction {
+        /// CE length (m).
+        l_ce: f64,
+        /// MTC length (m).
+        l_mtc: f64,
+    },
+    /// The static equilibrium has no root in the bracket (e.g. slack tendon, `l_MTC ≤ l_SEE,0`).
+    NoEquilibrium {
+        /// MTC length (m).
+        l_mtc: f64,
+        /// Activity.
+        q: f64,
+        /// Lower bracket end `l_CE` (m).
+        lo: f64,
+        /// Upper bracket end `l_CE` (m).
+        hi: f64,
+        /// Force imbalance at `lo` (N).
+        f_lo: f64,
+        /// Force imbalance at `hi` (N).
+        f_hi: f64,
+    },
+    /// The equilibrium solver hit its iteration cap before converging.
+    EquilibriumNotConverged {
+        /// MTC length (m).
+        l_mtc: f64,
+        /// Activity.
+        q: f64,
+        /// Iterations spent.
+        iterations: u32,
+        /// Current bracket width (m).
+        width: f64,
+    },
+}
+
+impl HillError {
+    /// Build an [`HillError::InvalidParameter`] unless `allowed` admits `value`.
+    ///
+    /// # Errors
+    /// `InvalidParameter` naming `name`, `value` and `allowed`.
+    pub fn check_parameter(name: &'static str, value: f64, allowed: Allowed) -> Result<f64, Self> {
+        if allowed.admits(value) {
+            Ok(value)
+        } else {
+            Err(HillError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            })
+        }
+    }
+
+    /// Build an [`HillError::InvalidInput`] unless `allowed` admits `value`.
+    ///
+    /// # Errors
+    /// `InvalidInput` naming `name`, `value` and `allowed`.
+    pub fn check_input(name: &'static str, value: f64, allowed: Allowed) -> Result<f64, Self> {
+        if allowed.admits(value) {
+            Ok(value)
+        } else {
+            Err(HillError::InvalidInput {
+                name,
+                value,
+                allowed,
+            })
+        }
+    }
+}
+
+impl fmt::Display for HillError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            HillError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => {
+                write!(f, "invalid parameter {name} = {value}: {allowed}")
+            }
+            HillError::InvalidInput {
+                name,
+                value,
+                allowed,
+            } => {
+                write!(f, "invalid input {name} = {value}: {allowed}")
+            }
+            HillError::SingularContraction { l_ce, l_mtc } => write!(
+                f,
+                "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
+                 C_2 and C_1 of Eq. 16 both vanish"
+            ),
+            HillError::NoEquilibrium {
+                l_mtc,
+                q,
+                lo,
+                hi,
+                f_lo,
+                f_hi,
+            } => write!(
+                f,
+                "no static equilibrium for l_MTC = {l_mtc} m, q = {q}: force imbalance \
+                 {f_lo} N at l_CE = {lo} m and {f_hi} N at l_CE = {hi} m have the same sign \
+                 (slack tendon needs l_MTC > l_SEE0)"
+            ),
+            HillError::EquilibriumNotConverged {
+                l_mtc,
+                q,
+                iterations,
+                width,
+            } => write!(
+                f,
+                "static equilibrium for l_MTC = {l_mtc} m, q = {q} did not converge in \
+                 {iterations} iterations (bracket width {width} m)"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for HillError {}

@@ -1,0 +1,31 @@
+//! CE force–length relation (Eq. 2).
+
+use crate::math;
+use crate::params::Muscle;
+
+/// Return the normalised isometric force `F_isom(l_CE)` (1), Eq. 2.
+///
+/// ```text
+/// F_isom = exp(−|(l_CE/l_CE,opt − 1)/ΔW_limb|^ν_CE,limb)
+/// ```
+/// with the descending-limb constants where `l_CE ≥ l_CE,opt` and the ascending
+/// ones otherwise (model.md step 1). `l_CE` in m.
+///
+/// # Examples
+/// ```
+/// use hill_core::{force_length, MuscleParams};
+/// let m = MuscleParams::flexor_2014().validate()?;
+/// assert_eq!(force_length::f_isom(&m, 0.092), 1.0);
+/// # Ok::<(), hill_core::HillError>(())
+/// ```
+#[inline]
+pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
+    let p = m.params();
+    let (width, exponent) = if l_ce >= p.l_ce_opt {
+        (p.delta_w_des, p.nu_ce_des)
+    } else {
+        (p.delta_w_asc, p.nu_ce_asc)
+    };
+    let x = math::abs((l_ce / p.l_ce_opt - 1.0) / width);
+    math::exp(-math::powf(x, exponent))
+}

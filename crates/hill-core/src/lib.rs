@@ -1,0 +1,49 @@
+//! The Haeufle et al. (2014) Hill-type muscle–tendon complex (MTC) model.
+//!
+//! Four elements — contractile element (CE) with concentric and eccentric
+//! force–velocity hyperbolas, parallel elastic (PEE), serial elastic (SEE) and
+//! serial damping (SDE) element — evaluated exactly as the authors' published
+//! Matlab code does (`mtc_model_matlab`, revision 1.23), with every numerical
+//! corner case reported as a flag or a typed error instead of a silent NaN.
+//!
+//! The crate is `#![no_std]` and allocation-free; enable `std` (default) or
+//! `libm` for the float functions.
+//!
+//! ```
+//! use hill_core::{ModelVariant, MtcInput, MuscleParams};
+//! let flexor = MuscleParams::flexor_2014().validate()?;
+//! let l_ce = flexor.equilibrium_l_ce(0.264, 0.5)?;
+//! let out = flexor.evaluate(
+//!     ModelVariant::Haeufle2014,
+//!     &MtcInput { l_ce, l_mtc: 0.264, dot_l_mtc: 0.1, q: 0.5 },
+//! )?;
+//! assert!(out.f_mtc > 699.0);
+//! # Ok::<(), hill_core::HillError>(())
+//! ```
+//!
+//! Reference: D.F.B. Haeufle, M. Günther, A. Bayer, S. Schmitt (2014),
+//! *Hill-type muscle model with serial damping and eccentric force–velocity
+//! relation*, J. Biomech. 47(6), 1531–1536, doi:10.1016/j.jbiomech.2014.02.009.
+#![no_std]
+#![deny(missing_docs)]
+#![warn(clippy::std_instead_of_core, clippy::alloc_instead_of_core)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+mod math;
+
+pub mod contraction;
+pub mod dopri5;
+pub mod equilibrium;
+pub mod error;
+pub mod force_length;
+pub mod force_velocity;
+pub mod parallel_elastic;
+pub mod params;
+pub mod serial_damping;
+pub mod serial_elastic;
+
+pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput, Quadratic};
+pub use error::{Allowed, HillError};
+pub use params::{Muscle, MuscleParams};

@@ -1,0 +1,21 @@
+//! Parallel elastic element, PEE (Eq. 12).
+
+use crate::math;
+use crate::params::Muscle;
+
+/// Return the PEE force `F_PEE(l_CE)` (N), Eq. 12.
+///
+/// ```text
+/// F_PEE = 0                              for l_CE < l_PEE,0
+///       = K_PEE (l_CE − l_PEE,0)^ν_PEE   otherwise
+/// ```
+/// `l_CE` in m.
+#[inline]
+pub fn force(m: &Muscle, l_ce: f64) -> f64 {
+    let stretch = l_ce - m.l_pee0();
+    if stretch < 0.0 {
+        0.0
+    } else {
+        m.k_pee() * math::powf(stretch, m.params().nu_pee)
+    }
+}

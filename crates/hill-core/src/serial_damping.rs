@@ -1,0 +1,15 @@
+//! Serial damping element, SDE (Eq. 13).
+
+use crate::params::Muscle;
+
+/// Return the SDE force `F_SDE` (N), Eq. 13.
+///
+/// ```text
+/// F_SDE = d_SE,max ((1 − R_SE)(F_CE + F_PEE)/F_max + R_SE)(l̇_MTC − l̇_CE)
+/// ```
+/// Forces in N, velocities in m/s.
+#[inline]
+pub fn force(m: &Muscle, f_ce: f64, f_pee: f64, dot_l_mtc: f64, dot_l_ce: f64) -> f64 {
+    let p = m.params();
+    m.d_se_max() * ((1.0 - p.r_se) * (f_ce + f_pee) / p.f_max + p.r_se) * (dot_l_mtc - dot_l_ce)
+}
