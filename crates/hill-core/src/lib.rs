@@ -31,8 +31,14 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 mod math;
 
+pub mod activation;
+pub mod arm;
+pub mod batch;
 pub mod contraction;
 pub mod dopri5;
 pub mod equilibrium;
@@ -44,6 +50,8 @@ pub mod params;
 pub mod serial_damping;
 pub mod serial_elastic;
 
+pub use activation::ActivationModel;
+pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};
 pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput, Quadratic};
 pub use error::{Allowed, HillError};
 pub use params::{Muscle, MuscleParams};

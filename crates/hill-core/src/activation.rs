@@ -1,0 +1,165 @@
+//! Activation dynamics: stimulation `u` → activity `q` (arm-scenario.md, "Optional activation dynamics").
+
+use crate::error::{Allowed, HillError};
+use crate::math;
+
+/// Which activation dynamics turns the stimulation into the activity `q`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ActivationModel {
+    /// No dynamics: the given value is the activity `q` itself.
+    #[default]
+    None,
+    /// First order: `q̇ = (u − q)/τ`.
+    FirstOrder,
+    /// Hatze (1977): `γ̇ = m (u − γ)` and a length-dependent `q(γ, l_CE)`.
+    Hatze,
+}
+
+impl ActivationModel {
+    /// Every model, in declaration order.
+    pub const ALL: [ActivationModel; 3] = [
+        ActivationModel::None,
+        ActivationModel::FirstOrder,
+        ActivationModel::Hatze,
+    ];
+
+    /// Return the name used by files and front ends (`none`, `first-order`, `hatze`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            ActivationModel::None => "none",
+            ActivationModel::FirstOrder => "first-order",
+            ActivationModel::Hatze => "hatze",
+        }
+    }
+
+    /// Parse a name as returned by [`Self::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// First-order activation `q̇ = (u − q)/τ`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstOrder {
+    /// Time constant `τ` (s).
+    pub tau: f64,
+}
+
+impl FirstOrder {
+    /// Check `τ > 0`.
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `tau_act`.
+    pub fn validate(&self) -> Result<(), HillError> {
+        HillError::check_parameter("tau_act", self.tau, Allowed::Above(0.0)).map(|_| ())
+    }
+
+    /// Return `q̇` (1/s) for stimulation `u` and activity state `q`.
+    pub fn rate(&self, u: f64, q: f64) -> f64 {
+        (u - q) / self.tau
+    }
+
+    /// Return the activity seen by the muscle: the state clamped to `[q_0, 1]`.
+    pub fn activity(&self, q: f64, q_0: f64) -> f64 {
+        q.clamp(q_0, 1.0)
+    }
+}
+
+/// Hatze (1977) activation as used by Kistemaker et al. (2006).
+///
+/// ```text
+/// γ̇ = m (u − γ)
+/// ρ = c η (k − 1)/(k − l_CE/l_CE,opt) · l_CE/l_CE,opt
+/// q = (q_0 + (ρ γ)^ν)/(1 + (ρ γ)^ν)
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hatze {
+    /// `m` (1/s): rate constant of the free-calcium dynamics.
+    pub m: f64,
+    /// `c` (mol/l).
+    pub c: f64,
+    /// `η` (l/mol).
+    pub eta: f64,
+    /// `k` (1): length-dependence constant, `> 1`.
+    pub k: f64,
+    /// `q_0` (1): activity at zero calcium.
+    pub q0: f64,
+    /// `ν` (1): exponent.
+    pub nu: f64,
+}
+
+impl Hatze {
+    /// The constants of arm-scenario.md.
+    pub const KISTEMAKER_2006: Hatze = Hatze {
+        m: 11.25,
+        c: 1.373e-4,
+        eta: 5.27e4,
+        k: 2.9,
+        q0: 0.005,
+        nu: 3.0,
+    };
+
+    /// Check the constants.
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming the first bad constant (`hatze_m`, …).
+    pub fn validate(&self) -> Result<(), HillError> {
+        use Allowed::{Above, Closed};
+        let check = HillError::check_parameter;
+        check("hatze_m", self.m, Above(0.0))?;
+        check("hatze_c", self.c, Above(0.0))?;
+        check("hatze_eta", self.eta, Above(0.0))?;
+        check("hatze_k", self.k, Above(1.0))?;
+        check("hatze_q0", self.q0, Closed(f64::MIN_POSITIVE, 1.0))?;
+        check("hatze_nu", self.nu, Above(0.0))?;
+        Ok(())
+    }
+
+    /// Return `γ̇` (1/s) for stimulation `u` and normalised calcium `γ`.
+    pub fn rate(&self, u: f64, gamma: f64) -> f64 {
+        self.m * (u - gamma)
+    }
+
+    /// Return the activity `q` for calcium `γ` at relative CE length `l_rel = l_CE/l_CE,opt`.
+    ///
+    /// # Errors
+    /// [`HillError::InvalidInput`] when `l_rel` is not in `(0, k)` (ρ would be ≤ 0 or infinite).
+    pub fn activity(&self, gamma: f64, l_rel: f64) -> Result<f64, HillError> {
+        HillError::check_input("l_CE/l_CEopt", l_rel, Allowed::Above(0.0))?;
+        HillError::check_input("l_CE/l_CEopt", l_rel, Allowed::Below(self.k))?;
+        let rho = self.c * self.eta * (self.k - 1.0) / (self.k - l_rel) * l_rel;
+        let x = math::powf(math::abs(rho * gamma), self.nu);
+        Ok((self.q0 + x) / (1.0 + x))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hatze_steady_state_matches_the_scenario_text() {
+        // arm-scenario.md: at l_CE = l_CE,opt, u = 0.66 → q ≈ 0.991, u = 0.12 → q ≈ 0.398.
+        let h = Hatze::KISTEMAKER_2006;
+        assert!((h.activity(0.66, 1.0).unwrap() - 0.991).abs() < 5e-4);
+        assert!((h.activity(0.12, 1.0).unwrap() - 0.398).abs() < 5e-4);
+        assert_eq!(h.activity(0.0, 1.0).unwrap(), h.q0);
+        assert!(h.activity(0.5, 2.9).is_err());
+    }
+
+    #[test]
+    fn first_order_relaxes_towards_the_stimulation() {
+        let f = FirstOrder { tau: 0.01 };
+        assert_eq!(f.rate(0.66, 0.66), 0.0);
+        assert!((f.rate(1.0, 0.0) - 100.0).abs() < 1e-12);
+        assert_eq!(f.activity(-0.1, 0.001), 0.001);
+        assert!(FirstOrder { tau: 0.0 }.validate().is_err());
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for m in ActivationModel::ALL {
+            assert_eq!(ActivationModel::from_name(m.name()), Some(m));
+        }
+    }
+}

@@ -1,0 +1,295 @@
+//! Batch evaluation over structure-of-arrays slices, without allocation.
+
+use core::fmt;
+
+use crate::contraction::{Branch, ModelVariant, MtcInput, MtcOutput};
+use crate::error::HillError;
+use crate::params::Muscle;
+
+/// Input columns of a batch: one entry per state, all of equal length.
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    /// CE lengths (m).
+    pub l_ce: &'a [f64],
+    /// MTC lengths (m).
+    pub l_mtc: &'a [f64],
+    /// MTC velocities (m/s).
+    pub dot_l_mtc: &'a [f64],
+    /// Activities (1).
+    pub q: &'a [f64],
+}
+
+/// Output columns of a batch, each as long as the inputs.
+#[derive(Debug)]
+pub struct Outputs<'a> {
+    /// `l̇_CE` (m/s).
+    pub dot_l_ce: &'a mut [f64],
+    /// `F_MTC` (N).
+    pub f_mtc: &'a mut [f64],
+    /// `F_SEE` (N).
+    pub f_see: &'a mut [f64],
+    /// `F_PEE` (N).
+    pub f_pee: &'a mut [f64],
+    /// `F_isom` (1).
+    pub f_isom: &'a mut [f64],
+    /// `F_CE` (N).
+    pub f_ce: &'a mut [f64],
+    /// `F_SDE` (N).
+    pub f_sde: &'a mut [f64],
+    /// Branch: 0 concentric, 1 eccentric.
+    pub branch: &'a mut [u8],
+    /// [`crate::Flags`] bits.
+    pub flags: &'a mut [u8],
+}
+
+/// A batch failed at `index` (the lowest failing index).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// The columns have different lengths.
+    LengthMismatch {
+        /// Column name.
+        name: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length of `l_CE`.
+        expected: usize,
+    },
+    /// State `index` was rejected by the model.
+    State {
+        /// Position in the batch.
+        index: usize,
+        /// The model's error.
+        error: HillError,
+    },
+}
+
+impl fmt::Display for BatchError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BatchError::LengthMismatch {
+                name,
+                len,
+                expected,
+            } => {
+                write!(
+                    f,
+                    "column {name} has {len} entries, expected {expected} (as l_CE)"
+                )
+            }
+            BatchError::State { index, error } => write!(f, "state {index}: {error}"),
+        }
+    }
+}
+
+impl core::error::Error for BatchError {}
+
+impl Inputs<'_> {
+    /// Return the common length.
+    ///
+    /// # Errors
+    /// [`BatchError::LengthMismatch`] naming the first column of another length.
+    pub fn len(&self) -> Result<usize, BatchError> {
+        let n = self.l_ce.len();
+        for (name, len) in [
+            ("l_MTC", self.l_mtc.len()),
+            ("dot_l_MTC", self.dot_l_mtc.len()),
+            ("q", self.q.len()),
+        ] {
+            if len != n {
+                return Err(BatchError::LengthMismatch {
+                    name,
+                    len,
+                    expected: n,
+                });
+            }
+        }
+        Ok(n)
+    }
+
+    fn get(&self, i: usize) -> MtcInput {
+        MtcInput {
+            l_ce: self.l_ce[i],
+            l_mtc: self.l_mtc[i],
+            dot_l_mtc: self.dot_l_mtc[i],
+            q: self.q[i],
+        }
+    }
+}
+
+impl Outputs<'_> {
+    fn check_len(&self, n: usize) -> Result<(), BatchError> {
+        let cols = [
+            ("dot_l_CE", self.dot_l_ce.len()),
+            ("F_MTC", self.f_mtc.len()),
+            ("F_SEE", self.f_see.len()),
+            ("F_PEE", self.f_pee.len()),
+            ("F_isom", self.f_isom.len()),
+            ("F_CE", self.f_ce.len()),
+            ("F_SDE", self.f_sde.len()),
+            ("branch", self.branch.len()),
+            ("flags", self.flags.len()),
+        ];
+        match cols.into_iter().find(|&(_, len)| len != n) {
+            Some((name, len)) => Err(BatchError::LengthMismatch {
+                name,
+                len,
+                expected: n,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    fn set(&mut self, i: usize, o: &MtcOutput) {
+        self.dot_l_ce[i] = o.dot_l_ce;
+        self.f_mtc[i] = o.f_mtc;
+        self.f_see[i] = o.f_see;
+        self.f_pee[i] = o.f_pee;
+        self.f_isom[i] = o.f_isom;
+        self.f_ce[i] = o.f_ce;
+        self.f_sde[i] = o.f_sde;
+        self.branch[i] = (o.branch == Branch::Eccentric) as u8;
+        self.flags[i] = o.flags.bits();
+    }
+
+    /// Split every column at `mid`.
+    #[cfg(feature = "parallel")]
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        macro_rules! split {
+            ($($f:ident),*) => {{
+                $(let $f = self.$f.split_at_mut(mid);)*
+                (Outputs { $($f: $f.0),* }, Outputs { $($f: $f.1),* })
+            }};
+        }
+        split!(
+            dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags
+        )
+    }
+}
+
+/// Evaluate one muscle over many states; output `i` equals [`Muscle::evaluate`] of input `i`.
+///
+/// # Errors
+/// [`BatchError::LengthMismatch`], or [`BatchError::State`] for the lowest failing index
+/// (outputs before it are written, the rest are unspecified).
+pub fn evaluate(
+    m: &Muscle,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Outputs<'_>,
+) -> Result<(), BatchError> {
+    evaluate_with(|_| m, variant, inputs, out, 0)
+}
+
+/// Evaluate many muscles: state `i` uses `table[which[i]]`.
+///
+/// # Errors
+/// As [`evaluate`]; an out-of-range `which[i]` is a [`BatchError::State`] naming `muscle index`.
+pub fn evaluate_each(
+    table: &[Muscle],
+    which: &[u32],
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Outputs<'_>,
+) -> Result<(), BatchError> {
+    let n = inputs.len()?;
+    if which.len() != n {
+        return Err(BatchError::LengthMismatch {
+            name: "muscle",
+            len: which.len(),
+            expected: n,
+        });
+    }
+    for (index, &w) in which.iter().enumerate() {
+        if w as usize >= table.len() {
+            let allowed = crate::Allowed::Below(table.len() as f64);
+            let error = HillError::InvalidInput {
+                name: "muscle index",
+                value: w as f64,
+                allowed,
+            };
+            return Err(BatchError::State { index, error });
+        }
+    }
+    evaluate_with(|i| &table[which[i] as usize], variant, inputs, out, 0)
+}
+
+fn evaluate_with<'m>(
+    muscle: impl Fn(usize) -> &'m Muscle,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Outputs<'_>,
+    offset: usize,
+) -> Result<(), BatchError> {
+    let n = inputs.len()?;
+    out.check_len(n)?;
+    for i in 0..n {
+        let o = muscle(offset + i)
+            .evaluate(variant, &inputs.get(i))
+            .map_err(|error| BatchError::State {
+                index: offset + i,
+                error,
+            })?;
+        out.set(i, &o);
+    }
+    Ok(())
+}
+
+/// Evaluate one muscle over many states on `threads` threads (rayon), same results as [`evaluate`].
+///
+/// # Errors
+/// As [`evaluate`]; the reported index is the lowest failing one.
+#[cfg(feature = "parallel")]
+pub fn evaluate_parallel(
+    m: &Muscle,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: Outputs<'_>,
+    threads: usize,
+) -> Result<(), BatchError> {
+    let n = inputs.len()?;
+    out.check_len(n)?;
+    let chunk = n.div_ceil(threads.max(1) * 4).max(1024);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build();
+    let run = || par_chunks(m, variant, inputs, out, 0, chunk);
+    match pool {
+        Ok(pool) => pool.install(run),
+        Err(_) => run(),
+    }
+}
+
+#[cfg(feature = "parallel")]
+fn par_chunks(
+    m: &Muscle,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    mut out: Outputs<'_>,
+    offset: usize,
+    chunk: usize,
+) -> Result<(), BatchError> {
+    let n = inputs.l_ce.len();
+    if n <= chunk {
+        return evaluate_with(|_| m, variant, inputs, &mut out, offset);
+    }
+    let mid = n / 2;
+    let (lo_out, hi_out) = out.split_at(mid);
+    let lo_in = Inputs {
+        l_ce: &inputs.l_ce[..mid],
+        l_mtc: &inputs.l_mtc[..mid],
+        dot_l_mtc: &inputs.dot_l_mtc[..mid],
+        q: &inputs.q[..mid],
+    };
+    let hi_in = Inputs {
+        l_ce: &inputs.l_ce[mid..],
+        l_mtc: &inputs.l_mtc[mid..],
+        dot_l_mtc: &inputs.dot_l_mtc[mid..],
+        q: &inputs.q[mid..],
+    };
+    let (lo, hi) = rayon::join(
+        || par_chunks(m, variant, &lo_in, lo_out, offset, chunk),
+        || par_chunks(m, variant, &hi_in, hi_out, offset + mid, chunk),
+    );
+    lo.and(hi)
+}
