@@ -49,6 +49,8 @@ pub mod parallel_elastic;
 pub mod params;
 pub mod serial_damping;
 pub mod serial_elastic;
+#[cfg(feature = "alloc")]
+pub mod sweep;
 
 pub use activation::ActivationModel;
 pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};

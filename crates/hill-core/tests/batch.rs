@@ -1,0 +1,265 @@
+//! The batch API equals the scalar path exactly.
+
+use hill_core::batch::{self, BatchError, Inputs, Outputs};
+use hill_core::{Branch, HillError, ModelVariant, MtcInput, Muscle, MuscleParams};
+
+struct Columns {
+    dot_l_ce: Vec<f64>,
+    f_mtc: Vec<f64>,
+    f_see: Vec<f64>,
+    f_pee: Vec<f64>,
+    f_isom: Vec<f64>,
+    f_ce: Vec<f64>,
+    f_sde: Vec<f64>,
+    branch: Vec<u8>,
+    flags: Vec<u8>,
+}
+
+impl Columns {
+    fn new(n: usize) -> Self {
+        let z = vec![0.0; n];
+        Columns {
+            dot_l_ce: z.clone(),
+            f_mtc: z.clone(),
+            f_see: z.clone(),
+            f_pee: z.clone(),
+            f_isom: z.clone(),
+            f_ce: z.clone(),
+            f_sde: z,
+            branch: vec![0; n],
+            flags: vec![0; n],
+        }
+    }
+
+    fn outputs(&mut self) -> Outputs<'_> {
+        Outputs {
+            dot_l_ce: &mut self.dot_l_ce,
+            f_mtc: &mut self.f_mtc,
+            f_see: &mut self.f_see,
+            f_pee: &mut self.f_pee,
+            f_isom: &mut self.f_isom,
+            f_ce: &mut self.f_ce,
+            f_sde: &mut self.f_sde,
+            branch: &mut self.branch,
+            flags: &mut self.flags,
+        }
+    }
+
+    fn assert_matches(&self, i: usize, m: &Muscle, v: ModelVariant, input: &MtcInput) {
+        let o = m.evaluate(v, input).unwrap();
+        let got = [
+            self.dot_l_ce[i],
+            self.f_mtc[i],
+            self.f_see[i],
+            self.f_pee[i],
+            self.f_isom[i],
+            self.f_ce[i],
+            self.f_sde[i],
+        ];
+        let want = [
+            o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde,
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert_eq!(g.to_bits(), w.to_bits(), "state {i}");
+        }
+        assert_eq!(self.branch[i], (o.branch == Branch::Eccentric) as u8);
+        assert_eq!(self.flags[i], o.flags.bits());
+    }
+}
+
+/// A deterministic spread of states over the physiological domain (both branches).
+fn states(n: usize, p: &MuscleParams) -> [Vec<f64>; 4] {
+    let mut cols = [vec![], vec![], vec![], vec![]];
+    for i in 0..n {
+        let x = (i as f64 * 0.618_033_988_749_895).fract();
+        let y = (i as f64 * 0.414_213_562_373_095).fract();
+        let l_ce = (0.6 + 0.8 * x) * p.l_ce_opt;
+        cols[0].push(l_ce);
+        cols[1].push(l_ce + (0.99 + 0.08 * y) * p.l_see0);
+        cols[2].push(3.0 * (x - y));
+        cols[3].push(10f64.powf(-3.0 * y * x));
+    }
+    cols
+}
+
+fn inputs(c: &[Vec<f64>; 4]) -> Inputs<'_> {
+    Inputs {
+        l_ce: &c[0],
+        l_mtc: &c[1],
+        dot_l_mtc: &c[2],
+        q: &c[3],
+    }
+}
+
+#[test]
+fn batch_equals_scalar_calls_bit_for_bit() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let cols = states(5000, m.params());
+    for v in ModelVariant::ALL {
+        let mut out = Columns::new(5000);
+        batch::evaluate(&m, v, &inputs(&cols), &mut out.outputs()).unwrap();
+        for i in 0..5000 {
+            let input = MtcInput {
+                l_ce: cols[0][i],
+                l_mtc: cols[1][i],
+                dot_l_mtc: cols[2][i],
+                q: cols[3][i],
+            };
+            out.assert_matches(i, &m, v, &input);
+        }
+        assert!(out.branch.contains(&1) || v == ModelVariant::Previous);
+    }
+}
+
+#[test]
+fn per_muscle_batch_uses_each_states_own_muscle() {
+    let table = [
+        MuscleParams::flexor_2014().validate().unwrap(),
+        MuscleParams::extensor_2014().validate().unwrap(),
+    ];
+    let cols = states(1000, table[0].params());
+    let which: Vec<u32> = (0..1000).map(|i| (i % 2) as u32).collect();
+    let mut out = Columns::new(1000);
+    batch::evaluate_each(
+        &table,
+        &which,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        &mut out.outputs(),
+    )
+    .unwrap();
+    for i in 0..1000 {
+        let input = MtcInput {
+            l_ce: cols[0][i],
+            l_mtc: cols[1][i],
+            dot_l_mtc: cols[2][i],
+            q: cols[3][i],
+        };
+        out.assert_matches(
+            i,
+            &table[which[i] as usize],
+            ModelVariant::Haeufle2014,
+            &input,
+        );
+    }
+    let bad = vec![0u32, 2];
+    let two = [
+        vec![0.09, 0.09],
+        vec![0.27, 0.27],
+        vec![0.0, 0.0],
+        vec![0.5, 0.5],
+    ];
+    let mut out = Columns::new(2);
+    let err = batch::evaluate_each(
+        &table,
+        &bad,
+        ModelVariant::Haeufle2014,
+        &inputs(&two),
+        &mut out.outputs(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "state 1: invalid input muscle index = 2: must be finite and < 2"
+    );
+}
+
+#[test]
+fn batch_reports_the_first_bad_state_and_length_mismatches() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let mut cols = states(100, m.params());
+    cols[3][42] = f64::NAN;
+    cols[3][77] = 2.0;
+    let mut out = Columns::new(100);
+    let err = batch::evaluate(
+        &m,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        &mut out.outputs(),
+    )
+    .unwrap_err();
+    assert!(matches!(
+        err,
+        BatchError::State {
+            index: 42,
+            error: HillError::InvalidInput { name: "q", .. }
+        }
+    ));
+    assert_eq!(
+        err.to_string(),
+        "state 42: invalid input q = NaN: must be in [0.001, 1]"
+    );
+    cols[1].pop();
+    let err = batch::evaluate(
+        &m,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        &mut out.outputs(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "column l_MTC has 99 entries, expected 100 (as l_CE)"
+    );
+    let cols = states(99, m.params());
+    let err = batch::evaluate(
+        &m,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        &mut out.outputs(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        err,
+        BatchError::LengthMismatch {
+            name: "dot_l_CE",
+            len: 100,
+            expected: 99
+        }
+    );
+}
+
+#[cfg(feature = "parallel")]
+#[test]
+fn parallel_batch_equals_serial_and_reports_the_lowest_bad_index() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let mut cols = states(50_000, m.params());
+    let mut serial = Columns::new(50_000);
+    batch::evaluate(
+        &m,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        &mut serial.outputs(),
+    )
+    .unwrap();
+    for threads in [1, 2, 3] {
+        let mut par = Columns::new(50_000);
+        batch::evaluate_parallel(
+            &m,
+            ModelVariant::Haeufle2014,
+            &inputs(&cols),
+            par.outputs(),
+            threads,
+        )
+        .unwrap();
+        assert_eq!(par.f_mtc, serial.f_mtc);
+        assert_eq!(par.dot_l_ce, serial.dot_l_ce);
+        assert_eq!(par.flags, serial.flags);
+        assert_eq!(par.branch, serial.branch);
+    }
+    cols[0][40_000] = -1.0;
+    cols[0][30_000] = f64::INFINITY;
+    let mut par = Columns::new(50_000);
+    let err = batch::evaluate_parallel(
+        &m,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        par.outputs(),
+        2,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, BatchError::State { index: 30_000, .. }),
+        "{err:?}"
+    );
+}
