@@ -141,8 +141,9 @@ mod tests {
     fn hatze_steady_state_matches_the_scenario_text() {
         // arm-scenario.md: at l_CE = l_CE,opt, u = 0.66 → q ≈ 0.991, u = 0.12 → q ≈ 0.398.
         let h = Hatze::KISTEMAKER_2006;
-        assert!((h.activity(0.66, 1.0).unwrap() - 0.991).abs() < 5e-4);
-        assert!((h.activity(0.12, 1.0).unwrap() - 0.398).abs() < 5e-4);
+        // The text quotes three digits (0.3987 is written 0.398), hence a bound of 1e-3.
+        assert!((h.activity(0.66, 1.0).unwrap() - 0.991).abs() < 1e-3);
+        assert!((h.activity(0.12, 1.0).unwrap() - 0.398).abs() < 1e-3);
         assert_eq!(h.activity(0.0, 1.0).unwrap(), h.q0);
         assert!(h.activity(0.5, 2.9).is_err());
     }

@@ -189,12 +189,47 @@ pub struct Quadratic {
     pub c2_scale: f64,
 }
 
-/// Element forces that do not depend on `l̇_CE`.
+/// The velocity-independent terms of Eq. 17–18, shared by the concentric and eccentric passes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Static {
-    f_isom: f64,
-    f_pee: f64,
-    f_see: f64,
+pub struct ForceBalance {
+    /// `F_isom` (1), Eq. 2.
+    pub f_isom: f64,
+    /// `F_PEE` (N), Eq. 12.
+    pub f_pee: f64,
+    /// `F_SEE` (N), Eq. 14.
+    pub f_see: f64,
+    /// Activity `q` (1).
+    pub q: f64,
+    /// `l̇_MTC` (m/s).
+    pub dot_l_mtc: f64,
+    /// `F_PEE / F_max` (1).
+    pee_rel: f64,
+    /// `d_SE,max (R_SE + (1 − R_SE)(q F_isom + F_PEE/F_max))` (N·s/m): `D_0 = l_CE,opt B ·` this.
+    damping: f64,
+    /// `F_SEE − F_PEE` (N).
+    see_minus_pee: f64,
+    /// `F_SEE − F_PEE − F_max q F_isom` (N).
+    isometric_excess: f64,
+}
+
+impl ForceBalance {
+    /// Collect the element forces at one state and precompute the shared terms.
+    pub fn new(m: &Muscle, f_isom: f64, f_pee: f64, f_see: f64, q: f64, dot_l_mtc: f64) -> Self {
+        let p = m.params();
+        let pee_rel = f_pee / p.f_max;
+        let see_minus_pee = f_see - f_pee;
+        ForceBalance {
+            f_isom,
+            f_pee,
+            f_see,
+            q,
+            dot_l_mtc,
+            pee_rel,
+            damping: m.d_se_max() * (p.r_se + (1.0 - p.r_se) * (q * f_isom + pee_rel)),
+            see_minus_pee,
+            isometric_excess: see_minus_pee - p.f_max * q * f_isom,
+        }
+    }
 }
 
 impl Quadratic {
@@ -206,26 +241,18 @@ impl Quadratic {
     /// C_1 = −(C_2 l̇_MTC + D_0 + F_SEE − F_PEE + F_max A)
     /// C_0 = D_0 l̇_MTC + l_CE,opt B (F_SEE − F_PEE − F_max q F_isom)
     /// ```
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        m: &Muscle,
-        hill: HillParameters,
-        f_isom: f64,
-        f_pee: f64,
-        f_see: f64,
-        q: f64,
-        dot_l_mtc: f64,
-    ) -> Self {
+    #[inline]
+    pub fn new(m: &Muscle, hill: HillParameters, fb: &ForceBalance) -> Self {
         let p = m.params();
-        let (a, b, d, r) = (hill.a_rel, hill.b_rel, m.d_se_max(), p.r_se);
-        let pee_rel = f_pee / p.f_max;
-        let d0 = p.l_ce_opt * b * d * (r + (1.0 - r) * (q * f_isom + pee_rel));
-        let c2 = d * (r - (a - pee_rel) * (1.0 - r));
+        let (a, d, r) = (hill.a_rel, m.d_se_max(), p.r_se);
+        let lb = p.l_ce_opt * hill.b_rel;
+        let d0 = lb * fb.damping;
+        let c2 = d * (r - (a - fb.pee_rel) * (1.0 - r));
         Quadratic {
             c2,
-            c1: -(c2 * dot_l_mtc + d0 + f_see - f_pee + p.f_max * a),
-            c0: d0 * dot_l_mtc + p.l_ce_opt * b * (f_see - f_pee - p.f_max * q * f_isom),
-            c2_scale: d * (r + (math::abs(a) + pee_rel) * (1.0 - r)),
+            c1: -(c2 * fb.dot_l_mtc + d0 + fb.see_minus_pee + p.f_max * a),
+            c0: d0 * fb.dot_l_mtc + lb * fb.isometric_excess,
+            c2_scale: d * (r + (math::abs(a) + fb.pee_rel) * (1.0 - r)),
         }
     }
 
@@ -280,7 +307,31 @@ impl Muscle {
     /// # Errors
     /// [`HillError::InvalidInput`] naming the first offending quantity: non-finite
     /// values, `l_CE ≤ 0`, `l_MTC ≤ 0`, `l_CE ≥ l_MTC`, `q ∉ [q_0, 1]`.
+    #[inline]
     pub fn check_input(&self, input: &MtcInput) -> Result<(), HillError> {
+        // Fast path: NaN fails every comparison; a finite l_MTC bounds l_CE from above.
+        let MtcInput {
+            l_ce,
+            l_mtc,
+            dot_l_mtc,
+            q,
+        } = *input;
+        let valid = l_ce > 0.0
+            && l_ce < l_mtc
+            && l_mtc.is_finite()
+            && dot_l_mtc.is_finite()
+            && q >= self.params().q_0
+            && q <= 1.0;
+        if valid {
+            Ok(())
+        } else {
+            self.input_error(input)
+        }
+    }
+
+    /// Name the first offending input quantity (the cold path of [`Muscle::check_input`]).
+    #[cold]
+    fn input_error(&self, input: &MtcInput) -> Result<(), HillError> {
         let check = HillError::check_input;
         check("l_CE", input.l_ce, Allowed::Above(0.0))?;
         check("l_MTC", input.l_mtc, Allowed::Above(0.0))?;
@@ -318,23 +369,19 @@ impl Muscle {
         input: &MtcInput,
     ) -> Result<MtcOutput, HillError> {
         self.check_input(input)?;
-        let s = Static {
-            f_isom: force_length::f_isom(self, input.l_ce),
-            f_pee: parallel_elastic::force(self, input.l_ce),
-            f_see: serial_elastic::force(self, math::abs(input.l_mtc - input.l_ce)),
-        };
-        let mut flags = Flags::NONE;
-        let conc = force_velocity::concentric(self, input.l_ce, s.f_isom, input.q);
-        let (mut hill, mut branch) = (conc, Branch::Concentric);
-        let quad = Quadratic::new(
+        let (l_ce, q) = (input.l_ce, input.q);
+        let fb = ForceBalance::new(
             self,
-            conc,
-            s.f_isom,
-            s.f_pee,
-            s.f_see,
-            input.q,
+            force_length::f_isom(self, l_ce),
+            parallel_elastic::force(self, l_ce),
+            serial_elastic::force(self, math::abs(input.l_mtc - l_ce)),
+            q,
             input.dot_l_mtc,
         );
+        let mut flags = Flags::NONE;
+        let conc = force_velocity::concentric(self, l_ce, fb.f_isom, q);
+        let (mut hill, mut branch) = (conc, Branch::Concentric);
+        let quad = Quadratic::new(self, conc, &fb);
         let mut dot_l_ce = quad.root(
             -1.0,
             Flags::CONCENTRIC_DISCRIMINANT_CLAMPED,
@@ -342,17 +389,9 @@ impl Muscle {
             input,
         )?;
         if variant == ModelVariant::Haeufle2014 && dot_l_ce > 0.0 {
-            hill = force_velocity::eccentric(self, conc, s.f_isom, input.q);
+            hill = force_velocity::eccentric(self, conc, fb.f_isom, q);
             branch = Branch::Eccentric;
-            let quad = Quadratic::new(
-                self,
-                hill,
-                s.f_isom,
-                s.f_pee,
-                s.f_see,
-                input.q,
-                input.dot_l_mtc,
-            );
+            let quad = Quadratic::new(self, hill, &fb);
             dot_l_ce = quad.root(
                 1.0,
                 Flags::ECCENTRIC_DISCRIMINANT_CLAMPED,
@@ -363,14 +402,14 @@ impl Muscle {
                 flags |= Flags::ECCENTRIC_ROOT_NEGATIVE;
             }
         }
-        let f_ce = force_velocity::force(self, hill, s.f_isom, input.q, dot_l_ce);
-        let f_sde = serial_damping::force(self, f_ce, s.f_pee, input.dot_l_mtc, dot_l_ce);
+        let f_ce = force_velocity::force(self, hill, fb.f_isom, q, dot_l_ce);
+        let f_sde = serial_damping::force(self, f_ce, fb.f_pee, input.dot_l_mtc, dot_l_ce);
         Ok(MtcOutput {
             dot_l_ce,
-            f_mtc: s.f_see + f_sde,
-            f_see: s.f_see,
-            f_pee: s.f_pee,
-            f_isom: s.f_isom,
+            f_mtc: fb.f_see + f_sde,
+            f_see: fb.f_see,
+            f_pee: fb.f_pee,
+            f_isom: fb.f_isom,
             f_ce,
             f_sde,
             branch,

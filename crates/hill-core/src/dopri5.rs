@@ -212,13 +212,17 @@ impl<const N: usize> From<SVector<f64, N>> for Tolerance<N> {
 
 /// Integrator options; [`Options::default`] is `rtol = 1e-6`, `atol = 1e-9`, no step
 /// limit, automatic first step, 100 000 step attempts.
+///
+/// Fixed steps of size `h` (e.g. for convergence studies): tolerances so loose that every
+/// step is accepted, `Options::new(1e10, 1e10).with_max_step(h).with_first_step(h)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options<const N: usize> {
     /// Relative tolerance (dimensionless, ≥ 0).
     pub rtol: Tolerance<N>,
     /// Absolute tolerance (units of `y`, ≥ 0; `atolᵢ + rtolᵢ > 0`).
     pub atol: Tolerance<N>,
-    /// Upper bound on the step size (units of `t`, > 0); `None` for no bound.
+    /// Upper bound on the step size (units of `t`, > 0); `None` for no bound. A step
+    /// stretched to land on a target may exceed it by up to 1 %.
     pub max_step: Option<f64>,
     /// First step size (units of `t`, > 0, clipped to `max_step`); `None` for Hairer's estimate.
     pub first_step: Option<f64>,
@@ -309,7 +313,8 @@ pub struct Stats {
     pub nfev: u64,
     /// Accepted steps.
     pub accepted: u64,
-    /// Rejected steps (error estimate > 1).
+    /// Rejected step attempts (error estimate > 1), including any before the first
+    /// accepted step (Hairer's `nrejct` omits those).
     pub rejected: u64,
 }
 
@@ -559,7 +564,8 @@ impl Direction {
 /// [`Event::terminal`]. `g` receives the system so it may call [`System::rhs`] (e.g. an
 /// acceleration whose zero marks a velocity extremum). Crossings are detected from the
 /// signs of `g` at step ends (two crossings within one step cancel) and refined by
-/// Brent's method on the dense output to a few ulps of `t`.
+/// Brent's method on the dense output to a few ulps of `t`. A non-finite `g` (e.g. NaN
+/// returned when the `rhs` call inside `g` fails) stops with [`SolveError::NonFiniteEvent`].
 ///
 /// ```
 /// use hill_core::dopri5::{Direction, Event};
@@ -996,7 +1002,10 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
                     max_steps: self.options.max_steps,
                 });
             }
-            if !(self.h >= UNDERFLOW * math::abs(self.t)) || self.t + self.h == self.t {
+            if self.h.is_nan()
+                || self.h < UNDERFLOW * math::abs(self.t)
+                || self.t + self.h == self.t
+            {
                 return Err(SolveError::StepSizeUnderflow {
                     t: self.t,
                     h: self.h,
@@ -1346,16 +1355,19 @@ fn locate_root<S, E, const N: usize>(
     })
 }
 
+/// A point `(t, g(t))` of the root finder.
+type Point = (f64, f64);
+
 /// Brent's method on `[a, b]` with `f(a)`, `f(b)` of opposite sign, to half-width `tol`.
 ///
 /// Returns the best estimate `(b, f(b))` and the contrapoint `(c, f(c))` with `f(c)` of
 /// the opposite sign (unless `f(b) = 0`).
 fn brent<E>(
     f: &mut impl FnMut(f64) -> Result<f64, E>,
-    (mut a, mut fa): (f64, f64),
-    (mut b, mut fb): (f64, f64),
+    (mut a, mut fa): Point,
+    (mut b, mut fb): Point,
     tol: f64,
-) -> Result<((f64, f64), (f64, f64)), E> {
+) -> Result<(Point, Point), E> {
     let (mut c, mut fc) = (a, fa);
     let (mut d, mut e) = (b - a, b - a);
     for _ in 0..ROOT_ITERATIONS {
@@ -1373,7 +1385,7 @@ fn brent<E>(
             break;
         }
         if math::abs(e) >= tol && math::abs(fa) > math::abs(fb) {
-            (d, e) = brent_interpolate(a, b, c, fa, fb, fc, m, tol, d, e);
+            (d, e) = brent_interpolate((a, fa), (b, fb), (c, fc), m, tol, (d, e));
         } else {
             (d, e) = (m, m);
         }
@@ -1391,18 +1403,13 @@ fn brent<E>(
 }
 
 /// One inverse-quadratic / secant proposal of Brent's method; returns the new `(d, e)`.
-#[allow(clippy::too_many_arguments)]
 fn brent_interpolate(
-    a: f64,
-    b: f64,
-    c: f64,
-    fa: f64,
-    fb: f64,
-    fc: f64,
+    (a, fa): Point,
+    (b, fb): Point,
+    (c, fc): Point,
     m: f64,
     tol: f64,
-    d: f64,
-    e: f64,
+    (d, e): (f64, f64),
 ) -> (f64, f64) {
     let s = fb / fa;
     let (mut p, mut q) = if a == c {

@@ -21,11 +21,11 @@ use crate::params::Muscle;
 #[inline]
 pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
     let p = m.params();
-    let (width, exponent) = if l_ce >= p.l_ce_opt {
-        (p.delta_w_des, p.nu_ce_des)
+    let stretch = l_ce / p.l_ce_opt - 1.0;
+    let power = if l_ce >= p.l_ce_opt {
+        m.pow_ce_des(math::abs(stretch / p.delta_w_des))
     } else {
-        (p.delta_w_asc, p.nu_ce_asc)
+        m.pow_ce_asc(math::abs(stretch / p.delta_w_asc))
     };
-    let x = math::abs((l_ce / p.l_ce_opt - 1.0) / width);
-    math::exp(-math::powf(x, exponent))
+    math::exp(-power)
 }

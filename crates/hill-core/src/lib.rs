@@ -35,6 +35,7 @@ extern crate std;
 extern crate alloc;
 
 mod math;
+mod power;
 
 pub mod activation;
 pub mod arm;
@@ -54,6 +55,6 @@ pub mod sweep;
 
 pub use activation::ActivationModel;
 pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};
-pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput, Quadratic};
+pub use contraction::{Branch, Flags, ForceBalance, ModelVariant, MtcInput, MtcOutput, Quadratic};
 pub use error::{Allowed, HillError};
 pub use params::{Muscle, MuscleParams};

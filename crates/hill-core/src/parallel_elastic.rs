@@ -1,6 +1,5 @@
 //! Parallel elastic element, PEE (Eq. 12).
 
-use crate::math;
 use crate::params::Muscle;
 
 /// Return the PEE force `F_PEE(l_CE)` (N), Eq. 12.
@@ -16,6 +15,6 @@ pub fn force(m: &Muscle, l_ce: f64) -> f64 {
     if stretch < 0.0 {
         0.0
     } else {
-        m.k_pee() * math::powf(stretch, m.params().nu_pee)
+        m.k_pee() * m.pow_pee(stretch)
     }
 }

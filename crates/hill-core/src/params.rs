@@ -3,6 +3,7 @@
 
 use crate::error::{Allowed, HillError};
 use crate::math;
+use crate::power::Power;
 
 /// Primary parameters of one muscle–tendon complex (SI units).
 ///
@@ -208,6 +209,10 @@ pub struct Muscle {
     nu_see: f64,
     k_see_nl: f64,
     k_see_l: f64,
+    pow_ce_des: Power,
+    pow_ce_asc: Power,
+    pow_pee: Power,
+    pow_see: Power,
 }
 
 impl Muscle {
@@ -222,6 +227,10 @@ impl Muscle {
             nu_see,
             k_see_nl: p.delta_f_see0 / math::powf(p.delta_u_see_nll * p.l_see0, nu_see),
             k_see_l: p.delta_f_see0 / (p.delta_u_see_l * p.l_see0),
+            pow_ce_des: Power::new(p.nu_ce_des),
+            pow_ce_asc: Power::new(p.nu_ce_asc),
+            pow_pee: Power::new(p.nu_pee),
+            pow_see: Power::new(nu_see),
             p,
         }
     }
@@ -264,6 +273,32 @@ impl Muscle {
     /// `K_SEE,l = ΔF_SEE,0 / (ΔU_SEE,l l_SEE,0)` (N/m), Eq. 14.
     pub fn k_see_l(&self) -> f64 {
         self.k_see_l
+    }
+}
+
+impl Muscle {
+    /// `x^ν_CE,des` (descending limb, Eq. 2).
+    #[inline(always)]
+    pub(crate) fn pow_ce_des(&self, x: f64) -> f64 {
+        self.pow_ce_des.of(x)
+    }
+
+    /// `x^ν_CE,asc` (ascending limb, Eq. 2).
+    #[inline(always)]
+    pub(crate) fn pow_ce_asc(&self, x: f64) -> f64 {
+        self.pow_ce_asc.of(x)
+    }
+
+    /// `x^ν_PEE` (Eq. 12).
+    #[inline(always)]
+    pub(crate) fn pow_pee(&self, x: f64) -> f64 {
+        self.pow_pee.of(x)
+    }
+
+    /// `x^ν_SEE` (Eq. 14).
+    #[inline(always)]
+    pub(crate) fn pow_see(&self, x: f64) -> f64 {
+        self.pow_see.of(x)
     }
 }
 

@@ -1,6 +1,5 @@
 //! Serial elastic element, SEE: tendon and aponeurosis (Eq. 14).
 
-use crate::math;
 use crate::params::Muscle;
 
 /// Return the SEE force `F_SEE(l_SEE)` (N), Eq. 14.
@@ -18,7 +17,7 @@ pub fn force(m: &Muscle, l_see: f64) -> f64 {
     if l_see <= l_see0 {
         0.0
     } else if l_see < m.l_see_nll() {
-        m.k_see_nl() * math::powf(l_see - l_see0, m.nu_see())
+        m.k_see_nl() * m.pow_see(l_see - l_see0)
     } else {
         m.params().delta_f_see0 + m.k_see_l() * (l_see - m.l_see_nll())
     }

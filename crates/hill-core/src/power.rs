@@ -1,0 +1,71 @@
+//! `x^ν` for the exponents of the model, with cheap exact-form fast paths.
+
+use crate::math;
+
+/// An exponent `ν`, classified once so that the common values avoid `powf`.
+///
+/// The 2014 set uses ν = 1.5, 2.5 (PEE and SEE) and 3.0; their products of `x` and
+/// `√x` agree with `powf` to a few ulps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Power {
+    /// `x^1`.
+    One,
+    /// `x^1.5 = x √x`.
+    ThreeHalves,
+    /// `x^2`.
+    Two,
+    /// `x^2.5 = x² √x`.
+    FiveHalves,
+    /// `x^3`.
+    Three,
+    /// Any other exponent, through `powf`.
+    General(f64),
+}
+
+impl Power {
+    /// Classify the exponent `nu`.
+    pub(crate) fn new(nu: f64) -> Self {
+        match nu {
+            1.0 => Power::One,
+            1.5 => Power::ThreeHalves,
+            2.0 => Power::Two,
+            2.5 => Power::FiveHalves,
+            3.0 => Power::Three,
+            _ => Power::General(nu),
+        }
+    }
+
+    /// Return `x^ν` for `x ≥ 0`.
+    #[inline(always)]
+    pub(crate) fn of(self, x: f64) -> f64 {
+        match self {
+            Power::One => x,
+            Power::ThreeHalves => x * math::sqrt(x),
+            Power::Two => x * x,
+            Power::FiveHalves => x * x * math::sqrt(x),
+            Power::Three => x * x * x,
+            Power::General(nu) => math::powf(x, nu),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_paths_agree_with_powf_to_a_few_ulps() {
+        for nu in [1.0, 1.5, 2.0, 2.5, 3.0, 2.7] {
+            let p = Power::new(nu);
+            for i in 0..=1000 {
+                let x = i as f64 * 1e-3 * 3.7;
+                let (fast, reference) = (p.of(x), math::powf(x, nu));
+                assert!(
+                    (fast - reference).abs() <= 4.0 * f64::EPSILON * reference,
+                    "{nu} {x}"
+                );
+            }
+        }
+        assert_eq!(Power::new(2.7), Power::General(2.7));
+    }
+}
