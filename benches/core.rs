@@ -1,9 +1,11 @@
-//! Criterion benches of one MTC evaluation and of the equilibrium solve.
+//! Criterion benches: one MTC evaluation, batches, the equilibrium solve and the arm scenario.
 //!
-//! Run with `cargo bench -p hill-core --bench core`; CI only builds them.
+//! Run with `cargo bench -p hill-core --features parallel --bench core`; CI only builds them.
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use hill_core::{ModelVariant, MtcInput, MuscleParams};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use hill_core::arm::SampleTimes;
+use hill_core::batch::{self, Inputs, Outputs};
+use hill_core::{ArmScenario, ModelVariant, MtcInput, MuscleParams, Tolerances};
 use std::hint::black_box;
 
 /// A shortening flexor state (concentric branch) and a lengthening one (eccentric branch).
@@ -45,6 +47,84 @@ fn evaluate(c: &mut Criterion) {
     group.finish();
 }
 
+/// Structure-of-arrays columns for `n` states spread over both branches.
+struct Batch {
+    input: [Vec<f64>; 4],
+    out: [Vec<f64>; 7],
+    bytes: [Vec<u8>; 2],
+}
+
+impl Batch {
+    fn new(n: usize) -> Self {
+        let p = MuscleParams::flexor_2014();
+        let mut input = [vec![], vec![], vec![], vec![]];
+        for i in 0..n {
+            let x = (i as f64 * 0.618_033_988_749_895).fract();
+            let l_ce = (0.8 + 0.4 * x) * p.l_ce_opt;
+            input[0].push(l_ce);
+            input[1].push(l_ce + (1.0 + 0.05 * x) * p.l_see0);
+            input[2].push(2.0 * x - 1.0);
+            input[3].push(0.05 + 0.9 * x);
+        }
+        Batch {
+            input,
+            out: std::array::from_fn(|_| vec![0.0; n]),
+            bytes: [vec![0; n], vec![0; n]],
+        }
+    }
+
+    fn split(&mut self) -> (Inputs<'_>, Outputs<'_>) {
+        let [l_ce, l_mtc, dot_l_mtc, q] = &self.input;
+        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut self.out;
+        let [branch, flags] = &mut self.bytes;
+        (
+            Inputs {
+                l_ce,
+                l_mtc,
+                dot_l_mtc,
+                q,
+            },
+            Outputs {
+                dot_l_ce,
+                f_mtc,
+                f_see,
+                f_pee,
+                f_isom,
+                f_ce,
+                f_sde,
+                branch,
+                flags,
+            },
+        )
+    }
+}
+
+fn batches(c: &mut Criterion) {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let mut group = c.benchmark_group("batch");
+    for n in [1_000usize, 1_000_000] {
+        let mut data = Batch::new(n);
+        group.throughput(Throughput::Elements(n as u64));
+        if n > 1000 {
+            group.sample_size(10);
+        }
+        group.bench_with_input(BenchmarkId::new("threads=1", n), &n, |b, _| {
+            b.iter(|| {
+                let (input, mut out) = data.split();
+                batch::evaluate(&m, ModelVariant::Haeufle2014, &input, &mut out)
+            })
+        });
+        #[cfg(feature = "parallel")]
+        group.bench_with_input(BenchmarkId::new("threads=2", n), &n, |b, _| {
+            b.iter(|| {
+                let (input, out) = data.split();
+                batch::evaluate_parallel(&m, ModelVariant::Haeufle2014, &input, out, 2)
+            })
+        });
+    }
+    group.finish();
+}
+
 fn equilibrium(c: &mut Criterion) {
     let m = MuscleParams::flexor_2014().validate().unwrap();
     c.bench_function("equilibrium_l_ce", |b| {
@@ -52,5 +132,22 @@ fn equilibrium(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, evaluate, equilibrium);
+fn arm(c: &mut Criterion) {
+    let mut group = c.benchmark_group("arm");
+    for variant in ModelVariant::ALL {
+        let model = ArmScenario::default().model(variant).unwrap();
+        group.bench_function(variant.name(), |b| {
+            b.iter(|| {
+                model.simulate(
+                    black_box(Tolerances::default()),
+                    SampleTimes::Steps,
+                    &mut |_| {},
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, evaluate, batches, equilibrium, arm);
 criterion_main!(benches);

@@ -89,7 +89,7 @@ impl Inputs<'_> {
     ///
     /// # Errors
     /// [`BatchError::LengthMismatch`] naming the first column of another length.
-    pub fn len(&self) -> Result<usize, BatchError> {
+    pub fn checked_len(&self) -> Result<usize, BatchError> {
         let n = self.l_ce.len();
         for (name, len) in [
             ("l_MTC", self.l_mtc.len()),
@@ -192,7 +192,7 @@ pub fn evaluate_each(
     inputs: &Inputs<'_>,
     out: &mut Outputs<'_>,
 ) -> Result<(), BatchError> {
-    let n = inputs.len()?;
+    let n = inputs.checked_len()?;
     if which.len() != n {
         return Err(BatchError::LengthMismatch {
             name: "muscle",
@@ -221,7 +221,7 @@ fn evaluate_with<'m>(
     out: &mut Outputs<'_>,
     offset: usize,
 ) -> Result<(), BatchError> {
-    let n = inputs.len()?;
+    let n = inputs.checked_len()?;
     out.check_len(n)?;
     for i in 0..n {
         let o = muscle(offset + i)
@@ -247,7 +247,7 @@ pub fn evaluate_parallel(
     out: Outputs<'_>,
     threads: usize,
 ) -> Result<(), BatchError> {
-    let n = inputs.len()?;
+    let n = inputs.checked_len()?;
     out.check_len(n)?;
     let chunk = n.div_ceil(threads.max(1) * 4).max(1024);
     let pool = rayon::ThreadPoolBuilder::new()

@@ -1,4 +1,5 @@
 //! The batch API equals the scalar path exactly.
+#![allow(clippy::needless_range_loop)] // columns are indexed in parallel
 
 use hill_core::batch::{self, BatchError, Inputs, Outputs};
 use hill_core::{Branch, HillError, ModelVariant, MtcInput, Muscle, MuscleParams};
