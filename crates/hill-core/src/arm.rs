@@ -353,35 +353,41 @@ impl ArmModel {
         Ok(())
     }
 
+    /// Evaluate one muscle at state `y` (of length [`Self::dim`], not checked here).
+    #[inline]
+    fn muscle_at(
+        &self,
+        (m, l_idx, a_idx): (&ArmMuscle, usize, usize),
+        y: &[f64],
+    ) -> Result<MuscleSample, HillError> {
+        let l_ce = y[l_idx];
+        let act = if y.len() == 6 { y[a_idx] } else { m.u };
+        let q = self.activity(m, act, l_ce)?;
+        let (l_mtc, dl_dphi) = m.path(y[state::PHI]);
+        let input = MtcInput {
+            l_ce,
+            l_mtc,
+            dot_l_mtc: dl_dphi * y[state::OMEGA],
+            q,
+        };
+        let mtc = m.muscle.evaluate(self.variant, &input)?;
+        Ok(MuscleSample {
+            q,
+            l_mtc,
+            lever_arm: -dl_dphi,
+            l_ce,
+            mtc,
+        })
+    }
+
     /// Evaluate both muscles at state `y` (length [`Self::dim`]): flexor first.
     ///
     /// # Errors
     /// The muscle model's input errors (e.g. `l_CE ≥ l_MTC`), a wrong state length.
     pub fn muscle_samples(&self, y: &[f64]) -> Result<[MuscleSample; 2], HillError> {
         self.check_len(y.len())?;
-        let (phi, omega) = (y[state::PHI], y[state::OMEGA]);
-        let sample = |(m, l_idx, a_idx): (&ArmMuscle, usize, usize)| {
-            let l_ce = y[l_idx];
-            let act = if self.dim() == 6 { y[a_idx] } else { m.u };
-            let q = self.activity(m, act, l_ce)?;
-            let (l_mtc, dl_dphi) = m.path(phi);
-            let input = MtcInput {
-                l_ce,
-                l_mtc,
-                dot_l_mtc: dl_dphi * omega,
-                q,
-            };
-            let mtc = m.muscle.evaluate(self.variant, &input)?;
-            Ok(MuscleSample {
-                q,
-                l_mtc,
-                lever_arm: -dl_dphi,
-                l_ce,
-                mtc,
-            })
-        };
         let [f, e] = self.muscles();
-        Ok([sample(f)?, sample(e)?])
+        Ok([self.muscle_at(f, y)?, self.muscle_at(e, y)?])
     }
 
     /// Write `dy/dt` at `(t, y)` into `dy` (Eq. 20 plus each muscle's `l̇_CE` and activation rate).
@@ -393,14 +399,22 @@ impl ArmModel {
     /// # Errors
     /// As [`Self::muscle_samples`]; a `dy` of the wrong length.
     pub fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), HillError> {
+        self.check_len(y.len())?;
         self.check_len(dy.len())?;
-        let [f, e] = self.muscle_samples(y)?;
+        self.derivatives(y, dy)
+    }
+
+    /// [`Self::rhs`] without the length checks (`y` and `dy` have length [`Self::dim`]).
+    #[inline]
+    fn derivatives(&self, y: &[f64], dy: &mut [f64]) -> Result<(), HillError> {
+        let [fm, em] = self.muscles();
+        let (f, e) = (self.muscle_at(fm, y)?, self.muscle_at(em, y)?);
         dy[state::PHI] = y[state::OMEGA];
         dy[state::OMEGA] =
             (f.lever_arm * f.mtc.f_mtc + e.lever_arm * e.mtc.f_mtc) / self.arm.inertia;
         dy[state::L_CE_FLEX] = f.mtc.dot_l_ce;
         dy[state::L_CE_EXT] = e.mtc.dot_l_ce;
-        if self.dim() == 6 {
+        if y.len() == 6 {
             dy[state::ACT_FLEX] = self.activation_rate(&self.flexor, y[state::ACT_FLEX]);
             dy[state::ACT_EXT] = self.activation_rate(&self.extensor, y[state::ACT_EXT]);
         }
@@ -635,16 +649,16 @@ struct Ode<'a> {
 
 impl<const N: usize> System<N> for Ode<'_> {
     type Error = HillError;
-    fn rhs(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) -> Result<(), HillError> {
-        self.model.rhs(t, y.as_slice(), dy.as_mut_slice())
+    fn rhs(&self, _t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) -> Result<(), HillError> {
+        self.model.derivatives(y.as_slice(), dy.as_mut_slice())
     }
 }
 
 impl Ode<'_> {
     /// Return `φ̈` (rad/s²), or NaN if the model rejects the state (reported by the integrator).
-    fn acceleration<const N: usize>(&self, t: f64, y: &SVector<f64, N>) -> f64 {
+    fn acceleration<const N: usize>(&self, _t: f64, y: &SVector<f64, N>) -> f64 {
         let mut dy = SVector::<f64, N>::zeros();
-        match self.model.rhs(t, y.as_slice(), dy.as_mut_slice()) {
+        match self.model.derivatives(y.as_slice(), dy.as_mut_slice()) {
             Ok(()) => dy[state::OMEGA],
             Err(_) => f64::NAN,
         }
