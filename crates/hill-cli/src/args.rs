@@ -1,0 +1,278 @@
+//! The command line (clap derive).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use hill_core::{ActivationModel, ModelVariant};
+
+/// The Haeufle et al. (2014) Hill-type muscle model: arm scenario, MTC evaluation,
+/// element curves and parameter files.
+///
+/// Errors go to stderr as `error: …`; exit code 2 for bad input (arguments, parameter
+/// files, CSV rows, parameter values), 1 when a simulation or evaluation fails.
+#[derive(Debug, Parser)]
+#[command(name = "hill", version)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate the elbow-arm scenario (paper, section 3) and compare with the paper's figures.
+    Arm(ArmArgs),
+    /// Evaluate the MTC model for every state of a CSV file.
+    ///
+    /// Input columns (header line, any order): l_CE, l_MTC, dot_l_MTC, q (SI units) and
+    /// optionally muscle (flexor or extensor, default flexor). The output repeats the input
+    /// columns and adds F_MTC, dot_l_CE, F_SEE, F_PEE, F_isom, F_CE, F_SDE, branch
+    /// (concentric/eccentric) and flags (corner cases joined by `|`, empty if none).
+    /// Blank lines and lines starting with `#` are skipped.
+    Eval(EvalArgs),
+    /// Write an element curve as CSV, or plot the curves as SVG.
+    Curves(CurvesArgs),
+    /// Print the initial CE length l_CE (m) of the static equilibrium at l_MTC and q.
+    Equilibrium(EquilibriumArgs),
+    /// Print the parameter file that --params reads (every key, with defaults).
+    ///
+    /// Every section and key is optional in a file; missing ones keep their defaults.
+    /// With --preset, only that muscle's section of the 2014 parameter set is printed.
+    Params(ParamsArgs),
+}
+
+/// Options of `hill arm`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct ArmArgs {
+    /// Which model(s) to simulate.
+    #[arg(long, value_enum, default_value_t = ModelChoice::Both)]
+    pub model: ModelChoice,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ArmFormat::Table)]
+    pub format: ArmFormat,
+    /// Write the output to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Include the time series: JSON adds a "series" object per run; CSV writes one row
+    /// per sample instead of the summaries (not with --format table).
+    #[arg(long)]
+    pub series: bool,
+    /// Sample the series every DT seconds (dense output) instead of at every accepted step.
+    #[arg(long, value_name = "DT")]
+    pub dt: Option<f64>,
+    /// Also write a plot of angle, angular velocity and MTC forces (like Fig. 5) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Parameter file (see `hill params`); the options below override it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value = "1e-6")]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value = "1e-9")]
+    pub atol: f64,
+    /// Simulated time (s); default t_end of the parameters (1.0).
+    #[arg(long, value_name = "SECONDS")]
+    pub t_end: Option<f64>,
+    /// Activation dynamics; default activation of the parameters (none).
+    #[arg(long, value_enum)]
+    pub activation: Option<Activation>,
+}
+
+/// Options of `hill eval`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct EvalArgs {
+    /// Input CSV file; stdin if absent or `-`.
+    #[arg(long, short, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+    /// Model variant.
+    #[arg(long, value_enum, default_value_t = Variant::Haeufle2014)]
+    pub model: Variant,
+    /// Parameter file (see `hill params`).
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = DataFormat::Csv)]
+    pub format: DataFormat,
+    /// Write the output to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// Options of `hill curves`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct CurvesArgs {
+    /// The curve to write as CSV (required unless --plot; with --plot, only this curve).
+    #[arg(long, value_enum, required_unless_present = "plot")]
+    pub curve: Option<Curve>,
+    /// The muscle.
+    #[arg(long, value_enum, default_value_t = MuscleChoice::Flexor)]
+    pub muscle: MuscleChoice,
+    /// Activity q for the force–length (q F_isom F_max) and force–velocity curves.
+    #[arg(long, default_value_t = 1.0)]
+    pub q: f64,
+    /// CE length (m) of the force–velocity curve; default l_CE,opt.
+    #[arg(long, value_name = "METRES")]
+    pub l_ce: Option<f64>,
+    /// Number of points per curve (at least 2).
+    #[arg(long, default_value_t = 201, value_parser = clap::value_parser!(u32).range(2..=1_000_000))]
+    pub points: u32,
+    /// Parameter file (see `hill params`).
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Write an SVG plot to FILE instead of CSV: all curves (like Figs. 2–4), or --curve only.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Write the CSV to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE", conflicts_with = "plot")]
+    pub output: Option<PathBuf>,
+}
+
+/// Options of `hill equilibrium`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct EquilibriumArgs {
+    /// MTC length l_MTC (m).
+    #[arg(long, value_name = "METRES")]
+    pub l_mtc: f64,
+    /// Activity q.
+    #[arg(long)]
+    pub q: f64,
+    /// The muscle.
+    #[arg(long, value_enum, default_value_t = MuscleChoice::Flexor)]
+    pub muscle: MuscleChoice,
+    /// Parameter file (see `hill params`).
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+}
+
+/// Options of `hill params`.
+#[derive(Debug, Args)]
+pub struct ParamsArgs {
+    /// Print only this muscle's section, with the 2014 parameter set.
+    #[arg(long, value_enum, conflicts_with = "params")]
+    pub preset: Option<MuscleChoice>,
+    /// Print the complete file with this parameter file applied (normalised, validated).
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+}
+
+/// Which models `hill arm` simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelChoice {
+    /// Haeufle et al. (2014): concentric and eccentric force–velocity relation.
+    Haeufle2014,
+    /// The previous model (Günther et al. 2007): the concentric hyperbola for every velocity.
+    Previous,
+    /// Both, 2014 model first.
+    Both,
+}
+
+impl ModelChoice {
+    /// Return the model variants, in output order.
+    pub fn variants(self) -> &'static [ModelVariant] {
+        match self {
+            ModelChoice::Haeufle2014 => &[ModelVariant::Haeufle2014],
+            ModelChoice::Previous => &[ModelVariant::Previous],
+            ModelChoice::Both => &ModelVariant::ALL,
+        }
+    }
+}
+
+/// One model variant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Variant {
+    /// Haeufle et al. (2014): concentric and eccentric force–velocity relation.
+    Haeufle2014,
+    /// The previous model (Günther et al. 2007): the concentric hyperbola for every velocity.
+    Previous,
+}
+
+impl From<Variant> for ModelVariant {
+    fn from(v: Variant) -> Self {
+        match v {
+            Variant::Haeufle2014 => ModelVariant::Haeufle2014,
+            Variant::Previous => ModelVariant::Previous,
+        }
+    }
+}
+
+/// Output format of `hill arm`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ArmFormat {
+    /// Aligned table of the summaries next to the paper's figures.
+    Table,
+    /// Comma-separated values, numbers with every digit.
+    Csv,
+    /// JSON object {"runs": [...]}, numbers with every digit.
+    Json,
+}
+
+/// Output format of `hill eval`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DataFormat {
+    /// Comma-separated values, numbers with every digit.
+    Csv,
+    /// JSON object {"model": ..., "rows": [...]}, numbers with every digit.
+    Json,
+}
+
+/// Activation dynamics of the arm scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Activation {
+    /// None: q_flex, q_ext are the activities.
+    None,
+    /// First order, q' = (u − q)/tau_act.
+    FirstOrder,
+    /// Hatze (1977), length dependent.
+    Hatze,
+}
+
+impl From<Activation> for ActivationModel {
+    fn from(a: Activation) -> Self {
+        match a {
+            Activation::None => ActivationModel::None,
+            Activation::FirstOrder => ActivationModel::FirstOrder,
+            Activation::Hatze => ActivationModel::Hatze,
+        }
+    }
+}
+
+/// A muscle of the scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MuscleChoice {
+    /// The elbow flexor.
+    Flexor,
+    /// The elbow extensor.
+    Extensor,
+}
+
+impl MuscleChoice {
+    /// Return the section name (`flexor`, `extensor`).
+    pub fn name(self) -> &'static str {
+        match self {
+            MuscleChoice::Flexor => "flexor",
+            MuscleChoice::Extensor => "extensor",
+        }
+    }
+}
+
+/// An element curve of `hill curves`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Curve {
+    /// Force–length: l_CE, F_isom, F_CE = q F_isom F_max, F_PEE (Eq. 2, 12).
+    Fl,
+    /// Force–velocity at --l-ce and --q: dot_l_CE, F_CE of both models (Eq. 3, 8).
+    Fv,
+    /// Parallel elastic element: l_CE, F_PEE (Eq. 12).
+    Pee,
+    /// Serial elastic element: l_SEE, F_SEE (Eq. 14).
+    See,
+    /// Serial damping element: F_MTC, damping coefficient d_SE (N·s/m) (Eq. 13).
+    Sde,
+}

@@ -1,0 +1,117 @@
+//! Errors of the command line and their exit codes.
+
+use std::fmt;
+use std::io;
+use std::path::PathBuf;
+
+use hill_core::HillError;
+use hill_core::arm::ArmError;
+use hill_io::ParamsFileError;
+
+/// Why a command failed.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum CliError {
+    /// A parameter file is unreadable or invalid.
+    Params(ParamsFileError),
+    /// An input file could not be read.
+    Read {
+        /// The file (`None` for stdin).
+        path: Option<PathBuf>,
+        /// The operating system's error.
+        source: io::Error,
+    },
+    /// Output could not be written.
+    Write {
+        /// The file (`None` for stdout).
+        path: Option<PathBuf>,
+        /// The operating system's error.
+        source: io::Error,
+    },
+    /// A bad line of an input CSV file.
+    Csv {
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// An option value the command cannot use.
+    Usage(String),
+    /// The model rejected a value (the core's message).
+    Model(HillError),
+    /// An arm simulation failed.
+    Arm(ArmError),
+    /// A result came out non-finite.
+    NonFinite(String),
+}
+
+impl CliError {
+    /// Return the process exit code: 2 for bad input, 1 for a failed computation.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Arm(ArmError::Setup(_)) => 2,
+            CliError::Arm(_) | CliError::NonFinite(_) => 1,
+            _ => 2,
+        }
+    }
+
+    /// Return whether this is a closed stdout (e.g. `hill … | head`), which is not an error.
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, CliError::Write { path: None, source } if source.kind() == io::ErrorKind::BrokenPipe)
+    }
+}
+
+fn name(path: &Option<PathBuf>, default: &str) -> String {
+    path.as_ref()
+        .map_or(default.to_owned(), |p| p.display().to_string())
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CliError::Params(e) => write!(f, "{e}"),
+            CliError::Read { path, source } => {
+                write!(f, "cannot read {}: {source}", name(path, "stdin"))
+            }
+            CliError::Write { path, source } => {
+                write!(f, "cannot write {}: {source}", name(path, "stdout"))
+            }
+            CliError::Csv { line, message } => write!(f, "line {line}: {message}"),
+            CliError::Usage(m) | CliError::NonFinite(m) => write!(f, "{m}"),
+            CliError::Model(e) => write!(f, "{e}"),
+            CliError::Arm(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for CliError {}
+
+impl From<ParamsFileError> for CliError {
+    fn from(e: ParamsFileError) -> Self {
+        CliError::Params(e)
+    }
+}
+
+impl From<HillError> for CliError {
+    fn from(e: HillError) -> Self {
+        CliError::Model(e)
+    }
+}
+
+impl From<ArmError> for CliError {
+    fn from(e: ArmError) -> Self {
+        CliError::Arm(e)
+    }
+}
+
+/// Return `x` if it is finite, otherwise a [`CliError::NonFinite`] naming `what`.
+///
+/// # Errors
+/// [`CliError::NonFinite`].
+pub fn finite(what: impl FnOnce() -> String, x: f64) -> Result<f64, CliError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(CliError::NonFinite(format!("{} is {x}", what())))
+    }
+}

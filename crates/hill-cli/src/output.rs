@@ -1,0 +1,176 @@
+//! Exact number formatting, a small JSON writer and the output destination.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::error::CliError;
+
+/// Format `x` with the shortest digits that parse back to exactly `x`.
+///
+/// Plain decimals for `1e-5 ≤ |x| < 1e16` (and 0), scientific notation otherwise.
+pub fn num(x: f64) -> String {
+    let abs = x.abs();
+    if abs == 0.0 || (1e-5..1e16).contains(&abs) || !x.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A JSON value; objects keep their key order.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Json {
+    /// `null`.
+    Null,
+    /// An integer.
+    Int(u64),
+    /// A finite number (written with [`num`]).
+    Num(f64),
+    /// A string.
+    Str(String),
+    /// An array.
+    Arr(Vec<Json>),
+    /// An object.
+    Obj(Vec<(String, Json)>),
+}
+
+impl Json {
+    /// Build an array of numbers.
+    pub fn nums(xs: impl IntoIterator<Item = f64>) -> Json {
+        Json::Arr(xs.into_iter().map(Json::Num).collect())
+    }
+
+    /// Build an array of strings.
+    pub fn strs<S: Into<String>>(xs: impl IntoIterator<Item = S>) -> Json {
+        Json::Arr(xs.into_iter().map(|s| Json::Str(s.into())).collect())
+    }
+
+    /// Return the value indented with two spaces, containers of scalars on one line.
+    pub fn render(&self) -> String {
+        let mut s = String::new();
+        self.write(&mut s, 0);
+        s.push('\n');
+        s
+    }
+
+    fn is_scalar(&self) -> bool {
+        !matches!(self, Json::Arr(_) | Json::Obj(_))
+    }
+
+    fn write(&self, s: &mut String, indent: usize) {
+        match self {
+            Json::Null => s.push_str("null"),
+            Json::Int(i) => s.push_str(&i.to_string()),
+            Json::Num(x) if x.is_finite() => s.push_str(&num(*x)),
+            Json::Num(_) => s.push_str("null"),
+            Json::Str(t) => quote(s, t),
+            Json::Arr(items) => {
+                let one_line = items.iter().all(Json::is_scalar);
+                container(
+                    s,
+                    indent,
+                    ('[', ']'),
+                    one_line,
+                    items.iter().map(|v| (None, v)),
+                );
+            }
+            Json::Obj(fields) => {
+                let one_line = fields.iter().all(|(_, v)| v.is_scalar());
+                let entries = fields.iter().map(|(k, v)| (Some(k.as_str()), v));
+                container(s, indent, ('{', '}'), one_line, entries);
+            }
+        }
+    }
+}
+
+fn container<'a>(
+    s: &mut String,
+    indent: usize,
+    (open, close): (char, char),
+    one_line: bool,
+    entries: impl ExactSizeIterator<Item = (Option<&'a str>, &'a Json)>,
+) {
+    let empty = entries.len() == 0;
+    s.push(open);
+    let pad = " ".repeat(indent + 2);
+    for (i, (key, value)) in entries.enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        if one_line {
+            if i > 0 {
+                s.push(' ');
+            }
+        } else {
+            s.push('\n');
+            s.push_str(&pad);
+        }
+        if let Some(k) = key {
+            quote(s, k);
+            s.push_str(": ");
+        }
+        value.write(s, indent + 2);
+    }
+    if !one_line && !empty {
+        s.push('\n');
+        s.push_str(&" ".repeat(indent));
+    }
+    s.push(close);
+}
+
+fn quote(s: &mut String, t: &str) {
+    s.push('"');
+    for c in t.chars() {
+        match c {
+            '"' => s.push_str("\\\""),
+            '\\' => s.push_str("\\\\"),
+            '\n' => s.push_str("\\n"),
+            c if (c as u32) < 0x20 => s.push_str(&format!("\\u{:04x}", c as u32)),
+            c => s.push(c),
+        }
+    }
+    s.push('"');
+}
+
+/// Write `text` to the file `path`, or to `out` when there is none.
+///
+/// # Errors
+/// [`CliError::Write`] naming the file (or stdout).
+pub fn emit(path: Option<&Path>, out: &mut dyn Write, text: &str) -> Result<(), CliError> {
+    let result = match path {
+        Some(p) => std::fs::write(p, text),
+        None => out.write_all(text.as_bytes()).and_then(|()| out.flush()),
+    };
+    result.map_err(|source| CliError::Write {
+        path: path.map(Path::to_path_buf),
+        source,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_exact_and_short() {
+        for x in [0.1, 1420.0, -0.00396, 1e-300, 6.02e23, 0.0, 1.0 / 3.0] {
+            assert_eq!(num(x).parse::<f64>().unwrap().to_bits(), x.to_bits());
+        }
+        assert_eq!(num(0.1), "0.1");
+        assert_eq!(num(1e-7), "1e-7");
+        assert_eq!(num(1e20), "1e20");
+    }
+
+    #[test]
+    fn json_layout_and_escaping() {
+        let v = Json::Obj(vec![
+            ("a".into(), Json::nums([1.0, 0.5])),
+            ("b".into(), Json::Obj(vec![("c\"".into(), Json::Null)])),
+            ("d".into(), Json::Arr(vec![])),
+        ]);
+        assert_eq!(
+            v.render(),
+            "{\n  \"a\": [1, 0.5],\n  \"b\": {\"c\\\"\": null},\n  \"d\": []\n}\n"
+        );
+    }
+}

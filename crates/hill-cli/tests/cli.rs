@@ -1,0 +1,887 @@
+//! The `hill` binary run as a process: every subcommand, format and error path.
+//!
+//! Expected values come from model.md (reference values, derived constants), the golden
+//! files computed by the authors' code, arm-scenario.md (properties of the scenario) and
+//! invariants such as `F_MTC = F_SEE + F_SDE` — never from this program's own output.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use serde_json::Value;
+
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn hill_with(args: &[&str], stdin: Option<&str>) -> Out {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hill"))
+        .args(args)
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("hill runs");
+    if let Some(text) = stdin {
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(text.as_bytes())
+            .unwrap();
+    }
+    let o = child.wait_with_output().unwrap();
+    let out = Out {
+        code: o.status.code().expect("exited normally"),
+        stdout: String::from_utf8(o.stdout).unwrap(),
+        stderr: String::from_utf8(o.stderr).unwrap(),
+    };
+    assert!(!out.stderr.contains("panicked"), "panic: {}", out.stderr);
+    assert!(
+        !out.stdout.contains("NaN") && !out.stdout.contains("inf"),
+        "{}",
+        out.stdout
+    );
+    out
+}
+
+/// Run `hill args`, expect success and a silent stderr, return stdout.
+fn ok(args: &[&str]) -> String {
+    ok_with(args, None)
+}
+
+fn ok_with(args: &[&str], stdin: Option<&str>) -> String {
+    let o = hill_with(args, stdin);
+    assert_eq!(o.code, 0, "hill {args:?} failed: {}", o.stderr);
+    assert!(o.stderr.is_empty(), "{}", o.stderr);
+    o.stdout
+}
+
+/// Run `hill args`, expect exit `code` with an `error: …` message, return stderr.
+fn fails(args: &[&str], stdin: Option<&str>, code: i32) -> String {
+    let o = hill_with(args, stdin);
+    assert_eq!(o.code, code, "hill {args:?}: {}", o.stderr);
+    assert!(o.stderr.starts_with("error: "), "{}", o.stderr);
+    assert!(o.stdout.is_empty(), "{}", o.stdout);
+    o.stderr
+}
+
+fn json(text: &str) -> Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("invalid JSON ({e}): {text}"))
+}
+
+/// A fresh directory for one test's files.
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hill-cli-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_owned()
+}
+
+fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
+    (a - b).abs() <= rel * b.abs() + abs
+}
+
+fn nums(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn golden(name: &str) -> Vec<Vec<String>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/golden")
+        .join(name);
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+fn muscle_name(code: &str) -> &'static str {
+    if code == "1" { "flexor" } else { "extensor" }
+}
+
+// ---------------------------------------------------------------- help
+
+#[test]
+fn help_lists_every_subcommand() {
+    let help = ok(&["--help"]);
+    for cmd in ["arm", "eval", "curves", "equilibrium", "params"] {
+        assert!(help.contains(cmd), "{cmd}");
+    }
+    let arm = ok(&["arm", "--help"]);
+    for opt in [
+        "--model",
+        "--format",
+        "--output",
+        "--series",
+        "--plot",
+        "--params",
+        "--rtol",
+        "--atol",
+        "--t-end",
+        "--activation",
+    ] {
+        assert!(arm.contains(opt), "{opt}");
+    }
+}
+
+// ---------------------------------------------------------------- arm
+
+#[test]
+fn arm_table_lists_both_models_with_the_papers_figures() {
+    let table = ok(&["arm"]);
+    let lines: Vec<&str> = table.lines().collect();
+    assert!(
+        lines[0].starts_with("model") && lines[0].contains("paper t_reach"),
+        "{table}"
+    );
+    let row_2014 = lines.iter().find(|l| l.starts_with("haeufle2014")).unwrap();
+    let row_prev = lines.iter().find(|l| l.starts_with("previous")).unwrap();
+    // Paper, section 3: 0.29 s / 868 °/s (2014 model), 0.5 s / 572 °/s (previous model).
+    assert!(
+        row_2014.contains(" 0.29 ") && row_2014.contains(" 868 "),
+        "{row_2014}"
+    );
+    assert!(
+        row_prev.contains(" 0.5 ") && row_prev.contains(" 572 "),
+        "{row_prev}"
+    );
+}
+
+const SUMMARY_KEYS: [&str; 9] = [
+    "model",
+    "t_reach_s",
+    "omega_max_deg_s",
+    "t_omega_max_s",
+    "phi_max_deg",
+    "phi_end_deg",
+    "rhs_evals",
+    "steps_accepted",
+    "steps_rejected",
+];
+
+#[test]
+fn arm_json_2014_model_reaches_the_target_sooner_and_faster() {
+    let v = json(&ok(&["arm", "--format", "json"]));
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for run in runs {
+        let mut keys: Vec<&str> = run
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let mut expected = SUMMARY_KEYS.to_vec();
+        keys.sort_unstable();
+        expected.sort_unstable();
+        assert_eq!(keys, expected);
+        assert!(run["steps_accepted"].as_u64().unwrap() > 0);
+    }
+    assert_eq!(
+        (runs[0]["model"].as_str(), runs[1]["model"].as_str()),
+        (Some("haeufle2014"), Some("previous"))
+    );
+    // arm-scenario.md: the 2014 model reaches 135° sooner and with a higher ω_max.
+    let t = |i: usize| runs[i]["t_reach_s"].as_f64().unwrap_or(f64::INFINITY);
+    let w = |i: usize| runs[i]["omega_max_deg_s"].as_f64().unwrap();
+    assert!(t(0) < t(1), "t_reach {} vs {}", t(0), t(1));
+    assert!(w(0) > w(1), "ω_max {} vs {}", w(0), w(1));
+    assert!(runs[0]["phi_max_deg"].as_f64().unwrap() >= 134.0);
+}
+
+#[test]
+fn arm_csv_summary_carries_the_same_numbers_as_json() {
+    let v = json(&ok(&["arm", "--format", "json", "--model", "previous"]));
+    let csv = ok(&["arm", "--format", "csv", "--model", "previous"]);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 2);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let row: Vec<&str> = lines[1].split(',').collect();
+    let run = &v["runs"][0];
+    for key in [
+        "omega_max_deg_s",
+        "t_omega_max_s",
+        "phi_max_deg",
+        "phi_end_deg",
+    ] {
+        let i = header.iter().position(|h| *h == key).unwrap();
+        assert_eq!(
+            row[i].parse::<f64>().unwrap(),
+            run[key].as_f64().unwrap(),
+            "{key}"
+        );
+    }
+    let i = header
+        .iter()
+        .position(|h| *h == "paper_omega_max_deg_s")
+        .unwrap();
+    assert_eq!(row[i], "572");
+}
+
+#[test]
+fn arm_series_has_every_column_and_satisfies_the_force_balance() {
+    let v = json(&ok(&[
+        "arm",
+        "--format",
+        "json",
+        "--series",
+        "--model",
+        "haeufle2014",
+    ]));
+    let s = &v["runs"][0]["series"];
+    let mut names = vec!["t".to_owned(), "phi_deg".into(), "omega_deg_s".into()];
+    for m in ["flexor", "extensor"] {
+        for c in [
+            "l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q", "branch",
+        ] {
+            names.push(format!("{m}_{c}"));
+        }
+    }
+    let n = s["t"].as_array().unwrap().len();
+    assert!(n > 10);
+    for name in &names {
+        assert_eq!(s[name].as_array().map(Vec::len), Some(n), "{name}");
+    }
+    assert_eq!(s.as_object().unwrap().len(), names.len());
+    let t = nums(&s["t"]);
+    assert_eq!((t[0], t[n - 1]), (0.0, 1.0), "0 … t_end = 1 s");
+    assert!(t.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(nums(&s["phi_deg"])[0], 45.0, "φ(0) = 45°");
+    assert_eq!(nums(&s["omega_deg_s"])[0], 0.0);
+    assert!(nums(&s["flexor_q"]).iter().all(|&q| q == 0.66));
+    assert!(nums(&s["extensor_q"]).iter().all(|&q| q == 0.12));
+    for m in ["flexor", "extensor"] {
+        let (mtc, see, sde) = (
+            nums(&s[format!("{m}_f_mtc")]),
+            nums(&s[format!("{m}_f_see")]),
+            nums(&s[format!("{m}_f_sde")]),
+        );
+        for i in 0..n {
+            assert!(
+                close(mtc[i], see[i] + sde[i], 1e-12, 1e-9),
+                "{m} F_MTC = F_SEE + F_SDE at {i}"
+            );
+        }
+        for b in s[format!("{m}_branch")].as_array().unwrap() {
+            assert!(
+                matches!(b.as_str(), Some("concentric" | "eccentric")),
+                "{b}"
+            );
+        }
+    }
+}
+
+#[test]
+fn arm_initial_ce_lengths_are_the_static_equilibrium() {
+    // arm-scenario.md: l_CE(0) from the equilibrium at l_MTC(45°) with each muscle's q.
+    let v = json(&ok(&[
+        "arm", "--format", "json", "--series", "--model", "previous",
+    ]));
+    let s = &v["runs"][0]["series"];
+    let phi = std::f64::consts::FRAC_PI_4;
+    let cases = [
+        ("flexor", 0.286 - 0.014 * phi - 0.00396 * phi * phi, "0.66"),
+        ("extensor", 0.2260 + 0.025 * phi, "0.12"),
+    ];
+    for (m, l_mtc, q) in cases {
+        let l = ok(&[
+            "equilibrium",
+            "--muscle",
+            m,
+            "--l-mtc",
+            &l_mtc.to_string(),
+            "--q",
+            q,
+        ]);
+        let expected: f64 = l.trim().parse().unwrap();
+        assert!(
+            close(nums(&s[format!("{m}_l_ce")])[0], expected, 1e-12, 0.0),
+            "{m}"
+        );
+    }
+}
+
+#[test]
+fn arm_flexor_forces_of_both_models_agree_at_first() {
+    // arm-scenario.md: within 1 % over the first 20 ms.
+    let v = json(&ok(&[
+        "arm", "--format", "json", "--series", "--dt", "0.001", "--t-end", "0.02",
+    ]));
+    let f = |i: usize| nums(&v["runs"][i]["series"]["flexor_f_mtc"]);
+    let (a, b) = (f(0), f(1));
+    assert_eq!(a.len(), 21);
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() <= 0.01 * y.abs(), "{x} vs {y}");
+    }
+    let previous = &v["runs"][1]["series"];
+    for side in ["flexor_branch", "extensor_branch"] {
+        assert!(
+            previous[side]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|b| b == "concentric"),
+            "previous model has no eccentric branch"
+        );
+    }
+}
+
+#[test]
+fn arm_series_csv_on_a_time_grid() {
+    let csv = ok(&["arm", "--format", "csv", "--series", "--dt", "0.1"]);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1 + 2 * 11, "header + 11 samples per model");
+    assert!(
+        lines[0].starts_with("model,t,phi_deg,omega_deg_s,flexor_l_ce,"),
+        "{}",
+        lines[0]
+    );
+    let width = lines[0].split(',').count();
+    assert_eq!(width, 1 + 3 + 2 * 9);
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == width));
+    assert!(
+        lines[1].starts_with("haeufle2014,0,45,0,") && lines[12].starts_with("previous,0,45,0,")
+    );
+    assert!(lines[11].starts_with("haeufle2014,1,"), "{}", lines[11]);
+}
+
+#[test]
+fn arm_writes_output_and_plot_files() {
+    let dir = temp_dir("arm-files");
+    let (out, svg) = (dir.join("runs.json"), dir.join("fig5.svg"));
+    let stdout = ok(&[
+        "arm",
+        "--format",
+        "json",
+        "--output",
+        out.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(stdout.is_empty());
+    let v = json(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    for needle in [
+        "Elbow angle",
+        "Angular velocity",
+        "MTC forces",
+        "φ_des = 135°",
+        "stroke-dasharray",
+        "#1f4e9c",
+        "#c62828",
+    ] {
+        assert!(svg.contains(needle), "{needle}");
+    }
+    // Per model: angle, velocity, flexor and extensor force; plus the φ_des line.
+    assert_eq!(svg.matches("<path ").count(), 2 * 4 + 1);
+    assert!(!svg.contains("NaN"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn arm_params_file_and_flags_override_it() {
+    let dir = temp_dir("arm-params");
+    let defaults = write(&dir, "defaults.toml", &ok(&["params"]));
+    assert_eq!(
+        ok(&["arm", "--format", "json", "--params", &defaults]),
+        ok(&["arm", "--format", "json"])
+    );
+
+    let file = write(
+        &dir,
+        "short.toml",
+        "[arm]\nt_end = 0.5\nactivation = \"hatze\"\n",
+    );
+    let v = json(&ok(&[
+        "arm", "--format", "json", "--series", "--model", "previous", "--params", &file,
+    ]));
+    let t = nums(&v["runs"][0]["series"]["t"]);
+    assert_eq!(*t.last().unwrap(), 0.5);
+    assert!(
+        nums(&v["runs"][0]["series"]["flexor_q"])[0] < 0.66,
+        "Hatze activation starts at rest"
+    );
+    // Flags win over the file: back to the default scenario.
+    let overridden = ok(&[
+        "arm",
+        "--format",
+        "json",
+        "--params",
+        &file,
+        "--t-end",
+        "1",
+        "--activation",
+        "none",
+    ]);
+    assert_eq!(overridden, ok(&["arm", "--format", "json"]));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn arm_activation_dynamics_run() {
+    for a in ["first-order", "hatze"] {
+        let v = json(&ok(&["arm", "--format", "json", "--activation", a]));
+        assert_eq!(v["runs"].as_array().unwrap().len(), 2, "{a}");
+    }
+}
+
+#[test]
+fn arm_parameter_file_errors_exit_2() {
+    let dir = temp_dir("arm-errors");
+    let typo = write(&dir, "typo.toml", "[flexor]\nF_mx = 1500\n");
+    let e = fails(&["arm", "--params", &typo], None, 2);
+    assert!(
+        e.contains("unknown key `F_mx` in [flexor]; did you mean `F_max`?"),
+        "{e}"
+    );
+    assert!(e.contains("typo.toml"), "{e}");
+
+    let bad = write(&dir, "bad.toml", "[flexor]\nF_max = -1\n");
+    let e = fails(&["arm", "--params", &bad], None, 2);
+    assert!(
+        e.contains("invalid parameter F_max = -1: must be finite and > 0"),
+        "{e}"
+    );
+
+    let syntax = write(&dir, "syntax.toml", "[arm]\nt_end = \n");
+    let e = fails(&["arm", "--params", &syntax], None, 2);
+    assert!(e.contains("line 2"), "{e}");
+
+    let missing = dir.join("missing.toml");
+    let e = fails(&["arm", "--params", missing.to_str().unwrap()], None, 2);
+    assert!(
+        e.contains("cannot read") && e.contains("missing.toml"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn arm_invalid_options_exit_2() {
+    let e = fails(&["arm", "--t-end", "-1"], None, 2);
+    assert!(e.contains("t_end = -1"), "{e}");
+    let e = fails(&["arm", "--rtol", "-1"], None, 2);
+    assert!(e.contains("rtol"), "{e}");
+    let e = fails(&["arm", "--series"], None, 2);
+    assert!(e.contains("--series"), "{e}");
+    let e = fails(
+        &["arm", "--series", "--format", "json", "--dt", "0"],
+        None,
+        2,
+    );
+    assert!(e.contains("--dt"), "{e}");
+    // clap's own usage errors keep clap's exit code 2.
+    let o = hill_with(&["arm", "--model", "fastest"], None);
+    assert_eq!(o.code, 2);
+    assert!(o.stderr.contains("haeufle2014"), "{}", o.stderr);
+}
+
+#[test]
+fn arm_failed_integration_exits_1() {
+    // A flexor path that shortens so fast that l_MTC drops below l_CE: the model rejects the state.
+    let dir = temp_dir("arm-fail");
+    let file = write(
+        &dir,
+        "path.toml",
+        "[arm]\nflex_lmtc = [0.286, -0.014, -0.05]\nt_end = 5\n",
+    );
+    let e = fails(
+        &["arm", "--params", &file, "--model", "haeufle2014"],
+        None,
+        1,
+    );
+    assert!(e.contains("failed at t = ") && e.contains("l_CE"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+// ---------------------------------------------------------------- eval
+
+/// Every 97th golden row as `hill eval` input, with its expected outputs.
+fn golden_sample() -> (String, Vec<Vec<String>>) {
+    let rows: Vec<Vec<String>> = golden("mtc_reference.csv")
+        .into_iter()
+        .step_by(97)
+        .collect();
+    let mut csv = String::from("muscle,l_CE,l_MTC,dot_l_MTC,q\n");
+    for r in &rows {
+        csv += &format!("{},{}\n", muscle_name(&r[0]), r[1..5].join(","));
+    }
+    (csv, rows)
+}
+
+#[test]
+fn eval_matches_the_authors_code() {
+    let (input, rows) = golden_sample();
+    assert!(rows.len() > 15);
+    let out = ok_with(&["eval"], Some(&input));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        lines[0],
+        "muscle,l_CE,l_MTC,dot_l_MTC,q,F_MTC,dot_l_CE,F_SEE,F_PEE,F_isom,F_CE,F_SDE,branch,flags"
+    );
+    assert_eq!(lines.len(), rows.len() + 1);
+    for (line, expected) in lines[1..].iter().zip(&rows) {
+        let got: Vec<&str> = line.split(',').collect();
+        assert_eq!(
+            got[1..5].join(","),
+            expected[1..5].join(","),
+            "inputs are echoed"
+        );
+        for k in 0..7 {
+            let (a, b): (f64, f64) = (
+                got[5 + k].parse().unwrap(),
+                expected[5 + k].parse().unwrap(),
+            );
+            let floor = if k == 1 { 1e-12 } else { 1e-9 };
+            assert!(
+                close(a, b, 1e-9, floor),
+                "column {k}: {a} vs golden {b}\n{line}"
+            );
+        }
+        let (f_mtc, f_see, f_sde): (f64, f64, f64) = (
+            got[5].parse().unwrap(),
+            got[7].parse().unwrap(),
+            got[11].parse().unwrap(),
+        );
+        assert!(
+            close(f_mtc, f_see + f_sde, 1e-12, 1e-9),
+            "F_MTC = F_SEE + F_SDE"
+        );
+        // model.md step 7: the eccentric branch exactly when the concentric root is > 0.
+        let golden_velocity: f64 = expected[6].parse().unwrap();
+        let branch = if golden_velocity > 0.0 {
+            "eccentric"
+        } else {
+            "concentric"
+        };
+        assert_eq!(got[12], branch, "{line}");
+    }
+}
+
+#[test]
+fn eval_json_from_a_file_with_the_previous_model() {
+    let dir = temp_dir("eval-json");
+    let (input, rows) = golden_sample();
+    let file = write(&dir, "states.csv", &input);
+    let v = json(&ok(&[
+        "eval", "--input", &file, "--format", "json", "--model", "previous",
+    ]));
+    assert_eq!(v["model"], "previous");
+    let out = v["rows"].as_array().unwrap();
+    assert_eq!(out.len(), rows.len());
+    for (r, g) in out.iter().zip(&rows) {
+        assert_eq!(r["muscle"], muscle_name(&g[0]));
+        assert_eq!(r["l_CE"].as_f64().unwrap(), g[1].parse::<f64>().unwrap());
+        assert_eq!(
+            r["branch"], "concentric",
+            "the previous model has one branch"
+        );
+        let sum = r["F_SEE"].as_f64().unwrap() + r["F_SDE"].as_f64().unwrap();
+        assert!(close(r["F_MTC"].as_f64().unwrap(), sum, 1e-12, 1e-9));
+        assert!(r["flags"].is_string());
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn eval_isometric_state_of_model_md() {
+    // model.md: flexor at l_MTC = 0.264 m, q = 0.5, l_CE = 0.0840122266 m: F_MTC = 699.66 N.
+    let input = "l_CE,l_MTC,dot_l_MTC,q\n0.0840122266,0.264,0,0.5\n";
+    let out = ok_with(&["eval", "--input", "-"], Some(input));
+    let row: Vec<&str> = out.lines().nth(1).unwrap().split(',').collect();
+    let f_mtc: f64 = row[4].parse().unwrap();
+    assert!((f_mtc - 699.66).abs() < 0.01, "{f_mtc}");
+    assert_eq!(row[row.len() - 1], "", "no flags");
+}
+
+#[test]
+fn eval_bad_rows_report_their_line_and_exit_2() {
+    let header = "l_CE,l_MTC,dot_l_MTC,q\n";
+    let e = fails(
+        &["eval"],
+        Some(&format!("{header}0.09,0.264,0,0.5\n0.09,abc,0,0.5\n")),
+        2,
+    );
+    assert!(
+        e.starts_with("error: line 3: `l_MTC` = `abc` is not a number"),
+        "{e}"
+    );
+    let e = fails(&["eval"], Some(&format!("{header}\n0.3,0.264,0,0.5\n")), 2);
+    assert!(
+        e.starts_with("error: line 3: invalid input l_CE = 0.3"),
+        "{e}"
+    );
+    let e = fails(&["eval"], Some(&format!("{header}0.09,0.264,0\n")), 2);
+    assert!(e.starts_with("error: line 2: expected 4 fields"), "{e}");
+    let e = fails(
+        &["eval"],
+        Some("l_CE,l_MTC,dot_l_MTC,q,muscle\n0.09,0.27,0,0.5,biceps\n"),
+        2,
+    );
+    assert!(
+        e.contains("line 2") && e.contains("flexor or extensor"),
+        "{e}"
+    );
+    let e = fails(&["eval"], Some("l_ce,l_MTC,dot_l_MTC,q\n"), 2);
+    assert!(
+        e.contains("line 1: unknown column `l_ce`; did you mean `l_CE`?"),
+        "{e}"
+    );
+    let e = fails(&["eval"], Some("l_CE,l_MTC,q\n"), 2);
+    assert!(e.contains("missing column `dot_l_MTC`"), "{e}");
+    let e = fails(&["eval", "--input", "/nonexistent/states.csv"], None, 2);
+    assert!(e.contains("/nonexistent/states.csv"), "{e}");
+}
+
+// ---------------------------------------------------------------- equilibrium
+
+#[test]
+fn equilibrium_matches_model_md() {
+    for (q, l_ce) in [
+        ("0.01", 0.0893969762),
+        ("0.5", 0.0840122266),
+        ("1.0", 0.0806196902),
+    ] {
+        let out = ok(&["equilibrium", "--l-mtc", "0.264", "--q", q]);
+        let got: f64 = out.trim().parse().unwrap();
+        assert!((got - l_ce).abs() < 1e-10, "q = {q}: {got}");
+    }
+}
+
+#[test]
+fn equilibrium_matches_the_golden_file() {
+    for r in golden("equilibrium_reference.csv").iter().step_by(7) {
+        let out = ok(&[
+            "equilibrium",
+            "--muscle",
+            muscle_name(&r[0]),
+            "--l-mtc",
+            &r[1],
+            "--q",
+            &r[2],
+        ]);
+        let (got, expected): (f64, f64) = (out.trim().parse().unwrap(), r[3].parse().unwrap());
+        assert!((got - expected).abs() < 1e-12, "{r:?}: {got}");
+    }
+}
+
+#[test]
+fn equilibrium_errors_exit_2() {
+    // model.md: a slack tendon (l_MTC ≤ l_SEE,0 = 0.172 m) has no root.
+    let e = fails(&["equilibrium", "--l-mtc", "0.17", "--q", "0.5"], None, 2);
+    assert!(e.contains("no static equilibrium"), "{e}");
+    let e = fails(&["equilibrium", "--l-mtc", "0.264", "--q", "1.5"], None, 2);
+    assert!(e.contains("q = 1.5"), "{e}");
+    let o = hill_with(&["equilibrium", "--q", "0.5"], None);
+    assert_eq!(o.code, 2, "clap: --l-mtc is required");
+}
+
+// ---------------------------------------------------------------- curves
+
+fn curve(args: &[&str]) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut full = vec!["curves"];
+    full.extend_from_slice(args);
+    let out = ok(&full);
+    let mut lines = out.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn curve_force_length_and_pee() {
+    let (h, rows) = curve(&["--curve", "fl", "--q", "0.5", "--points", "50"]);
+    assert_eq!(h, ["l_CE", "F_isom", "F_CE", "F_PEE"]);
+    assert_eq!(rows.len(), 50);
+    for r in &rows {
+        assert!(r[1] > 0.0 && r[1] <= 1.0);
+        assert!(
+            close(r[2], 0.5 * r[1] * 1420.0, 1e-12, 1e-9),
+            "isometric F_CE = q F_isom F_max"
+        );
+        if r[0] < 0.9 * 0.092 {
+            assert_eq!(r[3], 0.0, "no PEE force below l_PEE,0");
+        }
+    }
+    let (h, rows) = curve(&["--curve", "pee", "--muscle", "extensor"]);
+    assert_eq!(h, ["l_CE", "F_PEE"]);
+    // model.md Eq. 12: F_PEE(l_CE = (1 + ΔW_des) l_CE,opt) = 𝓕_PEE F_max = 2 · 1550 N.
+    let k_pee = 2.0 * 1550.0 / (0.093f64 * (0.35 + 1.0 - 0.9)).powf(2.5);
+    for r in &rows {
+        let expected = if r[0] < 0.9 * 0.093 {
+            0.0
+        } else {
+            k_pee * (r[0] - 0.9 * 0.093).powf(2.5)
+        };
+        assert!(close(r[1], expected, 1e-12, 1e-9), "{r:?}");
+    }
+}
+
+#[test]
+fn curve_force_velocity_of_both_models() {
+    let (h, rows) = curve(&["--curve", "fv", "--q", "1"]);
+    assert_eq!(h, ["dot_l_CE", "F_CE_haeufle2014", "F_CE_previous"]);
+    assert_eq!(rows.len(), 201);
+    let f_iso = 1420.0; // q F_isom F_max at l_CE = l_CE,opt
+    assert!(
+        rows[0][1].abs() < 1e-9 && rows[0][2].abs() < 1e-9,
+        "zero force at the maximum shortening velocity"
+    );
+    for r in &rows {
+        if r[0] <= 0.0 {
+            assert_eq!(r[1], r[2], "identical concentric branches");
+            assert!(r[1] <= f_iso + 1e-9);
+        } else {
+            assert!(
+                r[1] > f_iso && r[1] < 1.5 * f_iso,
+                "eccentric asymptote F_e q F_isom F_max"
+            );
+        }
+    }
+    // Eq. 9: at 0 the eccentric slope is S_e = 2 times the concentric one; the eccentric
+    // hyperbola flattens towards its asymptote, the continued concentric one steepens.
+    let first = rows.iter().find(|r| r[0] > 0.0).unwrap();
+    let ratio = (first[1] - f_iso) / (first[2] - f_iso);
+    assert!(ratio > 1.0 && ratio < 2.0, "{ratio}");
+    let last = rows.last().unwrap();
+    assert!(last[2] > last[1], "{last:?}");
+    assert!(rows.windows(2).all(|w| w[1][1] > w[0][1]), "monotonic");
+}
+
+#[test]
+fn curve_see_and_sde_follow_the_derived_constants() {
+    let (h, rows) = curve(&["--curve", "see"]);
+    assert_eq!(h, ["l_SEE", "F_SEE"]);
+    // model.md: l_SEE,nll = 1.0425 · 0.172 m, K_SEE,l = 568 / (0.017 · 0.172) N/m.
+    let (nll, k_l) = (1.0425 * 0.172, 568.0 / (0.017 * 0.172));
+    for r in &rows {
+        if r[0] <= 0.172 {
+            assert_eq!(r[1], 0.0);
+        } else if r[0] >= nll {
+            assert!(close(r[1], 568.0 + k_l * (r[0] - nll), 1e-9, 1e-9), "{r:?}");
+        }
+    }
+    let (h, rows) = curve(&["--curve", "sde", "--points", "3"]);
+    assert_eq!(h, ["F_MTC", "d_SE"]);
+    // model.md: d_SE,max = 514.49 N·s/m; R_SE = 0.01 of it at zero force.
+    assert_eq!(rows.len(), 3);
+    assert!(
+        (rows[2][1] - 514.49).abs() < 0.005 && (rows[0][1] - 5.1449).abs() < 5e-5,
+        "{rows:?}"
+    );
+}
+
+#[test]
+fn curves_plot_all_panels_or_one() {
+    let dir = temp_dir("curves-plot");
+    let all = dir.join("all.svg");
+    assert!(ok(&["curves", "--plot", all.to_str().unwrap()]).is_empty());
+    let svg = std::fs::read_to_string(&all).unwrap();
+    for t in [
+        "Force–length",
+        "Force–velocity",
+        "Parallel elastic",
+        "Serial elastic",
+        "Serial damping",
+    ] {
+        assert!(svg.contains(t), "{t}");
+    }
+    let one = dir.join("fv.svg");
+    ok(&[
+        "curves",
+        "--curve",
+        "fv",
+        "--muscle",
+        "extensor",
+        "--plot",
+        one.to_str().unwrap(),
+    ]);
+    let svg = std::fs::read_to_string(&one).unwrap();
+    assert_eq!(svg.matches("<path ").count(), 2, "2014 and previous model");
+    assert!(svg.contains("stroke-dasharray") && !svg.contains("NaN"));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn curves_errors_exit_2() {
+    let e = fails(&["curves", "--curve", "fv", "--q", "2"], None, 2);
+    assert!(e.contains("q = 2"), "{e}");
+    let e = fails(&["curves", "--curve", "fv", "--l-ce", "-0.1"], None, 2);
+    assert!(e.contains("l_CE = -0.1"), "{e}");
+    assert_eq!(
+        hill_with(&["curves"], None).code,
+        2,
+        "clap: --curve or --plot"
+    );
+    assert_eq!(
+        hill_with(&["curves", "--curve", "fl", "--points", "1"], None).code,
+        2
+    );
+}
+
+// ---------------------------------------------------------------- params
+
+#[test]
+fn params_prints_the_defaults_of_model_md_and_reads_back() {
+    let text = ok(&["params"]);
+    for section in ["[flexor]", "[extensor]", "[arm]"] {
+        assert!(text.contains(section), "{section}");
+    }
+    for line in [
+        "F_max = 1420.0 ",
+        "F_max = 1550.0 ",
+        "l_SEE0 = 0.187 ",
+        "DeltaF_SEE0 = 620.0 ",
+        "q_flex = 0.66 ",
+        "activation = \"none\"",
+    ] {
+        assert!(text.contains(line), "{line}");
+    }
+    let dir = temp_dir("params");
+    let file = write(&dir, "p.toml", &text);
+    assert_eq!(
+        ok(&["params", "--params", &file]),
+        text,
+        "normalised file is a fixed point"
+    );
+    let partial = write(&dir, "partial.toml", "[extensor]\nF_max = 1600\n");
+    let merged = ok(&["params", "--params", &partial]);
+    assert!(merged.contains("F_max = 1600.0 ") && merged.contains("F_max = 1420.0 "));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn params_preset_prints_one_section() {
+    let text = ok(&["params", "--preset", "extensor"]);
+    assert!(
+        text.starts_with("[extensor]\n") && !text.contains("[flexor]") && !text.contains("[arm]")
+    );
+    assert!(text.contains("F_max = 1550.0 ") && text.contains("l_CEopt = 0.093 "));
+    assert_eq!(text.lines().count(), 21, "header + 20 keys");
+    let e = hill_with(
+        &["params", "--preset", "flexor", "--params", "x.toml"],
+        None,
+    );
+    assert_eq!(e.code, 2, "clap: --preset conflicts with --params");
+}

@@ -1,0 +1,39 @@
+//! Parameter files of the hill model: the TOML format read by `hill --params` and the
+//! Python bindings.
+//!
+//! A file has up to three sections, each optional, each key optional; a missing key
+//! keeps the value of the scenario the file is applied to:
+//!
+//! ```toml
+//! [flexor]            # MuscleParams::NAMES (model.md code names), e.g. F_max, l_CEopt, q_0
+//! F_max = 1500
+//!
+//! [extensor]          # the same keys
+//!
+//! [arm]               # arm-scenario.md names
+//! q_flex = 0.7
+//! flex_lmtc = [0.286, -0.014, -0.00396]
+//! activation = "first-order"
+//! ```
+//!
+//! [`render_params`] writes the complete file; [`parse_params`] reads it back exactly.
+//!
+//! ```
+//! use hill_core::ArmScenario;
+//! let base = ArmScenario::default();
+//! let s = hill_io::parse_params("[flexor]\nF_max = 1500\n", &base)?;
+//! assert_eq!(s.flexor.f_max, 1500.0);
+//! assert_eq!(hill_io::parse_params(&hill_io::render_params(&s), &base)?, s);
+//! # Ok::<(), hill_io::ParamsFileError>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+mod keys;
+mod parse;
+mod render;
+
+pub use error::ParamsFileError;
+pub use keys::{ARM_KEYS, MUSCLE_KEYS, SECTIONS, closest};
+pub use parse::{load_params, parse_params};
+pub use render::{render_muscle, render_params};
