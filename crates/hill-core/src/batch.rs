@@ -107,6 +107,29 @@ impl Inputs<'_> {
         Ok(n)
     }
 
+    /// Split every column at `mid`.
+    #[cfg(feature = "parallel")]
+    fn split_at(&self, mid: usize) -> (Self, Self) {
+        let (l_ce, l_ce2) = self.l_ce.split_at(mid);
+        let (l_mtc, l_mtc2) = self.l_mtc.split_at(mid);
+        let (dot_l_mtc, dot_l_mtc2) = self.dot_l_mtc.split_at(mid);
+        let (q, q2) = self.q.split_at(mid);
+        (
+            Inputs {
+                l_ce,
+                l_mtc,
+                dot_l_mtc,
+                q,
+            },
+            Inputs {
+                l_ce: l_ce2,
+                l_mtc: l_mtc2,
+                dot_l_mtc: dot_l_mtc2,
+                q: q2,
+            },
+        )
+    }
+
     fn get(&self, i: usize) -> MtcInput {
         MtcInput {
             l_ce: self.l_ce[i],
@@ -192,6 +215,12 @@ pub fn evaluate_each(
     inputs: &Inputs<'_>,
     out: &mut Outputs<'_>,
 ) -> Result<(), BatchError> {
+    check_table(table, which, inputs)?;
+    evaluate_with(|i| &table[which[i] as usize], variant, inputs, out, 0)
+}
+
+/// Check that `which` has one valid table index per input state; return the batch length.
+fn check_table(table: &[Muscle], which: &[u32], inputs: &Inputs<'_>) -> Result<usize, BatchError> {
     let n = inputs.checked_len()?;
     if which.len() != n {
         return Err(BatchError::LengthMismatch {
@@ -200,18 +229,18 @@ pub fn evaluate_each(
             expected: n,
         });
     }
-    for (index, &w) in which.iter().enumerate() {
-        if w as usize >= table.len() {
+    match which.iter().position(|&w| w as usize >= table.len()) {
+        Some(index) => {
             let allowed = crate::Allowed::Below(table.len() as f64);
             let error = HillError::InvalidInput {
                 name: "muscle index",
-                value: w as f64,
+                value: which[index] as f64,
                 allowed,
             };
-            return Err(BatchError::State { index, error });
+            Err(BatchError::State { index, error })
         }
+        None => Ok(n),
     }
-    evaluate_with(|i| &table[which[i] as usize], variant, inputs, out, 0)
 }
 
 fn evaluate_with<'m>(
@@ -250,19 +279,36 @@ pub fn evaluate_parallel(
     let n = inputs.checked_len()?;
     out.check_len(n)?;
     let chunk = n.div_ceil(threads.max(1) * 4).max(1024);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build();
-    let run = || par_chunks(m, variant, inputs, out, 0, chunk);
-    match pool {
-        Ok(pool) => pool.install(run),
-        Err(_) => run(),
-    }
+    crate::parallel::install(threads, || {
+        par_chunks(&|_| m, variant, inputs, out, 0, chunk)
+    })
+}
+
+/// [`evaluate_each`] on `threads` threads (rayon), same results.
+///
+/// # Errors
+/// As [`evaluate_each`]; the reported index is the lowest failing one.
+#[cfg(feature = "parallel")]
+pub fn evaluate_each_parallel(
+    table: &[Muscle],
+    which: &[u32],
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: Outputs<'_>,
+    threads: usize,
+) -> Result<(), BatchError> {
+    let n = check_table(table, which, inputs)?;
+    out.check_len(n)?;
+    let chunk = n.div_ceil(threads.max(1) * 4).max(1024);
+    let muscle = |i: usize| &table[which[i] as usize];
+    crate::parallel::install(threads, || {
+        par_chunks(&muscle, variant, inputs, out, 0, chunk)
+    })
 }
 
 #[cfg(feature = "parallel")]
-fn par_chunks(
-    m: &Muscle,
+fn par_chunks<'m>(
+    muscle: &(dyn Fn(usize) -> &'m Muscle + Sync),
     variant: ModelVariant,
     inputs: &Inputs<'_>,
     mut out: Outputs<'_>,
@@ -271,25 +317,14 @@ fn par_chunks(
 ) -> Result<(), BatchError> {
     let n = inputs.l_ce.len();
     if n <= chunk {
-        return evaluate_with(|_| m, variant, inputs, &mut out, offset);
+        return evaluate_with(muscle, variant, inputs, &mut out, offset);
     }
     let mid = n / 2;
     let (lo_out, hi_out) = out.split_at(mid);
-    let lo_in = Inputs {
-        l_ce: &inputs.l_ce[..mid],
-        l_mtc: &inputs.l_mtc[..mid],
-        dot_l_mtc: &inputs.dot_l_mtc[..mid],
-        q: &inputs.q[..mid],
-    };
-    let hi_in = Inputs {
-        l_ce: &inputs.l_ce[mid..],
-        l_mtc: &inputs.l_mtc[mid..],
-        dot_l_mtc: &inputs.dot_l_mtc[mid..],
-        q: &inputs.q[mid..],
-    };
+    let (lo_in, hi_in) = inputs.split_at(mid);
     let (lo, hi) = rayon::join(
-        || par_chunks(m, variant, &lo_in, lo_out, offset, chunk),
-        || par_chunks(m, variant, &hi_in, hi_out, offset + mid, chunk),
+        || par_chunks(muscle, variant, &lo_in, lo_out, offset, chunk),
+        || par_chunks(muscle, variant, &hi_in, hi_out, offset + mid, chunk),
     );
     lo.and(hi)
 }

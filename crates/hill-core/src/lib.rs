@@ -46,6 +46,8 @@ pub mod equilibrium;
 pub mod error;
 pub mod force_length;
 pub mod force_velocity;
+#[cfg(feature = "parallel")]
+mod parallel;
 pub mod parallel_elastic;
 pub mod params;
 pub mod serial_damping;

@@ -94,12 +94,7 @@ pub fn sweep_parallel(
     threads: usize,
 ) -> Vec<Result<Summary, ArmError>> {
     use rayon::prelude::*;
-    let work = || runs.par_iter().map(|s| run_one(s, variant, tol)).collect();
-    match rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-    {
-        Ok(pool) => pool.install(work),
-        Err(_) => work(),
-    }
+    crate::parallel::install(threads, || {
+        runs.par_iter().map(|s| run_one(s, variant, tol)).collect()
+    })
 }

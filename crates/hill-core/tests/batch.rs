@@ -264,3 +264,36 @@ fn parallel_batch_equals_serial_and_reports_the_lowest_bad_index() {
         "{err:?}"
     );
 }
+
+#[cfg(feature = "parallel")]
+#[test]
+fn parallel_per_muscle_batch_equals_serial() {
+    let table = [
+        MuscleParams::flexor_2014().validate().unwrap(),
+        MuscleParams::extensor_2014().validate().unwrap(),
+    ];
+    let cols = states(20_000, table[0].params());
+    let which: Vec<u32> = (0..20_000).map(|i| ((i / 7) % 2) as u32).collect();
+    let mut serial = Columns::new(20_000);
+    batch::evaluate_each(
+        &table,
+        &which,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        &mut serial.outputs(),
+    )
+    .unwrap();
+    let mut par = Columns::new(20_000);
+    batch::evaluate_each_parallel(
+        &table,
+        &which,
+        ModelVariant::Haeufle2014,
+        &inputs(&cols),
+        par.outputs(),
+        2,
+    )
+    .unwrap();
+    assert_eq!(par.f_mtc, serial.f_mtc);
+    assert_eq!(par.dot_l_ce, serial.dot_l_ce);
+    assert_eq!(par.flags, serial.flags);
+}
