@@ -51,6 +51,7 @@ use nalgebra::SVector;
 
 use crate::error::Allowed;
 use crate::math;
+use crate::roots;
 
 // Butcher tableau of Dormand & Prince (1980), as in Hairer's dopri5.f.
 const C2: f64 = 1.0 / 5.0;
@@ -1347,90 +1348,16 @@ fn locate_root<S, E, const N: usize>(
     }
     let scale = math::max(math::abs(ta), math::abs(tb));
     let mut g = |t: f64| g_checked(ev, system, index, t, &dense.eval(t));
-    let ((b, fb), (c, _)) = brent(&mut g, (ta, g0), (tb, g1), 2.0 * f64::EPSILON * scale)?;
+    let (b, fb, c) = match roots::brent(&mut g, (ta, g0), (tb, g1), scale, ROOT_ITERATIONS)? {
+        roots::Bracket::Converged { root, other } | roots::Bracket::Exhausted { root, other } => {
+            (root.0, root.1, other.0)
+        }
+    };
     Ok(if fb == 0.0 || (fb > 0.0) == (g1 > 0.0) {
         b
     } else {
         c
     })
-}
-
-/// A point `(t, g(t))` of the root finder.
-type Point = (f64, f64);
-
-/// Brent's method on `[a, b]` with `f(a)`, `f(b)` of opposite sign, to half-width `tol`.
-///
-/// Returns the best estimate `(b, f(b))` and the contrapoint `(c, f(c))` with `f(c)` of
-/// the opposite sign (unless `f(b) = 0`).
-fn brent<E>(
-    f: &mut impl FnMut(f64) -> Result<f64, E>,
-    (mut a, mut fa): Point,
-    (mut b, mut fb): Point,
-    tol: f64,
-) -> Result<(Point, Point), E> {
-    let (mut c, mut fc) = (a, fa);
-    let (mut d, mut e) = (b - a, b - a);
-    for _ in 0..ROOT_ITERATIONS {
-        if (fb > 0.0) == (fc > 0.0) {
-            (c, fc) = (a, fa);
-            d = b - a;
-            e = d;
-        }
-        if math::abs(fc) < math::abs(fb) {
-            (a, b, c) = (b, c, b);
-            (fa, fb, fc) = (fb, fc, fb);
-        }
-        let m = 0.5 * (c - b);
-        if math::abs(m) <= tol || fb == 0.0 {
-            break;
-        }
-        if math::abs(e) >= tol && math::abs(fa) > math::abs(fb) {
-            (d, e) = brent_interpolate((a, fa), (b, fb), (c, fc), m, tol, (d, e));
-        } else {
-            (d, e) = (m, m);
-        }
-        (a, fa) = (b, fb);
-        b += if math::abs(d) > tol {
-            d
-        } else if m > 0.0 {
-            tol
-        } else {
-            -tol
-        };
-        fb = f(b)?;
-    }
-    Ok(((b, fb), (c, fc)))
-}
-
-/// One inverse-quadratic / secant proposal of Brent's method; returns the new `(d, e)`.
-fn brent_interpolate(
-    (a, fa): Point,
-    (b, fb): Point,
-    (c, fc): Point,
-    m: f64,
-    tol: f64,
-    (d, e): (f64, f64),
-) -> (f64, f64) {
-    let s = fb / fa;
-    let (mut p, mut q) = if a == c {
-        (2.0 * m * s, 1.0 - s)
-    } else {
-        let (qa, r) = (fa / fc, fb / fc);
-        (
-            s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0)),
-            (qa - 1.0) * (r - 1.0) * (s - 1.0),
-        )
-    };
-    if p > 0.0 {
-        q = -q;
-    } else {
-        p = -p;
-    }
-    if 2.0 * p < math::min(3.0 * m * q - math::abs(tol * q), math::abs(e * q)) {
-        (p / q, d)
-    } else {
-        (m, m)
-    }
 }
 
 /// Take the earliest unreported root at or before `t_stop` out of `events`.

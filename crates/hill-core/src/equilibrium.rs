@@ -2,6 +2,7 @@
 
 use crate::error::{Allowed, HillError};
 use crate::params::Muscle;
+use crate::roots::{self, Bracket};
 use crate::{force_length, math, parallel_elastic, serial_elastic};
 
 /// Iteration cap of the bracketed solver; Brent's method needs far fewer here.
@@ -59,76 +60,16 @@ impl Muscle {
                 f_hi,
             });
         }
-        brent(f, lo, hi, f_lo, f_hi).map_err(|(iterations, width)| {
-            HillError::EquilibriumNotConverged {
+        let mut f = |l_ce| Ok::<f64, core::convert::Infallible>(f(l_ce));
+        match roots::brent(&mut f, (lo, f_lo), (hi, f_hi), 0.0, MAX_ITERATIONS) {
+            Ok(Bracket::Converged { root, .. }) => Ok(root.0),
+            Ok(Bracket::Exhausted { root, other }) => Err(HillError::EquilibriumNotConverged {
                 l_mtc,
                 q,
-                iterations,
-                width,
-            }
-        })
+                iterations: MAX_ITERATIONS,
+                width: math::abs(other.0 - root.0),
+            }),
+            Err(never) => match never {},
+        }
     }
-}
-
-/// Find a root of `f` in `[a, b]` (`f(a)`, `f(b)` of opposite sign) by Brent's method.
-///
-/// Converges until the bracket half-width is below `2 ε |b|` (a few ulps) or `f(b) = 0`.
-/// Returns `Err((iterations, bracket width))` when [`MAX_ITERATIONS`] is exhausted.
-fn brent(f: impl Fn(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64) -> Result<f64, (u32, f64)> {
-    let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
-    let (mut c, mut fc) = (a, fa);
-    let (mut d, mut e) = (b - a, b - a);
-    for _ in 0..MAX_ITERATIONS {
-        if (fb > 0.0) == (fc > 0.0) {
-            (c, fc) = (a, fa);
-            d = b - a;
-            e = d;
-        }
-        if math::abs(fc) < math::abs(fb) {
-            (a, b, c) = (b, c, b);
-            (fa, fb, fc) = (fb, fc, fb);
-        }
-        let tol = 2.0 * f64::EPSILON * math::abs(b);
-        let m = 0.5 * (c - b);
-        if math::abs(m) <= tol || fb == 0.0 {
-            return Ok(b);
-        }
-        if math::abs(e) < tol || math::abs(fa) <= math::abs(fb) {
-            d = m;
-            e = m;
-        } else {
-            let s = fb / fa;
-            let (mut p, mut q) = if a == c {
-                (2.0 * m * s, 1.0 - s)
-            } else {
-                let (qa, r) = (fa / fc, fb / fc);
-                (
-                    s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0)),
-                    (qa - 1.0) * (r - 1.0) * (s - 1.0),
-                )
-            };
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * m * q - math::abs(tol * q)).min(math::abs(e * q)) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m;
-                e = m;
-            }
-        }
-        (a, fa) = (b, fb);
-        b += if math::abs(d) > tol {
-            d
-        } else if m > 0.0 {
-            tol
-        } else {
-            -tol
-        };
-        fb = f(b);
-    }
-    Err((MAX_ITERATIONS, math::abs(c - b)))
 }

@@ -36,6 +36,7 @@ extern crate alloc;
 
 mod math;
 mod power;
+mod roots;
 
 pub mod activation;
 pub mod arm;
