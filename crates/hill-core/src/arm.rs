@@ -760,12 +760,8 @@ impl ArmError {
                 name,
                 value,
                 allowed,
-            } => ArmError::Setup(HillError::InvalidParameter {
-                name,
-                value,
-                allowed,
-            }),
-            SolveError::InvalidTime {
+            }
+            | SolveError::InvalidTime {
                 name,
                 value,
                 allowed,
