@@ -8,6 +8,7 @@ use crate::contraction::{ModelVariant, MtcInput, MtcOutput};
 use crate::dopri5::{DenseStep, Event, Observation, Options, SolveError, System, solve};
 use crate::error::{Allowed, HillError};
 use crate::params::{Muscle, MuscleParams};
+use crate::roots::{self, Bracket};
 
 /// Degrees per radian.
 const DEG: f64 = 180.0 / core::f64::consts::PI;
@@ -539,9 +540,9 @@ impl ArmModel {
     /// Integrate the scenario from 0 to `t_end` with the crate's Dormand–Prince 5(4) and
     /// summarise it; `observer` sees every sample (see [`SampleTimes`]).
     ///
-    /// `t_reach`, the peak of `φ̇` and the peak of `φ` are located as events on the dense
-    /// output (zero crossings of `φ − φ_target`, `φ̈` and `φ̇`), so they do not depend on
-    /// where the steps happen to fall.
+    /// `t_reach`, the peak of `φ̇` and the peak of `φ` are located on the dense output
+    /// (zero crossings of `φ − φ_target` and `φ̇` as events, of the interpolated `φ̈`
+    /// within each step), so they do not depend on where the steps happen to fall.
     ///
     /// # Errors
     /// [`ArmError::Setup`] for bad tolerances or sample times, otherwise the integration's
@@ -597,7 +598,6 @@ impl ArmModel {
         let mut events = (
             Event::new(move |_: &Ode<'_>, _t, y: &SVector<f64, N>| y[state::PHI] - phi_target)
                 .rising(),
-            Event::new(|ode: &Ode<'_>, t, y: &SVector<f64, N>| ode.acceleration(t, y)).falling(),
             Event::new(|_: &Ode<'_>, _t, y: &SVector<f64, N>| y[state::OMEGA]).falling(),
         );
         let mut peaks = Peaks::new(y0[state::PHI], y0[state::OMEGA]);
@@ -619,7 +619,7 @@ impl ArmModel {
             |obs| match obs {
                 Observation::Event(hit) => peaks.event(hit.index, hit.t, hit.y.as_slice()),
                 Observation::Step(step) => {
-                    peaks.point(step.t_end(), step.y_end().as_slice());
+                    peaks.step(step);
                     sampler.step(step);
                 }
             },
@@ -654,17 +654,6 @@ impl<const N: usize> System<N> for Ode<'_> {
     }
 }
 
-impl Ode<'_> {
-    /// Return `φ̈` (rad/s²), or NaN if the model rejects the state (reported by the integrator).
-    fn acceleration<const N: usize>(&self, _t: f64, y: &SVector<f64, N>) -> f64 {
-        let mut dy = SVector::<f64, N>::zeros();
-        match self.model.derivatives(y.as_slice(), dy.as_mut_slice()) {
-            Ok(()) => dy[state::OMEGA],
-            Err(_) => f64::NAN,
-        }
-    }
-}
-
 /// Running extremes and the reach time, from step ends and located events.
 struct Peaks {
     t_reach: Option<f64>,
@@ -691,7 +680,27 @@ impl Peaks {
         self.phi_max = self.phi_max.max(y[state::PHI]);
     }
 
-    /// Event 0 is the target crossing; 1 and 2 are maxima of `φ̇` and `φ`.
+    /// Take an accepted step into account: its end, and a maximum of `φ̇` inside it.
+    ///
+    /// The dense output's derivative equals `φ̈` at both step ends (Hermite), so a sign
+    /// change `+ → −` brackets the peak, located by Brent on the interpolant's derivative
+    /// — no extra right-hand-side calls.
+    fn step<const N: usize>(&mut self, step: &DenseStep<N>) {
+        self.point(step.t_end(), step.y_end().as_slice());
+        let accel = |t: f64| step.derivative(t)[state::OMEGA];
+        let (t0, t1) = (step.t_start(), step.t_end());
+        let (a0, a1) = (accel(t0), accel(t1));
+        if a0 > 0.0 && a1 <= 0.0 && t1 > t0 {
+            let mut g = |t| Ok::<f64, core::convert::Infallible>(accel(t));
+            let t = match roots::brent(&mut g, (t0, a0), (t1, a1), t1, 100) {
+                Ok(Bracket::Converged { root, .. } | Bracket::Exhausted { root, .. }) => root.0,
+                Err(never) => match never {},
+            };
+            self.point(t, step.eval(t).as_slice());
+        }
+    }
+
+    /// Event 0 is the target crossing; event 1 a maximum of `φ`.
     fn event(&mut self, index: usize, t: f64, y: &[f64]) {
         if index == 0 && self.t_reach.is_none() {
             self.t_reach = Some(t);

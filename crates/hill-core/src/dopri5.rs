@@ -527,6 +527,26 @@ impl<const N: usize> DenseStep<N> {
         r1 + (r2 + (r3 + (r4 + r5 * s1) * s) * s1) * s
     }
 
+    /// Return the time derivative of the interpolant at `t` (units of `y` per unit of `t`).
+    ///
+    /// The interpolant is a Hermite fit: its derivative equals `f(t, y)` at both ends of
+    /// the step, so extremes of a component can be located without new rhs calls.
+    pub fn derivative(&self, t: f64) -> SVector<f64, N> {
+        if self.h == 0.0 {
+            return SVector::zeros();
+        }
+        let s = (t - self.t_start) / self.h;
+        let s1 = 1.0 - s;
+        let [_, r2, r3, r4, r5] = &self.r;
+        // u = r1 + s·D, D = r2 + s1·C, C = r3 + s·B, B = r4 + s1·r5.
+        let b = r4 + r5 * s1;
+        let c = r3 + b * s;
+        let dc = b - r5 * s;
+        let d = r2 + c * s1;
+        let dd = dc * s1 - c;
+        (d + dd * s) / self.h
+    }
+
     /// Evaluate the interpolant at `t`, or return `None` if `t` lies outside the step.
     pub fn get(&self, t: f64) -> Option<SVector<f64, N>> {
         self.contains(t).then(|| self.eval(t))

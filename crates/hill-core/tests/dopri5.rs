@@ -1097,3 +1097,50 @@ proptest! {
         prop_assert_eq!(sol.stats.nfev, 2 + 6 * (sol.stats.accepted + sol.stats.rejected));
     }
 }
+
+/// The dense output's derivative is Hermite at both step ends and differentiates `eval`.
+#[test]
+fn dense_derivative_matches_the_rhs_at_step_ends_and_differentiates_eval() {
+    use hill_core::dopri5::{FnSystem, Observation, Options, solve};
+    let rhs = |_t: f64, y: &SVector<f64, 2>, dy: &mut SVector<f64, 2>| {
+        dy[0] = y[1];
+        dy[1] = -y[0] + 0.3 * (1.0 - y[0] * y[0]) * y[1];
+        Ok::<(), core::convert::Infallible>(())
+    };
+    let f = |y: &SVector<f64, 2>| {
+        let mut dy = SVector::<f64, 2>::zeros();
+        rhs(0.0, y, &mut dy).unwrap();
+        dy
+    };
+    let mut steps = 0;
+    solve(
+        FnSystem::new(rhs),
+        0.0,
+        SVector::<f64, 2>::new(2.0, 0.0),
+        5.0,
+        &Options::new(1e-8, 1e-10),
+        &mut (),
+        |obs| {
+            let Observation::Step(step) = obs else { return };
+            steps += 1;
+            for (t, y) in [
+                (step.t_start(), step.y_start()),
+                (step.t_end(), step.y_end()),
+            ] {
+                let (got, want) = (step.derivative(t), f(y));
+                assert!(
+                    (got - want).norm() <= 1e-9 * (1.0 + want.norm()),
+                    "t = {t}: {got} vs {want}"
+                );
+            }
+            let (t, h) = (
+                0.5 * (step.t_start() + step.t_end()),
+                1e-6 * (step.t_end() - step.t_start()),
+            );
+            let fd = (step.eval(t + h) - step.eval(t - h)) / (2.0 * h);
+            assert!((step.derivative(t) - fd).norm() <= 1e-6 * (1.0 + fd.norm()));
+        },
+    )
+    .unwrap();
+    assert!(steps > 10);
+}
