@@ -31,6 +31,13 @@ pub enum Command {
     /// (concentric/eccentric) and flags (corner cases joined by `|`, empty if none).
     /// Blank lines and lines starting with `#` are skipped.
     Eval(EvalArgs),
+    /// Run the arm scenario once per parameter set of a grid file, in parallel.
+    ///
+    /// The grid is a TOML file of axes (the runs are their cartesian product) or a CSV file
+    /// of rows (one run each); the output has one row per run. `hill sweep --help` describes
+    /// both formats and the output columns.
+    #[command(long_about = SWEEP_HELP)]
+    Sweep(SweepArgs),
     /// Write an element curve as CSV, or plot the curves as SVG.
     Curves(CurvesArgs),
     /// Print the initial CE length l_CE (m) of the static equilibrium at l_MTC and q.
@@ -41,6 +48,36 @@ pub enum Command {
     /// With --preset, only that muscle's section of the 2014 parameter set is printed.
     Params(ParamsArgs),
 }
+
+/// The long help of `hill sweep`.
+const SWEEP_HELP: &str = "\
+Run the arm scenario once per parameter set of a grid file, in parallel.
+
+The grid (--grid) is a TOML or CSV file of parameter names and values:
+
+  grid.toml: one axis (a list of values, or a single value) per parameter; the runs
+  are the cartesian product in file order, the last axis varying fastest:
+
+    q_flex = [0.5, 0.66]           # arm names: I, q_flex, t_end, \"flex_lmtc[0]\", ...
+    \"extensor.F_max\" = 1420        # a muscle parameter as a quoted dotted key
+    [flexor]                       # or in a [flexor] / [extensor] / [arm] table
+    F_max = [1300, 1420]
+
+  grid.csv: a header line of parameter names, then one line of values per run
+  (blank lines and lines starting with `#` are skipped):
+
+    q_flex,flexor.F_max
+    0.5,1300
+
+Each run starts from the default scenario (or --params) and sets its values. The
+output has one row per run, in grid order: the parameter columns, then model,
+t_reach_s (empty / null if the target is never reached), omega_max_deg_s,
+t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals, steps_accepted, steps_rejected
+and error. A run that fails (e.g. an invalid value) has empty metrics and its message
+in `error`; the other runs are unaffected and the exit code stays 0. A bad grid file
+(unknown parameter name, ragged or non-numeric row, no runs) exits 2.
+
+A progress bar appears on stderr (a terminal only) when a sweep takes over a second.";
 
 /// Options of `hill arm`.
 #[derive(Debug, Args)]
@@ -101,6 +138,43 @@ pub struct EvalArgs {
     /// Write the output to FILE instead of stdout.
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Evaluate on N threads (the output is identical for every N).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS))]
+    pub threads: u32,
+}
+
+/// Most threads `--threads` accepts.
+pub const MAX_THREADS: i64 = 1024;
+
+/// Options of `hill sweep`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    /// The grid: FILE.toml (axes, cartesian product) or FILE.csv (one row per run).
+    #[arg(long, value_name = "FILE")]
+    pub grid: PathBuf,
+    /// Model variant.
+    #[arg(long, value_enum, default_value_t = Variant::Haeufle2014)]
+    pub model: Variant,
+    /// Run on N threads; default: the available parallelism. The output is identical for
+    /// every N.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS))]
+    pub threads: Option<u32>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = DataFormat::Csv)]
+    pub format: DataFormat,
+    /// Write the output to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Parameter file of the base scenario (see `hill params`); the grid's values override it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value = "1e-6")]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value = "1e-9")]
+    pub atol: f64,
 }
 
 /// Options of `hill curves`.
@@ -218,7 +292,7 @@ pub enum ArmFormat {
 pub enum DataFormat {
     /// Comma-separated values, numbers with every digit.
     Csv,
-    /// JSON object {"model": ..., "rows": [...]}, numbers with every digit.
+    /// JSON object {"model": ..., "rows": [...]} ("runs" for sweep), numbers with every digit.
     Json,
 }
 

@@ -35,6 +35,15 @@ pub enum CliError {
         /// What is wrong.
         message: String,
     },
+    /// A bad grid file of `hill sweep`.
+    Grid {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number, if the problem is on one line.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
     /// An option value the command cannot use.
     Usage(String),
     /// The model rejected a value (the core's message).
@@ -77,6 +86,16 @@ impl fmt::Display for CliError {
                 write!(f, "cannot write {}: {source}", name(path, "stdout"))
             }
             CliError::Csv { line, message } => write!(f, "line {line}: {message}"),
+            CliError::Grid {
+                path,
+                line: Some(line),
+                message,
+            } => write!(f, "{}: line {line}: {message}", path.display()),
+            CliError::Grid {
+                path,
+                line: None,
+                message,
+            } => write!(f, "{}: {message}", path.display()),
             CliError::Usage(m) | CliError::NonFinite(m) => write!(f, "{m}"),
             CliError::Model(e) => write!(f, "{e}"),
             CliError::Arm(e) => write!(f, "{e}"),

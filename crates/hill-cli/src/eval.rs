@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 use std::io::{Read, Write};
 use std::path::Path;
 
-use hill_core::{ModelVariant, MtcInput, MtcOutput, Muscle};
+use hill_core::batch;
+use hill_core::{Branch, Flags, ModelVariant, MtcInput, MtcOutput, Muscle};
 
 use crate::args::{DataFormat, EvalArgs};
 use crate::error::{CliError, finite};
@@ -28,7 +29,7 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let s = crate::load_scenario(args.params.as_deref())?;
     let muscles = [s.flexor.validate()?, s.extensor.validate()?];
     let variant = args.model.into();
-    let table = evaluate(&text, &muscles, variant)?;
+    let table = evaluate(&text, &muscles, variant, args.threads as usize)?;
     let rendered = match args.format {
         DataFormat::Csv => table.csv(),
         DataFormat::Json => table.json(variant).render(),
@@ -75,8 +76,18 @@ fn csv_error(line: usize, message: String) -> CliError {
     CliError::Csv { line, message }
 }
 
-/// Evaluate every row of the CSV `text` with `muscles` = [flexor, extensor].
-fn evaluate(text: &str, muscles: &[Muscle; 2], variant: ModelVariant) -> Result<Table, CliError> {
+/// Evaluate every row of the CSV `text` with `muscles` = [flexor, extensor] on `threads`
+/// threads.
+///
+/// The first bad row in file order is reported, whatever the thread count: rows are parsed
+/// up to the first one that does not parse, those before it are evaluated, and a failed
+/// evaluation or non-finite output before the unparsable row wins.
+fn evaluate(
+    text: &str,
+    muscles: &[Muscle; 2],
+    variant: ModelVariant,
+    threads: usize,
+) -> Result<Table, CliError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -89,10 +100,119 @@ fn evaluate(text: &str, muscles: &[Muscle; 2], variant: ModelVariant) -> Result<
         ));
     };
     let header = parse_header(line, first)?;
-    let rows = lines
-        .map(|(line, l)| row(&header, line, l, muscles, variant))
-        .collect::<Result<_, _>>()?;
+    let mut parsed = Vec::new();
+    let mut unparsable = None;
+    for (line, l) in lines {
+        match parse_row(&header, line, l) {
+            Ok(r) => parsed.push(r),
+            Err(e) => {
+                unparsable = Some(e);
+                break;
+            }
+        }
+    }
+    let (outputs, failed) = if threads > 1 {
+        evaluate_parallel(&parsed, muscles, variant, threads)?
+    } else {
+        evaluate_serial(&parsed, muscles, variant)
+    };
+    let mut rows = Vec::with_capacity(parsed.len());
+    for (p, out) in parsed.into_iter().zip(outputs) {
+        for (name, x) in OUTPUTS.iter().zip(numbers(&out)) {
+            finite(|| format!("line {}: {name}", p.line), x)?;
+        }
+        rows.push(Row {
+            line: p.line,
+            fields: p.fields,
+            input: p.input,
+            muscle: MUSCLE_NAMES[p.muscle],
+            out,
+        });
+    }
+    if let Some(e) = failed.or(unparsable) {
+        return Err(e);
+    }
     Ok(Table { header, rows })
+}
+
+/// The muscle column's values, in `muscles` order.
+const MUSCLE_NAMES: [&str; 2] = ["flexor", "extensor"];
+
+/// Evaluate `rows` in turn; return the outputs before the first failing row and its error.
+fn evaluate_serial(
+    rows: &[Parsed],
+    muscles: &[Muscle; 2],
+    variant: ModelVariant,
+) -> (Vec<MtcOutput>, Option<CliError>) {
+    let mut outputs = Vec::with_capacity(rows.len());
+    for r in rows {
+        match muscles[r.muscle].evaluate(variant, &r.input) {
+            Ok(o) => outputs.push(o),
+            Err(e) => return (outputs, Some(csv_error(r.line, e.to_string()))),
+        }
+    }
+    (outputs, None)
+}
+
+/// [`evaluate_serial`] with [`batch::evaluate_each_parallel`]: the same outputs and error.
+fn evaluate_parallel(
+    rows: &[Parsed],
+    muscles: &[Muscle; 2],
+    variant: ModelVariant,
+    threads: usize,
+) -> Result<(Vec<MtcOutput>, Option<CliError>), CliError> {
+    let n = rows.len();
+    let column = |f: fn(&MtcInput) -> f64| rows.iter().map(|r| f(&r.input)).collect::<Vec<_>>();
+    let (l_ce, l_mtc) = (column(|i| i.l_ce), column(|i| i.l_mtc));
+    let (dot_l_mtc, q) = (column(|i| i.dot_l_mtc), column(|i| i.q));
+    let which: Vec<u32> = rows.iter().map(|r| r.muscle as u32).collect();
+    let inputs = batch::Inputs {
+        l_ce: &l_ce,
+        l_mtc: &l_mtc,
+        dot_l_mtc: &dot_l_mtc,
+        q: &q,
+    };
+    let mut cols = [(); 7].map(|()| vec![0.0; n]);
+    let (mut branch, mut flags) = (vec![0u8; n], vec![0u8; n]);
+    let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut cols;
+    let outputs = batch::Outputs {
+        dot_l_ce,
+        f_mtc,
+        f_see,
+        f_pee,
+        f_isom,
+        f_ce,
+        f_sde,
+        branch: &mut branch,
+        flags: &mut flags,
+    };
+    let result = batch::evaluate_each_parallel(muscles, &which, variant, &inputs, outputs, threads);
+    let (done, failed) = match result {
+        Ok(()) => (n, None),
+        Err(batch::BatchError::State { index, error }) => {
+            (index, Some(csv_error(rows[index].line, error.to_string())))
+        }
+        Err(e) => return Err(CliError::Usage(e.to_string())),
+    };
+    let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &cols;
+    let outputs = (0..done)
+        .map(|i| MtcOutput {
+            dot_l_ce: dot_l_ce[i],
+            f_mtc: f_mtc[i],
+            f_see: f_see[i],
+            f_pee: f_pee[i],
+            f_isom: f_isom[i],
+            f_ce: f_ce[i],
+            f_sde: f_sde[i],
+            branch: if branch[i] == 1 {
+                Branch::Eccentric
+            } else {
+                Branch::Concentric
+            },
+            flags: Flags::from_bits_truncate(flags[i]),
+        })
+        .collect();
+    Ok((outputs, failed))
 }
 
 fn parse_header(line: usize, text: &str) -> Result<Header, CliError> {
@@ -133,13 +253,16 @@ fn parse_header(line: usize, text: &str) -> Result<Header, CliError> {
     })
 }
 
-fn row(
-    h: &Header,
+/// One parsed input row, not yet evaluated.
+struct Parsed {
     line: usize,
-    text: &str,
-    muscles: &[Muscle; 2],
-    variant: ModelVariant,
-) -> Result<Row, CliError> {
+    fields: Vec<String>,
+    input: MtcInput,
+    /// Index into [`MUSCLE_NAMES`].
+    muscle: usize,
+}
+
+fn parse_row(h: &Header, line: usize, text: &str) -> Result<Parsed, CliError> {
     let fields: Vec<String> = text.split(',').map(|f| f.trim().to_owned()).collect();
     if fields.len() != h.names.len() {
         let msg = format!(
@@ -160,9 +283,9 @@ fn row(
         dot_l_mtc: value(2)?,
         q: value(3)?,
     };
-    let (index, muscle) = match h.muscle.map(|i| fields[i].as_str()) {
-        None | Some("flexor") => (0, "flexor"),
-        Some("extensor") => (1, "extensor"),
+    let muscle = match h.muscle.map(|i| fields[i].as_str()) {
+        None | Some("flexor") => 0,
+        Some("extensor") => 1,
         Some(other) => {
             return Err(csv_error(
                 line,
@@ -170,18 +293,11 @@ fn row(
             ));
         }
     };
-    let out = muscles[index]
-        .evaluate(variant, &input)
-        .map_err(|e| csv_error(line, e.to_string()))?;
-    for (name, x) in OUTPUTS.iter().zip(numbers(&out)) {
-        finite(|| format!("line {line}: {name}"), x)?;
-    }
-    Ok(Row {
+    Ok(Parsed {
         line,
         fields,
         input,
         muscle,
-        out,
     })
 }
 
@@ -249,11 +365,11 @@ mod tests {
     #[test]
     fn header_errors_name_the_column() {
         let m = muscles();
-        let e = evaluate("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014)
+        let e = evaluate("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1)
             .err()
             .unwrap();
         assert!(e.to_string().contains("did you mean `l_CE`?"), "{e}");
-        let e = evaluate("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014)
+        let e = evaluate("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1)
             .err()
             .unwrap();
         assert!(
@@ -261,7 +377,9 @@ mod tests {
                 .starts_with("line 3: missing column `dot_l_MTC`"),
             "{e}"
         );
-        let e = evaluate("", &m, ModelVariant::Haeufle2014).err().unwrap();
+        let e = evaluate("", &m, ModelVariant::Haeufle2014, 1)
+            .err()
+            .unwrap();
         assert_eq!(csv_line(e), 1);
     }
 
@@ -269,7 +387,7 @@ mod tests {
     fn rows_keep_their_line_numbers_and_columns_any_order() {
         let text =
             "q,muscle,l_MTC,l_CE,dot_l_MTC\n\n0.5,extensor,0.28,0.09,0\n0.5,flexor,0.264,x,0\n";
-        let e = evaluate(text, &muscles(), ModelVariant::Previous)
+        let e = evaluate(text, &muscles(), ModelVariant::Previous, 1)
             .err()
             .unwrap();
         assert_eq!(csv_line(e), 4);
@@ -277,10 +395,41 @@ mod tests {
             &text[..text.rfind("0.5,flexor").unwrap()],
             &muscles(),
             ModelVariant::Previous,
+            1,
         )
         .unwrap();
         assert_eq!(t.rows[0].line, 3);
         assert_eq!(t.rows[0].muscle, "extensor");
         assert_eq!(t.rows[0].input.l_ce, 0.09);
+    }
+
+    #[test]
+    fn threads_report_the_first_bad_row_in_file_order() {
+        let m = muscles();
+        let good = "0.09,0.28,0,0.5\n".repeat(3000);
+        let header = "l_CE,l_MTC,dot_l_MTC,q\n";
+        let v = ModelVariant::Haeufle2014;
+        // An invalid state at line 2502 (evaluated on another thread), unparsable line 2999.
+        let mut text = format!("{header}{good}");
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        lines[2501] = "0.3,0.264,0,0.5".into();
+        lines[2998] = "0.09,x,0,0.5".into();
+        text = lines.join("\n");
+        for threads in [1, 2, 3] {
+            let e = evaluate(&text, &m, v, threads).err().unwrap();
+            assert_eq!(csv_line(e), 2502, "{threads} threads");
+        }
+        lines[2501] = "0.09,0.28,0,0.5".into();
+        text = lines.join("\n");
+        for threads in [1, 2] {
+            let e = evaluate(&text, &m, v, threads).err().unwrap();
+            assert_eq!(csv_line(e), 2999, "{threads} threads");
+        }
+        lines[2998] = "0.09,0.28,0,0.5".into();
+        text = lines.join("\n");
+        let one = evaluate(&text, &m, v, 1).unwrap();
+        let two = evaluate(&text, &m, v, 2).unwrap();
+        assert_eq!(one.csv(), two.csv());
+        assert_eq!(one.rows.len(), 3000);
     }
 }

@@ -12,6 +12,7 @@ pub mod error;
 mod eval;
 pub mod output;
 pub mod plot;
+mod sweep;
 
 use std::io::Write;
 use std::path::Path;
@@ -42,6 +43,7 @@ pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> 
     match command {
         Command::Arm(a) => arm::run(a, out),
         Command::Eval(a) => eval::run(a, out),
+        Command::Sweep(a) => sweep::run(a, out),
         Command::Curves(a) => curves::run(a, out),
         Command::Equilibrium(a) => equilibrium(a, out),
         Command::Params(a) => params(a, out),

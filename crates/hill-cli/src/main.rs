@@ -5,9 +5,5 @@ use hill_cli::args::Cli;
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    hill_cli::run(
-        cli,
-        &mut std::io::stdout().lock(),
-        &mut std::io::stderr().lock(),
-    )
+    hill_cli::run(cli, &mut std::io::stdout().lock(), &mut std::io::stderr())
 }

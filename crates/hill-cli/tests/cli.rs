@@ -497,13 +497,9 @@ fn arm_invalid_options_exit_2() {
 
 #[test]
 fn arm_failed_integration_exits_1() {
-    // A flexor path that shortens so fast that l_MTC drops below l_CE: the model rejects the state.
+    // A flexor path that shortens through zero as the elbow flexes: l_MTC drops below l_CE.
     let dir = temp_dir("arm-fail");
-    let file = write(
-        &dir,
-        "path.toml",
-        "[arm]\nflex_lmtc = [0.286, -0.014, -0.05]\nt_end = 5\n",
-    );
+    let file = write(&dir, "path.toml", "[arm]\nflex_lmtc = [0.45, -0.2, 0.0]\n");
     let e = fails(
         &["arm", "--params", &file, "--model", "haeufle2014"],
         None,
@@ -884,4 +880,459 @@ fn params_preset_prints_one_section() {
         None,
     );
     assert_eq!(e.code, 2, "clap: --preset conflicts with --params");
+}
+
+// ---------------------------------------------------------------- sweep
+
+/// The columns of a sweep after the parameter columns.
+const SWEEP_COLUMNS: &str = "model,t_reach_s,omega_max_deg_s,t_omega_max_s,phi_max_deg,\
+                             phi_end_deg,rhs_evals,steps_accepted,steps_rejected,error";
+
+/// Return the default flexor path coefficients, read from `hill params`.
+fn default_flex_lmtc() -> [f64; 3] {
+    let text = ok(&["params"]);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("flex_lmtc = ["))
+        .unwrap();
+    let inner = &line[line.find('[').unwrap() + 1..line.find(']').unwrap()];
+    let c: Vec<f64> = inner
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    [c[0], c[1], c[2]]
+}
+
+/// Return a parameter file (the `hill params` format) that sets `values` (sweep names).
+fn params_file(values: &[(String, f64)]) -> String {
+    let mut sections: [(&str, String); 3] = [
+        ("flexor", String::new()),
+        ("extensor", String::new()),
+        ("arm", String::new()),
+    ];
+    let mut flex = default_flex_lmtc();
+    let mut flex_set = false;
+    for (name, v) in values {
+        let (section, key) = match name.split_once('.') {
+            Some((s, k)) => (s, k),
+            None => ("arm", name.as_str()),
+        };
+        if let Some(i) = key.strip_prefix("flex_lmtc[") {
+            flex[i[..1].parse::<usize>().unwrap()] = *v;
+            flex_set = true;
+            continue;
+        }
+        let text = &mut sections.iter_mut().find(|(s, _)| *s == section).unwrap().1;
+        *text += &format!("{key} = {v:?}\n");
+    }
+    if flex_set {
+        sections[2].1 += &format!(
+            "flex_lmtc = [{:?}, {:?}, {:?}]\n",
+            flex[0], flex[1], flex[2]
+        );
+    }
+    sections
+        .iter()
+        .map(|(s, body)| format!("[{s}]\n{body}"))
+        .collect()
+}
+
+/// Run `hill arm --model model --format json` with a parameter file setting `values`.
+fn arm_summary(dir: &Path, model: &str, values: &[(String, f64)]) -> Value {
+    let file = write(dir, "run.toml", &params_file(values));
+    let v = json(&ok(&[
+        "arm", "--model", model, "--format", "json", "--params", &file,
+    ]));
+    v["runs"][0].clone()
+}
+
+/// Check that every run of the sweep JSON `v` has `expected[i]` as parameters and the
+/// summary that `hill arm` gives for them (plus `base`, the --params file's values).
+fn check_against_arm(
+    dir: &Path,
+    text: &str,
+    model: &str,
+    base: &[(String, f64)],
+    expected: &[Vec<(String, f64)>],
+) {
+    let v = json(text);
+    assert_eq!(v["model"], model);
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), expected.len());
+    // One line per run object (containers of scalars are written on one line).
+    let lines: Vec<&str> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with('{'))
+        .skip(1)
+        .collect();
+    assert_eq!(lines.len(), runs.len());
+    for ((run, values), line) in runs.iter().zip(expected).zip(lines) {
+        let mut want: Vec<&str> = values.iter().map(|(n, _)| n.as_str()).collect();
+        want.extend(SUMMARY_KEYS);
+        want.push("error");
+        assert_eq!(run.as_object().unwrap().len(), want.len(), "{run}");
+        let at: Vec<usize> = want
+            .iter()
+            .map(|k| line.find(&format!("\"{k}\":")).unwrap())
+            .collect();
+        assert!(
+            at.is_sorted(),
+            "columns in grid order, then the summary: {line}"
+        );
+        for (name, x) in values {
+            assert_eq!(run[name].as_f64().unwrap(), *x, "{name}");
+        }
+        assert_eq!(run["error"], Value::Null, "{run}");
+        let all: Vec<(String, f64)> = base.iter().chain(values).cloned().collect();
+        let arm = arm_summary(dir, model, &all);
+        for key in SUMMARY_KEYS {
+            assert_eq!(run[key], arm[key], "{key} of {values:?}");
+        }
+    }
+}
+
+fn named(pairs: &[(&str, f64)]) -> Vec<(String, f64)> {
+    pairs.iter().map(|(n, x)| ((*n).to_owned(), *x)).collect()
+}
+
+/// Parse a CSV output into its header and rows of fields (no quoted fields).
+fn csv_rows(text: &str) -> (String, Vec<Vec<String>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_owned();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn sweep_help_lists_its_options() {
+    assert!(ok(&["--help"]).contains("sweep"));
+    let help = ok(&["sweep", "--help"]);
+    for opt in [
+        "--grid",
+        "--model",
+        "--threads",
+        "--format",
+        "--output",
+        "--params",
+        "--rtol",
+        "--atol",
+        "cartesian product",
+    ] {
+        assert!(help.contains(opt), "{opt}");
+    }
+    assert!(ok(&["eval", "--help"]).contains("--threads"));
+}
+
+#[test]
+fn sweep_toml_grid_is_the_cartesian_product_and_each_run_equals_hill_arm() {
+    let dir = temp_dir("sweep-toml");
+    let grid = write(
+        &dir,
+        "grid.toml",
+        "# axes in file order, the last varying fastest\n\
+         I = [0.04, 0.05]\n\
+         q_flex = [0.5, 0.66, 0.8]\n\
+         \"extensor.F_max\" = 1400\n\
+         [flexor]\n\
+         F_max = [1300, 1420]\n",
+    );
+    let mut expected = Vec::new();
+    for i in [0.04, 0.05] {
+        for q in [0.5, 0.66, 0.8] {
+            for f in [1300.0, 1420.0] {
+                expected.push(named(&[
+                    ("I", i),
+                    ("q_flex", q),
+                    ("extensor.F_max", 1400.0),
+                    ("flexor.F_max", f),
+                ]));
+            }
+        }
+    }
+    for model in ["haeufle2014", "previous"] {
+        let text = ok(&[
+            "sweep", "--grid", &grid, "--model", model, "--format", "json",
+        ]);
+        check_against_arm(&dir, &text, model, &[], &expected);
+        let v = json(&text);
+
+        // The CSV carries the same rows.
+        let (header, rows) = csv_rows(&ok(&["sweep", "--grid", &grid, "--model", model]));
+        assert_eq!(
+            header,
+            format!("I,q_flex,extensor.F_max,flexor.F_max,{SWEEP_COLUMNS}")
+        );
+        for (row, run) in rows.iter().zip(v["runs"].as_array().unwrap()) {
+            assert_eq!(row.len(), 14);
+            for (i, key) in ["I", "q_flex", "extensor.F_max", "flexor.F_max"]
+                .into_iter()
+                .chain(SUMMARY_KEYS)
+                .enumerate()
+            {
+                match &run[key] {
+                    Value::String(s) => assert_eq!(&row[i], s),
+                    Value::Null => assert_eq!(row[i], "", "{key}: never reached is empty"),
+                    x => assert_eq!(row[i].parse::<f64>().unwrap(), x.as_f64().unwrap()),
+                }
+            }
+            assert_eq!(row[13], "", "no error");
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn sweep_csv_grid_keeps_row_order_and_the_base_parameter_file() {
+    let dir = temp_dir("sweep-csv");
+    let base = write(&dir, "base.toml", "[arm]\nt_end = 0.6\n");
+    let grid = write(
+        &dir,
+        "grid.csv",
+        "# runs in file order\n\
+         flex_lmtc[0], q_flex, extensor.l_SEE0\n\
+         0.29,0.8,0.185\n\
+         \n\
+         0.286,0.5,0.19\n\
+         # a comment between rows\n\
+         0.283,0.66,0.187\n",
+    );
+    let expected: Vec<_> = [(0.29, 0.8, 0.185), (0.286, 0.5, 0.19), (0.283, 0.66, 0.187)]
+        .iter()
+        .map(|&(c, q, l)| named(&[("flex_lmtc[0]", c), ("q_flex", q), ("extensor.l_SEE0", l)]))
+        .collect();
+    let text = ok(&[
+        "sweep", "--grid", &grid, "--params", &base, "--format", "json",
+    ]);
+    check_against_arm(
+        &dir,
+        &text,
+        "haeufle2014",
+        &named(&[("t_end", 0.6)]),
+        &expected,
+    );
+    let v = json(&text);
+    let t_end_differs = json(&ok(&["sweep", "--grid", &grid, "--format", "json"]));
+    assert_ne!(
+        t_end_differs["runs"][0]["rhs_evals"], v["runs"][0]["rhs_evals"],
+        "--params sets the base scenario"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn sweep_output_is_identical_on_one_and_two_threads() {
+    let dir = temp_dir("sweep-threads");
+    // 150 runs: several chunks of the progress loop on either thread count.
+    let q: Vec<String> = (0..10)
+        .map(|i| format!("{}", 0.3 + 0.07 * i as f64))
+        .collect();
+    let inertia: Vec<String> = (0..15)
+        .map(|i| format!("{}", 0.03 + 0.002 * i as f64))
+        .collect();
+    let grid = write(
+        &dir,
+        "grid.toml",
+        &format!(
+            "q_flex = [{}]\nI = [{}]\n",
+            q.join(", "),
+            inertia.join(", ")
+        ),
+    );
+    for format in ["csv", "json"] {
+        let run = |threads: &str| {
+            ok(&[
+                "sweep",
+                "--grid",
+                &grid,
+                "--format",
+                format,
+                "--threads",
+                threads,
+            ])
+        };
+        let one = run("1");
+        assert_eq!(one, run("2"), "{format}");
+        if format == "csv" {
+            assert_eq!(one.lines().count(), 151);
+        }
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn sweep_invalid_value_fails_only_its_run() {
+    let dir = temp_dir("sweep-invalid");
+    let grid = write(
+        &dir,
+        "grid.csv",
+        "q_ext,q_flex\n0.1,0.66\n3,0.66\n0.2,0.7\n",
+    );
+    let out = dir.join("out.csv");
+    let printed = ok(&["sweep", "--grid", &grid, "-o", out.to_str().unwrap()]);
+    assert!(printed.is_empty());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert_eq!(
+        lines[2],
+        "3,0.66,haeufle2014,,,,,,,,,\"invalid parameter q_ext = 3: must be in [0.001, 1]\""
+    );
+    for l in [lines[1], lines[3]] {
+        let f: Vec<&str> = l.split(',').collect();
+        assert_eq!(f.len(), 12, "{l}");
+        assert!(f[4].parse::<f64>().unwrap() > 0.0, "omega_max_deg_s: {l}");
+        assert_eq!(f[11], "", "{l}");
+    }
+
+    let v = json(&ok(&["sweep", "--grid", &grid, "--format", "json"]));
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3);
+    assert!(
+        runs[1]["error"]
+            .as_str()
+            .unwrap()
+            .contains("q_ext = 3: must be in")
+    );
+    for key in SUMMARY_KEYS.iter().skip(1) {
+        assert_eq!(runs[1][key], Value::Null, "{key}");
+    }
+    assert_eq!(runs[1]["q_ext"].as_f64(), Some(3.0));
+    assert!(runs[0]["error"].is_null() && runs[2]["error"].is_null());
+    assert!(runs[2]["omega_max_deg_s"].as_f64().unwrap() > 0.0);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn sweep_bad_grids_exit_2_with_a_message() {
+    let dir = temp_dir("sweep-bad");
+    let cases: [(&str, &str, &str); 12] = [
+        (
+            "typo.toml",
+            "q_flx = [0.5]\n",
+            "typo.toml: line 1: unknown parameter `q_flx`; did you mean `q_flex`?",
+        ),
+        (
+            "muscle.toml",
+            "I = [0.05]\n[flexor]\nF_mx = [1300]\n",
+            "muscle.toml: line 3: unknown parameter `flexor.F_mx`; did you mean `flexor.F_max`?",
+        ),
+        (
+            "typo.csv",
+            "q_flex,extensor.l_SE0\n0.5,0.1\n",
+            "typo.csv: line 1: unknown parameter `extensor.l_SE0`; did you mean `extensor.l_SEE0`?",
+        ),
+        (
+            "ragged.csv",
+            "# grid\nq_flex,I\n0.5,0.05\n\n0.6\n",
+            "ragged.csv: line 5: expected 2 fields as in the header (line 2), found 1",
+        ),
+        (
+            "text.csv",
+            "q_flex,I\n0.5,0.05\n0.6,heavy\n",
+            "text.csv: line 3: `I` = `heavy` is not a number",
+        ),
+        (
+            "text.toml",
+            "I = [0.05]\nq_flex = [0.5, \"high\"]\n",
+            "text.toml: line 2: `q_flex`: value 2 must be a number, not a string",
+        ),
+        (
+            "empty-axis.toml",
+            "I = [0.05]\nq_flex = []\n",
+            "empty-axis.toml: line 2: empty sweep: `q_flex` has no values",
+        ),
+        (
+            "no-rows.csv",
+            "q_flex,I\n# nothing yet\n",
+            "no-rows.csv: line 1: empty sweep: no rows of values after the header",
+        ),
+        (
+            "nothing.toml",
+            "# no axes\n",
+            "nothing.toml: empty sweep: no parameters",
+        ),
+        (
+            "twice.toml",
+            "\"flexor.F_max\" = 1\n[flexor]\nF_max = [2]\n",
+            "twice.toml: line 3: parameter `flexor.F_max` appears twice (first on line 1)",
+        ),
+        (
+            "syntax.toml",
+            "I = [0.05\n",
+            "syntax.toml: line 1: invalid TOML",
+        ),
+        ("grid.json", "{}", "--grid "),
+    ];
+    for (name, text, message) in cases {
+        let file = write(&dir, name, text);
+        let e = fails(&["sweep", "--grid", &file], None, 2);
+        let e = e.replace(&format!("{}/", dir.display()), "");
+        assert!(e.starts_with(&format!("error: {message}")), "{name}: {e}");
+    }
+    let e = fails(&["sweep", "--grid", "grid.json"], None, 2);
+    assert!(e.contains(".toml") && e.contains(".csv"), "{e}");
+    let missing = dir.join("missing.csv");
+    let e = fails(&["sweep", "--grid", missing.to_str().unwrap()], None, 2);
+    assert!(
+        e.contains("cannot read") && e.contains("missing.csv"),
+        "{e}"
+    );
+    let ok_grid = write(&dir, "ok.toml", "I = 0.05\n");
+    let o = hill_with(&["sweep", "--grid", &ok_grid, "--threads", "0"], None);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    let bad_base = write(&dir, "base.toml", "[arm]\nq_flex = 7\n");
+    let e = fails(
+        &["sweep", "--grid", &ok_grid, "--params", &bad_base],
+        None,
+        2,
+    );
+    assert!(e.contains("q_flex = 7"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+// ---------------------------------------------------------------- eval --threads
+
+#[test]
+fn eval_on_two_threads_matches_one_thread_on_every_golden_row() {
+    let rows = golden("mtc_reference.csv");
+    assert!(rows.len() >= 2000, "enough rows to split across threads");
+    let mut input = String::from("# the golden states\nmuscle,l_CE,l_MTC,dot_l_MTC,q\n");
+    for r in &rows {
+        input += &format!("{},{}\n", muscle_name(&r[0]), r[1..5].join(","));
+    }
+    for model in ["haeufle2014", "previous"] {
+        for format in ["csv", "json"] {
+            let run = |threads: &str| {
+                ok_with(
+                    &[
+                        "eval",
+                        "--model",
+                        model,
+                        "--format",
+                        format,
+                        "--threads",
+                        threads,
+                    ],
+                    Some(&input),
+                )
+            };
+            let one = run("1");
+            assert_eq!(one, run("2"), "{model} {format}");
+            assert_eq!(one, run("3"), "{model} {format}");
+        }
+    }
+    // A state the model rejects, late in the file (on the second thread's half), keeps its line.
+    let mut lines: Vec<&str> = input.lines().collect();
+    let bad_line = 1800;
+    lines[bad_line - 1] = "flexor,0.3,0.264,0,0.5";
+    let bad = lines.join("\n");
+    let e1 = fails(&["eval", "--threads", "1"], Some(&bad), 2);
+    let e2 = fails(&["eval", "--threads", "2"], Some(&bad), 2);
+    assert_eq!(e1, e2);
+    assert!(
+        e2.starts_with(&format!("error: line {bad_line}: invalid input l_CE = 0.3")),
+        "{e2}"
+    );
 }

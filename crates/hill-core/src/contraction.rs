@@ -265,7 +265,7 @@ impl Quadratic {
     ///
     /// # Errors
     /// [`HillError::SingularContraction`] when the root is unbounded (division by a zero `C_2`
-    /// or a zero denominator).
+    /// or a zero denominator); [`HillError::NonFiniteOutput`] when the discriminant overflows.
     fn root(
         &self,
         sign: f64,
@@ -276,6 +276,9 @@ impl Quadratic {
         let disc = self.c1 * self.c1 - 4.0 * self.c2 * self.c0;
         if math::abs(self.c2) <= C2_RELATIVE_FLOOR * self.c2_scale {
             *flags |= Flags::C2_NEAR_ZERO;
+        }
+        if !disc.is_finite() {
+            return Err(non_finite(input, [("C_1^2 - 4 C_2 C_0", disc); 3]));
         }
         if disc < 0.0 {
             *flags |= clamp_flag;
@@ -295,6 +298,28 @@ impl Quadratic {
                 l_mtc: input.l_mtc,
             })
         }
+    }
+}
+
+/// Name the first non-finite output (the cold path of [`Muscle::evaluate`]).
+#[cold]
+fn non_finite(input: &MtcInput, outputs: [(&'static str, f64); 3]) -> HillError {
+    let name = outputs
+        .iter()
+        .find(|(_, v)| !v.is_finite())
+        .map_or("F_MTC", |(n, _)| n);
+    let MtcInput {
+        l_ce,
+        l_mtc,
+        dot_l_mtc,
+        q,
+    } = *input;
+    HillError::NonFiniteOutput {
+        name,
+        l_ce,
+        l_mtc,
+        dot_l_mtc,
+        q,
     }
 }
 
@@ -350,7 +375,8 @@ impl Muscle {
     /// # Errors
     /// [`HillError::InvalidInput`] for inputs outside the model's domain
     /// (see [`Muscle::check_input`]); [`HillError::SingularContraction`] when Eq. 16
-    /// has no bounded root.
+    /// has no bounded root; [`HillError::NonFiniteOutput`] when a force overflows or
+    /// `l̇_CE` hits a hyperbola's pole.
     ///
     /// # Examples
     /// ```
@@ -404,9 +430,16 @@ impl Muscle {
         }
         let f_ce = force_velocity::force(self, hill, fb.f_isom, q, dot_l_ce);
         let f_sde = serial_damping::force(self, f_ce, fb.f_pee, input.dot_l_mtc, dot_l_ce);
+        let f_mtc = fb.f_see + f_sde;
+        if !(f_mtc.is_finite() && f_ce.is_finite() && fb.f_pee.is_finite()) {
+            return Err(non_finite(
+                input,
+                [("F_MTC", f_mtc), ("F_CE", f_ce), ("F_PEE", fb.f_pee)],
+            ));
+        }
         Ok(MtcOutput {
             dot_l_ce,
-            f_mtc: fb.f_see + f_sde,
+            f_mtc,
             f_see: fb.f_see,
             f_pee: fb.f_pee,
             f_isom: fb.f_isom,

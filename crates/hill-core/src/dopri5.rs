@@ -18,6 +18,12 @@
 //! Everything is allocation-free and generic over the state dimension `N`.
 //! Integration runs forward in time (`t_end ≥ t0`).
 //!
+//! **Failing stages.** A right-hand side that fails inside a trial step (returns an
+//! error or a non-finite derivative, e.g. a muscle state pushed out of the model's
+//! domain by a too-long step) rejects that step; it is retried with a quarter of the
+//! step size, as SUNDIALS CVODE does for recoverable right-hand-side failures. After
+//! ten such failures in a row the failure is returned.
+//!
 //! **Cost accounting** ([`Stats::nfev`]): one right-hand-side call at `t0`, one more
 //! for the automatic initial step, six per attempted step (accepted or rejected), and
 //! one to refresh the FSAL derivative after [`Stepper::system_mut`] or after a
@@ -105,6 +111,11 @@ const FACC2: f64 = 1.0 / 10.0;
 const ERR_OLD_MIN: f64 = 1e-4;
 /// A step shorter than `UNDERFLOW · |t|` is a step-size underflow.
 const UNDERFLOW: f64 = 16.0 * f64::EPSILON;
+/// Consecutive trial steps whose stages may fail (rhs error or non-finite value) before
+/// the failure is returned; as SUNDIALS CVODE's `maxncf` for recoverable rhs failures.
+const MAX_STAGE_FAILURES: u32 = 10;
+/// Step-size factor after a failed trial stage (CVODE's `eta_cf`).
+const STAGE_FAILURE_SHRINK: f64 = 0.25;
 /// Iteration cap of the event root finder (Brent needs far fewer).
 const ROOT_ITERATIONS: u32 = 100;
 
@@ -386,6 +397,15 @@ pub enum SolveError<E> {
 }
 
 impl<E> SolveError<E> {
+    /// Return whether this is a failure of the right-hand side inside a trial step
+    /// (an error or a non-finite derivative), which a shorter step may avoid.
+    fn is_stage_failure(&self) -> bool {
+        matches!(
+            self,
+            SolveError::System { .. } | SolveError::NonFiniteDerivative { .. }
+        )
+    }
+
     /// Return the time at which a runtime failure happened (`None` for invalid arguments).
     pub fn t(&self) -> Option<f64> {
         match *self {
@@ -1016,6 +1036,8 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
         attempts: &mut u64,
     ) -> Result<(), SolveError<S::Error>> {
         let mut rejected_here = false;
+        let mut stage_failures = 0;
+        let mut last_failure = None;
         loop {
             if *attempts >= self.options.max_steps {
                 return Err(SolveError::StepBudgetExhausted {
@@ -1027,17 +1049,34 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
                 || self.h < UNDERFLOW * math::abs(self.t)
                 || self.t + self.h == self.t
             {
-                return Err(SolveError::StepSizeUnderflow {
+                // Shrinking towards a boundary the system rejects: report the system's error.
+                return Err(last_failure.unwrap_or(SolveError::StepSizeUnderflow {
                     t: self.t,
                     h: self.h,
-                });
+                }));
             }
             let (h, t_new) = match limit {
                 Some(tl) if self.t + 1.01 * self.h >= tl => (tl - self.t, tl),
                 _ => (self.h, self.t + self.h),
             };
             *attempts += 1;
-            let trial = self.trial(h, t_new)?;
+            let trial = match self.trial(h, t_new) {
+                Ok(trial) => {
+                    stage_failures = 0;
+                    trial
+                }
+                Err(e) if e.is_stage_failure() && stage_failures < MAX_STAGE_FAILURES => {
+                    // A trial stage left the system's domain: retry a shorter step.
+                    stage_failures += 1;
+                    last_failure = Some(e);
+                    self.stats.rejected += 1;
+                    rejected_here = true;
+                    self.rejected_last = true;
+                    self.h = h * STAGE_FAILURE_SHRINK;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
             let (accepted, h_new) = self.control(trial.err, h);
             if accepted {
                 check_state(t_new, &trial.y1)?;

@@ -77,6 +77,20 @@ pub enum HillError {
         /// MTC length (m).
         l_mtc: f64,
     },
+    /// An output came out non-finite (e.g. `l̇_CE` on the pole `l_CE,opt B` of the
+    /// concentric hyperbola in the previous model, or absurd lengths).
+    NonFiniteOutput {
+        /// Output name (`F_CE`, `F_PEE`, `F_MTC`, or the discriminant of Eq. 19).
+        name: &'static str,
+        /// CE length (m).
+        l_ce: f64,
+        /// MTC length (m).
+        l_mtc: f64,
+        /// MTC velocity (m/s).
+        dot_l_mtc: f64,
+        /// Activity.
+        q: f64,
+    },
     /// The static equilibrium has no root in the bracket (e.g. slack tendon, `l_MTC ≤ l_SEE,0`).
     NoEquilibrium {
         /// MTC length (m).
@@ -160,6 +174,17 @@ impl fmt::Display for HillError {
                 f,
                 "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
                  C_2 and C_1 of Eq. 16 both vanish"
+            ),
+            HillError::NonFiniteOutput {
+                name,
+                l_ce,
+                l_mtc,
+                dot_l_mtc,
+                q,
+            } => write!(
+                f,
+                "{name} is not finite at l_CE = {l_ce} m, l_MTC = {l_mtc} m, \
+                 dot_l_MTC = {dot_l_mtc} m/s, q = {q}: the state is outside the model's numerical range"
             ),
             HillError::NoEquilibrium {
                 l_mtc,

@@ -1144,3 +1144,68 @@ fn dense_derivative_matches_the_rhs_at_step_ends_and_differentiates_eval() {
     .unwrap();
     assert!(steps > 10);
 }
+
+/// `y' = −50 y` on the domain `y > −0.5`: the true solution stays positive, but the
+/// explicit stages of an over-long step overshoot below the domain.
+struct Stiffish;
+
+impl System<1> for Stiffish {
+    type Error = &'static str;
+    fn rhs(&self, _t: f64, y: &V1, dy: &mut V1) -> Result<(), &'static str> {
+        if y[0] <= -0.5 {
+            return Err("left the domain");
+        }
+        dy[0] = -50.0 * y[0];
+        Ok(())
+    }
+}
+
+/// `y' = 1` on the domain `y < 1.5`, which the trajectory leaves at `t = 1.5`.
+struct Bounded;
+
+impl System<1> for Bounded {
+    type Error = &'static str;
+    fn rhs(&self, _t: f64, y: &V1, dy: &mut V1) -> Result<(), &'static str> {
+        if y[0] >= 1.5 {
+            return Err("left the domain");
+        }
+        dy[0] = 1.0;
+        Ok(())
+    }
+}
+
+#[test]
+fn a_stage_outside_the_domain_rejects_the_step_and_retries_shorter() {
+    let opts = Options::new(1e-6, 1e-9).with_first_step(0.5);
+    let sol = solve(
+        Stiffish,
+        0.0,
+        V1::new(1.0),
+        1.0,
+        &opts,
+        &mut (),
+        no_observer,
+    )
+    .unwrap();
+    assert!((sol.y[0] - (-50.0f64).exp()).abs() < 1e-9);
+    assert!(sol.stats.rejected >= 1, "{:?}", sol.stats);
+}
+
+#[test]
+fn a_trajectory_that_leaves_the_domain_reports_the_systems_error_at_the_boundary() {
+    let err = solve(
+        Bounded,
+        0.0,
+        V1::new(0.0),
+        2.0,
+        &Options::default(),
+        &mut (),
+        no_observer,
+    )
+    .unwrap_err();
+    let SolveError::System { t, error } = err else {
+        panic!("{err:?}")
+    };
+    assert_eq!(error, "left the domain");
+    assert!((1.4..=1.5 + 1e-9).contains(&t), "t = {t}");
+}

@@ -238,3 +238,39 @@ fn try_from_params_validates() {
     };
     assert!(hill_core::Muscle::try_from(bad).is_err());
 }
+
+#[test]
+fn a_pole_of_the_previous_models_hyperbola_is_an_error_not_infinity() {
+    // Found by fuzzing the Python bindings: l̇_CE lands on l_CE,opt B_rel of Eq. 3.
+    let m = MuscleParams::extensor_2014().validate().unwrap();
+    let input = MtcInput {
+        l_ce: 0.6734977348611358,
+        l_mtc: 0.7431720067343056,
+        dot_l_mtc: 48.870908147191045,
+        q: 0.7431720067343056,
+    };
+    match m.evaluate(ModelVariant::Previous, &input) {
+        Err(e @ HillError::NonFiniteOutput { .. }) => {
+            assert!(
+                e.to_string()
+                    .contains("is not finite at l_CE = 0.6734977348611358 m"),
+                "{e}"
+            )
+        }
+        Ok(out) => {
+            // Either the pole is hit (error above) or every output is finite.
+            for x in [out.f_mtc, out.f_ce, out.f_sde, out.dot_l_ce] {
+                assert!(x.is_finite());
+            }
+        }
+        Err(other) => panic!("{other:?}"),
+    }
+    let absurd = MtcInput {
+        l_ce: 0.09,
+        l_mtc: 4.4e300,
+        dot_l_mtc: 0.0,
+        q: 0.5,
+    };
+    let err = m.evaluate(ModelVariant::Haeufle2014, &absurd).unwrap_err();
+    assert!(matches!(err, HillError::NonFiniteOutput { .. }), "{err:?}");
+}

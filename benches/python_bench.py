@@ -1,0 +1,270 @@
+"""Speed of the Python package against pure NumPy / pure Python (run by hand, not a test).
+
+    python benches/python_bench.py [--n 1000000] [--repeat 5]
+
+1. hill.evaluate on n random flexor states vs a vectorised NumPy implementation of
+   model.md's equations written below (checked to agree to 1e-9 first), and vs the
+   Rust batch alone (hill._hill._bench_batch: timed inside Rust, no Python).
+2. hill.simulate_arm vs scipy.integrate.solve_ivp (RK45, same rtol/atol) driving a
+   pure-Python right-hand side of the arm (arm-scenario.md, written below), and
+   driving hill.ArmModel.rhs.
+
+Medians of `repeat` runs; ratios are "how many times faster than the baseline".
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import statistics
+import timeit
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import hill
+
+# ---------------------------------------------------------------------------
+# model.md in NumPy (vectorised) and in plain Python (scalar)
+# ---------------------------------------------------------------------------
+
+
+class Constants:
+    """Primary and derived constants of one muscle (model.md, "Derived")."""
+
+    def __init__(self, p: hill.Params) -> None:
+        self.F_max, self.l_opt = p.F_max, p.l_CEopt
+        self.dW_des, self.dW_asc = p.DeltaW_limb_des, p.DeltaW_limb_asc
+        self.v_des, self.v_asc = p.v_CElimb_des, p.v_CElimb_asc
+        self.A0, self.B0, self.S_e, self.F_e = p.A_rel0, p.B_rel0, p.S_eccentric, p.F_eccentric
+        self.l_pee0 = p.L_PEE0 * p.l_CEopt
+        self.v_pee = p.v_PEE
+        self.K_pee = p.F_PEE * p.F_max / (p.l_CEopt * (p.DeltaW_limb_des + 1 - p.L_PEE0)) ** p.v_PEE
+        self.d = p.D_SE * p.F_max * p.A_rel0 / (p.l_CEopt * p.B_rel0)
+        self.R = p.R_SE
+        self.l_see0 = p.l_SEE0
+        self.l_seenll = (1 + p.DeltaU_SEEnll) * p.l_SEE0
+        self.v_see = p.DeltaU_SEEnll / p.DeltaU_SEEl
+        self.K_seenl = p.DeltaF_SEE0 / (p.DeltaU_SEEnll * p.l_SEE0) ** self.v_see
+        self.K_seel = p.DeltaF_SEE0 / (p.DeltaU_SEEl * p.l_SEE0)
+        self.dF_see0 = p.DeltaF_SEE0
+
+
+def numpy_mtc(c: Constants, l_ce: Any, l_mtc: Any, dot_l_mtc: Any, q: Any, eccentric: bool = True) -> dict[str, Any]:
+    """model.md steps 1-10, vectorised."""
+    desc = l_ce >= c.l_opt
+    dW = np.where(desc, c.dW_des, c.dW_asc)
+    nu = np.where(desc, c.v_des, c.v_asc)
+    f_isom = np.exp(-(np.abs((l_ce / c.l_opt - 1.0) / dW) ** nu))
+    f_pee = np.where(l_ce >= c.l_pee0, c.K_pee * np.maximum(l_ce - c.l_pee0, 0.0) ** c.v_pee, 0.0)
+    l_see = np.abs(l_mtc - l_ce)
+    f_see = np.where(
+        l_see >= c.l_seenll,
+        c.dF_see0 + c.K_seel * (l_see - c.l_seenll),
+        np.where(l_see > c.l_see0, c.K_seenl * np.maximum(l_see - c.l_see0, 0.0) ** c.v_see, 0.0),
+    )
+    L_A = np.where(desc, f_isom, 1.0)
+    A = c.A0 * L_A * (1 + 3 * q) / 4
+    B = c.B0 * (3 + 4 * q) / 7
+    qf = q * f_isom
+    pee_rel = f_pee / c.F_max
+
+    def root(A: Any, B: Any, sign: float) -> Any:
+        d0 = c.l_opt * B * c.d * (c.R + (1 - c.R) * (qf + pee_rel))
+        c2 = c.d * (c.R - (A - pee_rel) * (1 - c.R))
+        c1 = -(c2 * dot_l_mtc + d0 + f_see - f_pee + c.F_max * A)
+        c0 = d0 * dot_l_mtc + c.l_opt * B * (f_see - f_pee - c.F_max * qf)
+        disc = c1 * c1 - 4 * c2 * c0
+        s = sign * np.sqrt(np.maximum(disc, 0.0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # (-C1 + s) / (2 C2) in the cancellation-free form where it matters (model.md Eq. 19).
+            r = np.where(-c1 * s < 0, 2 * c0 / (-c1 - s), (-c1 + s) / (2 * c2))
+        return np.where(disc < 0, 0.0, r)
+
+    dot = root(A, B, -1.0)
+    if eccentric:
+        ecc = dot > 0
+        A_e = -c.F_e * qf
+        with np.errstate(divide="ignore", invalid="ignore"):
+            B_e = B * qf * (1 - c.F_e) / (c.S_e * (qf + A))
+        dot = np.where(ecc, root(A_e, B_e, 1.0), dot)
+        A = np.where(ecc, A_e, A)
+        B = np.where(ecc, B_e, B)
+    f_ce = c.F_max * ((qf + A) / (1 - dot / (c.l_opt * B)) - A)
+    f_sde = c.d * ((1 - c.R) * (f_ce + f_pee) / c.F_max + c.R) * (dot_l_mtc - dot)
+    return {"dot_l_ce": dot, "f_mtc": f_see + f_sde, "f_see": f_see, "f_pee": f_pee,
+            "f_isom": f_isom, "f_ce": f_ce, "f_sde": f_sde}  # fmt: skip
+
+
+def python_mtc(c: Constants, l_ce: float, l_mtc: float, dot_l_mtc: float, q: float, eccentric: bool) -> tuple[float, float]:
+    """model.md steps 1-10 for one state in plain Python: (F_MTC, dl_CE/dt)."""
+    if l_ce >= c.l_opt:
+        f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_des) ** c.v_des))
+        L_A = f_isom
+    else:
+        f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_asc) ** c.v_asc))
+        L_A = 1.0
+    f_pee = c.K_pee * (l_ce - c.l_pee0) ** c.v_pee if l_ce >= c.l_pee0 else 0.0
+    l_see = abs(l_mtc - l_ce)
+    if l_see >= c.l_seenll:
+        f_see = c.dF_see0 + c.K_seel * (l_see - c.l_seenll)
+    elif l_see > c.l_see0:
+        f_see = c.K_seenl * (l_see - c.l_see0) ** c.v_see
+    else:
+        f_see = 0.0
+    A = c.A0 * L_A * (1 + 3 * q) / 4
+    B = c.B0 * (3 + 4 * q) / 7
+    qf = q * f_isom
+    pee_rel = f_pee / c.F_max
+
+    def root(A: float, B: float, sign: float) -> float:
+        d0 = c.l_opt * B * c.d * (c.R + (1 - c.R) * (qf + pee_rel))
+        c2 = c.d * (c.R - (A - pee_rel) * (1 - c.R))
+        c1 = -(c2 * dot_l_mtc + d0 + f_see - f_pee + c.F_max * A)
+        c0 = d0 * dot_l_mtc + c.l_opt * B * (f_see - f_pee - c.F_max * qf)
+        disc = c1 * c1 - 4 * c2 * c0
+        if disc < 0:
+            return 0.0
+        s = sign * math.sqrt(disc)
+        return 2 * c0 / (-c1 - s) if -c1 * s < 0 else (-c1 + s) / (2 * c2)
+
+    dot = root(A, B, -1.0)
+    if eccentric and dot > 0:
+        A_e = -c.F_e * qf
+        B = B * qf * (1 - c.F_e) / (c.S_e * (qf + A))
+        A = A_e
+        dot = root(A, B, 1.0)
+    f_ce = c.F_max * ((qf + A) / (1 - dot / (c.l_opt * B)) - A)
+    f_sde = c.d * ((1 - c.R) * (f_ce + f_pee) / c.F_max + c.R) * (dot_l_mtc - dot)
+    return f_see + f_sde, dot
+
+
+def python_arm_rhs(model: str) -> Callable[[float, np.ndarray], list[float]]:
+    """The arm of arm-scenario.md (Eq. 20) as a pure-Python solve_ivp right-hand side."""
+    s = hill.ArmScenario()
+    flex, ext = Constants(s.flexor), Constants(s.extensor)
+    cf, ce = s.flex_lmtc, s.ext_lmtc
+    q_f, q_e, inertia = s.q_flex, s.q_ext, s.I
+    ecc = model == "haeufle2014"
+
+    def rhs(t: float, y: np.ndarray) -> list[float]:
+        phi, omega, l_f, l_e = float(y[0]), float(y[1]), float(y[2]), float(y[3])
+        dl_f = cf[1] + 2 * cf[2] * phi
+        dl_e = ce[1] + 2 * ce[2] * phi
+        F_f, v_f = python_mtc(flex, l_f, cf[0] + cf[1] * phi + cf[2] * phi * phi, dl_f * omega, q_f, ecc)
+        F_e, v_e = python_mtc(ext, l_e, ce[0] + ce[1] * phi + ce[2] * phi * phi, dl_e * omega, q_e, ecc)
+        return [omega, (-dl_f * F_f - dl_e * F_e) / inertia, v_f, v_e]
+
+    return rhs
+
+
+# ---------------------------------------------------------------------------
+# timing
+# ---------------------------------------------------------------------------
+
+
+def median_time(fn: Callable[[], object], repeat: int) -> float:
+    fn()  # warm up
+    return statistics.median(timeit.repeat(fn, number=1, repeat=repeat))
+
+
+def fmt(t: float) -> str:
+    return f"{t * 1e3:9.2f} ms" if t < 10 else f"{t:9.2f} s "
+
+
+def states(n: int, p: hill.Params, seed: int = 1) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    l_ce = p.l_CEopt * rng.uniform(0.55, 1.5, n)
+    l_mtc = l_ce + p.l_SEE0 * rng.uniform(0.99, 1.08, n)
+    dot = rng.uniform(-1.5, 1.5, n)
+    q = np.exp(rng.uniform(np.log(p.q_0), 0.0, n))
+    return l_ce, l_mtc, dot, q
+
+
+def max_rel_err(a: np.ndarray, b: np.ndarray, floor: float) -> float:
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), floor / 1e-9)))
+
+
+def bench_evaluate(n: int, repeat: int) -> None:
+    p = hill.Params.flexor_2014()
+    c = Constants(p)
+    cols = states(n, p)
+    print(f"== hill.evaluate, {n:,} random flexor states (golden domain), median of {repeat}")
+    for model in hill.MODELS:
+        ours = hill.evaluate(p, *cols, model=model)
+        ref = numpy_mtc(c, *cols, eccentric=model == "haeufle2014")
+        worst = max(
+            max_rel_err(getattr(ours, k), ref[k], 1e-12 if k in ("dot_l_ce", "f_isom") else 1e-9) for k in ref
+        )
+        assert worst <= 1.0e-9, f"NumPy reference disagrees with hill.evaluate ({model}): {worst:.3g}"
+        print(f"   {model}: NumPy reference agrees, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
+    model = "haeufle2014"
+    t_numpy = median_time(lambda: numpy_mtc(c, *cols), repeat)
+    t_hill = median_time(lambda: hill.evaluate(p, *cols, model=model), repeat)
+    t_hill2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=2), repeat)
+    t_rust = statistics.median(hill._hill._bench_batch(p, *cols, model=model, repeat=repeat))
+    t_rust2 = statistics.median(hill._hill._bench_batch(p, *cols, model=model, threads=2, repeat=repeat))
+    rows = [
+        ("pure NumPy (model.md vectorised)", t_numpy),
+        ("hill.evaluate", t_hill),
+        ("hill.evaluate threads=2", t_hill2),
+        ("Rust batch alone (serial)", t_rust),
+        ("Rust batch alone (threads=2)", t_rust2),
+    ]
+    for name, t in rows:
+        print(f"   {name:<36} {fmt(t)}  {n / t / 1e6:7.1f} M states/s  x{t_numpy / t:6.1f} vs NumPy")
+    print(f"   hill.evaluate / Rust batch alone: {t_hill / t_rust:.2f} (conversion + allocation overhead)")
+    one = [0.09, 0.27, 0.1, 0.5]
+    calls = 20_000
+    t_one = statistics.median(timeit.repeat(lambda: hill.evaluate(p, *one), number=calls, repeat=repeat)) / calls
+    print(f"   one scalar state through hill.evaluate: {t_one * 1e6:.1f} us per call")
+
+
+def bench_arm(repeat: int) -> None:
+    rtol, atol = 1e-6, 1e-9
+    print(f"== arm scenario, t = 0..1 s, rtol={rtol:g}, atol={atol:g}, median of {repeat}")
+    for model in hill.MODELS:
+        arm = hill.ArmModel(model)
+        y0 = arm.y0
+        py_rhs = python_arm_rhs(model)
+        np.testing.assert_allclose(py_rhs(0.1, y0 + [0.1, 2.0, 0.0, 0.0]), arm.rhs(0.1, y0 + [0.1, 2.0, 0.0, 0.0]),
+                                   rtol=1e-9, atol=1e-9)  # fmt: skip
+        ours = hill.simulate_arm(model, rtol=rtol, atol=atol)
+        sol = solve_ivp(py_rhs, (0.0, 1.0), y0, method="RK45", rtol=rtol, atol=atol, dense_output=True)
+        t = np.linspace(0, 1, 2001)
+        omega_max = np.degrees(sol.sol(t)[1].max())
+        d_phi = np.degrees(np.max(np.abs(sol.sol(ours.t)[0] - ours.phi)))
+        print(f"   {model}: omega_max {ours.summary['omega_max_deg_s']:.2f} (hill) vs {omega_max:.2f} deg/s (SciPy, "
+              f"pure-Python rhs); max |delta phi| = {d_phi:.2e} deg; nfev {ours.nfev} vs {sol.nfev}")  # fmt: skip
+        t_hill = median_time(lambda: hill.simulate_arm(model, rtol=rtol, atol=atol), repeat)
+        t_py = median_time(
+            lambda: solve_ivp(py_rhs, (0.0, 1.0), y0, method="RK45", rtol=rtol, atol=atol), repeat
+        )
+        t_mixed = median_time(
+            lambda: solve_ivp(arm.rhs, (0.0, 1.0), y0, method="RK45", rtol=rtol, atol=atol), repeat
+        )
+        for name, tt in (
+            ("solve_ivp + pure-Python rhs", t_py),
+            ("solve_ivp + hill.ArmModel.rhs", t_mixed),
+            ("hill.simulate_arm", t_hill),
+        ):
+            print(f"   {model:<12} {name:<31} {fmt(tt)}  x{t_py / tt:7.1f} vs pure Python")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=1_000_000)
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    print(f"hill {hill.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
+          f"{os.cpu_count()} CPUs, {platform.machine()}")  # fmt: skip
+    bench_evaluate(args.n, args.repeat)
+    bench_arm(args.repeat)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,267 @@
+//! `hill.ArmModel`: the arm's equations of motion, and the simulation behind `simulate_arm`.
+
+use hill_core::arm::{MuscleSample, Run, Sample};
+use hill_core::contraction::Branch;
+use hill_core::{ArmModel as CoreModel, ArmScenario as CoreScenario, Tolerances};
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::batch::variant;
+use crate::errors::{arm_error, hill_error};
+use crate::scenario::{ArmScenario, apply_changes, resolve};
+
+/// The elbow arm's equations of motion for one model (arm-scenario.md, paper Eq. 20).
+///
+/// ArmModel(model="haeufle2014", *, params=None, activation=None, **overrides): model
+/// is "haeufle2014" or "previous"; params None (defaults), a hill.ArmScenario, a dict of
+/// scenario keywords or the path of a TOML parameter file; activation and the other
+/// keywords (the ArmScenario keywords: I, q_flex, q_ext, phi0_deg, ..., flexor,
+/// extensor) override it. The state is y = [phi (rad), dphi/dt (rad/s), l_CE_flex (m),
+/// l_CE_ext (m)], plus both activation states with activation dynamics on.
+///
+/// rhs(t, y) is usable as scipy.integrate.solve_ivp's fun; y0 is the initial state.
+#[pyclass(module = "hill", frozen)]
+#[derive(Debug, Clone, Copy)]
+pub struct ArmModel {
+    model: CoreModel,
+    scenario: CoreScenario,
+}
+
+impl ArmModel {
+    fn build(
+        py: Python<'_>,
+        model: &str,
+        params: Option<&Bound<'_, PyAny>>,
+        activation: Option<&Bound<'_, PyAny>>,
+        overrides: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let v = variant(model)?;
+        let mut s = resolve(py, params)?;
+        if let Some(a) = activation.filter(|a| !a.is_none()) {
+            s.arm.activation = crate::scenario::activation(a)?;
+        }
+        apply_changes(py, "ArmModel()", &mut s, overrides)?;
+        let model = s.model(v).map_err(hill_error)?;
+        Ok(ArmModel { model, scenario: s })
+    }
+
+    fn y0_vec(&self) -> PyResult<Vec<f64>> {
+        let mut y = vec![0.0; self.model.dim()];
+        self.model.initial_state(&mut y).map_err(hill_error)?;
+        Ok(y)
+    }
+}
+
+/// Copy a state vector, whatever its dtype or layout.
+fn state(y: &PyArrayLike1<'_, f64, AllowTypeChange>) -> Vec<f64> {
+    y.as_array().iter().copied().collect()
+}
+
+#[pymethods]
+impl ArmModel {
+    #[new]
+    #[pyo3(signature = (model = "haeufle2014", *, params = None, activation = None, **overrides))]
+    fn py_new(
+        py: Python<'_>,
+        model: &str,
+        params: Option<&Bound<'_, PyAny>>,
+        activation: Option<&Bound<'_, PyAny>>,
+        overrides: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        ArmModel::build(py, model, params, activation, overrides)
+    }
+
+    /// The number of state components: 4, or 6 with activation dynamics.
+    #[getter]
+    fn dim(&self) -> usize {
+        self.model.dim()
+    }
+
+    /// The model name ("haeufle2014" or "previous").
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.model.variant().name()
+    }
+
+    /// The scenario this model was built from.
+    #[getter]
+    fn scenario(&self) -> PyResult<ArmScenario> {
+        ArmScenario::new_checked(self.scenario)
+    }
+
+    /// The initial state (a new array each time): phi(0), 0 and each muscle's static equilibrium l_CE.
+    #[getter]
+    fn y0<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(PyArray1::from_vec(py, self.y0_vec()?))
+    }
+
+    /// Return the initial state, as y0.
+    fn initial_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.y0(py)
+    }
+
+    /// Return dy/dt at (t, y) as a new float64 array of length dim.
+    ///
+    /// Raises HillError (naming the quantity) when a muscle rejects the state, e.g.
+    /// l_CE >= l_MTC, or when y has the wrong length.
+    fn rhs<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        y: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let y = state(&y);
+        let mut dy = vec![0.0; self.model.dim()];
+        self.model
+            .rhs(t, &y, &mut dy)
+            .map_err(|e| hill_error(format!("rhs at t = {t} s: {e}")))?;
+        Ok(PyArray1::from_vec(py, dy))
+    }
+
+    /// Return both muscles' state at y as a dict of floats.
+    ///
+    /// Keys flexor_<name> and extensor_<name> for the names q, l_mtc, lever_arm, l_ce,
+    /// dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags.
+    fn muscle_samples<'py>(
+        &self,
+        py: Python<'py>,
+        y: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let y = state(&y);
+        let samples = self.model.muscle_samples(&y).map_err(hill_error)?;
+        let d = PyDict::new(py);
+        for (prefix, s) in ["flexor", "extensor"].into_iter().zip(samples) {
+            for (name, value) in SERIES.into_iter().zip(sample_values(&s)) {
+                d.set_item(format!("{prefix}_{name}"), value)?;
+            }
+            d.set_item(format!("{prefix}_branch"), branch(&s))?;
+            d.set_item(format!("{prefix}_flags"), s.mtc.flags.bits())?;
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let scenario = self.scenario()?.into_pyobject(py)?.repr()?.to_string();
+        Ok(format!("ArmModel('{}', params={scenario})", self.model()))
+    }
+
+    fn __getnewargs_ex__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<((&'static str,), Bound<'py, PyDict>)> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("params", self.scenario()?)?;
+        Ok(((self.model(),), kwargs))
+    }
+
+    /// Integrate with hill-core's Dormand-Prince 5(4) (use hill.simulate_arm instead).
+    ///
+    /// Returns a dict of arrays: t, y (dim, n), phi, phi_deg, omega, omega_deg_s and the
+    /// per-muscle series flexor_<name> / extensor_<name> of muscle_samples, plus
+    /// "summary" (a dict). Raises IntegrationError (attribute t) if the integration fails.
+    #[pyo3(signature = (rtol = 1e-6, atol = 1e-9, t_eval = None))]
+    fn _run<'py>(
+        &self,
+        py: Python<'py>,
+        rtol: f64,
+        atol: f64,
+        t_eval: Option<PyReadonlyArray1<'py, f64>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let times: Option<Vec<f64>> = t_eval.map(|a| a.as_array().iter().copied().collect());
+        let tol = Tolerances { rtol, atol };
+        let model = self.model;
+        let run = py
+            .detach(|| model.run(tol, times.as_deref()))
+            .map_err(|e| arm_error(py, &e))?;
+        run_dict(py, &run, model.dim())
+    }
+}
+
+/// Names of the float series of one muscle, in `sample_values` order.
+const SERIES: [&str; 11] = [
+    "q",
+    "l_mtc",
+    "lever_arm",
+    "l_ce",
+    "dot_l_ce",
+    "f_mtc",
+    "f_see",
+    "f_pee",
+    "f_isom",
+    "f_ce",
+    "f_sde",
+];
+
+/// The float series of one muscle sample, in `SERIES` order.
+fn sample_values(s: &MuscleSample) -> [f64; 11] {
+    let m = &s.mtc;
+    [
+        s.q,
+        s.l_mtc,
+        s.lever_arm,
+        s.l_ce,
+        m.dot_l_ce,
+        m.f_mtc,
+        m.f_see,
+        m.f_pee,
+        m.f_isom,
+        m.f_ce,
+        m.f_sde,
+    ]
+}
+
+fn branch(s: &MuscleSample) -> u8 {
+    u8::from(s.mtc.branch == Branch::Eccentric)
+}
+
+fn column<'py>(
+    py: Python<'py>,
+    samples: &[Sample],
+    f: impl Fn(&Sample) -> f64,
+) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, samples.iter().map(f).collect())
+}
+
+fn run_dict<'py>(py: Python<'py>, run: &Run, dim: usize) -> PyResult<Bound<'py, PyDict>> {
+    let samples = &run.samples;
+    let n = samples.len();
+    let d = PyDict::new(py);
+    d.set_item("t", column(py, samples, |s| s.t))?;
+    let y = Array2::from_shape_fn((dim, n), |(i, j)| {
+        samples[j].y.get(i).copied().unwrap_or(f64::NAN)
+    });
+    let y: Bound<'py, PyArray2<f64>> = y.into_pyarray(py);
+    d.set_item("y", y)?;
+    d.set_item("phi", column(py, samples, |s| s.y[0]))?;
+    d.set_item("phi_deg", column(py, samples, |s| s.phi_deg))?;
+    d.set_item("omega", column(py, samples, |s| s.y[1]))?;
+    d.set_item("omega_deg_s", column(py, samples, |s| s.omega_deg_s))?;
+    for (k, prefix) in ["flexor", "extensor"].into_iter().enumerate() {
+        for (idx, name) in SERIES.into_iter().enumerate() {
+            let col = column(py, samples, |s| sample_values(&s.muscles[k])[idx]);
+            d.set_item(format!("{prefix}_{name}"), col)?;
+        }
+        let br: Vec<u8> = samples.iter().map(|s| branch(&s.muscles[k])).collect();
+        d.set_item(format!("{prefix}_branch"), PyArray1::from_vec(py, br))?;
+        let fl: Vec<u8> = samples
+            .iter()
+            .map(|s| s.muscles[k].mtc.flags.bits())
+            .collect();
+        d.set_item(format!("{prefix}_flags"), PyArray1::from_vec(py, fl))?;
+    }
+    let s = &run.summary;
+    let summary = PyDict::new(py);
+    summary.set_item("model", s.model.name())?;
+    summary.set_item("t_reach_s", s.t_reach_s)?;
+    summary.set_item("omega_max_deg_s", s.omega_max_deg_s)?;
+    summary.set_item("t_omega_max_s", s.t_omega_max_s)?;
+    summary.set_item("phi_max_deg", s.phi_max_deg)?;
+    summary.set_item("phi_end_deg", s.phi_end_deg)?;
+    summary.set_item("rhs_evals", s.rhs_evals)?;
+    summary.set_item("steps_accepted", s.steps_accepted)?;
+    summary.set_item("steps_rejected", s.steps_rejected)?;
+    d.set_item("summary", summary)?;
+    Ok(d)
+}

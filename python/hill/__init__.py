@@ -1,0 +1,405 @@
+"""The Haeufle et al. (2014) Hill-type muscle-tendon model, vectorised over NumPy arrays.
+
+The model (contractile element with concentric and eccentric force-velocity
+relation, parallel elastic, serial elastic and serial damping element) runs in
+the Rust crate hill-core; this package translates NumPy arrays to it and back.
+
+    >>> import hill
+    >>> flexor = hill.Params.flexor_2014()
+    >>> l_ce = hill.equilibrium_l_ce(flexor, 0.264, 0.5)        # static equilibrium (m)
+    >>> out = hill.evaluate(flexor, l_ce, 0.264, 0.0, 0.5)     # isometric
+    >>> round(float(out.f_mtc), 2)
+    699.66
+
+Main entry points:
+
+- Params: one muscle's parameters by model.md's code names (F_max, l_CEopt, ...).
+- evaluate(params, l_ce, l_mtc, dot_l_mtc, q): every element force and dl_CE/dt,
+  broadcasting over arrays (an MtcResult).
+- equilibrium_l_ce(params, l_mtc, q): the initial condition of section 2.6.
+- simulate_arm(model, ...): the paper's elbow-arm scenario (an ArmResult).
+- ArmModel(model, ...): the arm's equations of motion for scipy.integrate.solve_ivp.
+- ArmScenario: the scenario's parameters, readable from / writable to TOML files.
+- HillError (a ValueError): every invalid parameter, input or scenario;
+  IntegrationError (a HillError) when an arm simulation fails, with the time.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _hill
+from ._hill import (
+    ACTIVATIONS,
+    BRANCH_CONCENTRIC,
+    BRANCH_ECCENTRIC,
+    FLAG_C2_NEAR_ZERO,
+    FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
+    FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
+    FLAG_ECCENTRIC_ROOT_NEGATIVE,
+    MODELS,
+    ArmModel,
+    ArmScenario,
+    HillError,
+    IntegrationError,
+    Params,
+    __version__,
+    flag_names,
+)
+
+__all__ = [
+    "ACTIVATIONS",
+    "BRANCH_CONCENTRIC",
+    "BRANCH_ECCENTRIC",
+    "FLAG_C2_NEAR_ZERO",
+    "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
+    "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
+    "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "MODELS",
+    "ArmModel",
+    "ArmResult",
+    "ArmScenario",
+    "HillError",
+    "IntegrationError",
+    "MtcResult",
+    "Params",
+    "__version__",
+    "equilibrium_l_ce",
+    "evaluate",
+    "flag_names",
+    "simulate_arm",
+]
+
+FloatArray = NDArray[np.float64]
+UInt8Array = NDArray[np.uint8]
+
+
+def _as_float64(name: str, value: ArrayLike) -> FloatArray:
+    """Convert one input to a float64 array, rejecting non-real data with a message naming it."""
+    a = np.asarray(value)
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be real numbers, got dtype {a.dtype}")
+    return a.astype(np.float64, copy=False)
+
+
+def _broadcast(
+    inputs: Mapping[str, ArrayLike],
+) -> tuple[tuple[int, ...], list[FloatArray]]:
+    """Broadcast the inputs together; return the shape and flat C-contiguous float64 copies."""
+    arrays = {name: _as_float64(name, v) for name, v in inputs.items()}
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in arrays.items())
+        raise HillError(f"inputs do not broadcast together: {shapes}") from None
+    flat = [np.ascontiguousarray(np.broadcast_to(a, shape)).reshape(-1) for a in arrays.values()]
+    return shape, flat
+
+
+def _located(err: HillError, shape: tuple[int, ...]) -> HillError:
+    """Add the multi-index to a batch error (attributes index, multi_index, reason)."""
+    index = getattr(err, "index", None)
+    reason = getattr(err, "reason", None)
+    if index is None or reason is None:
+        return err
+    multi = tuple(int(i) for i in np.unravel_index(index, shape)) if shape else ()
+    if len(shape) == 0:
+        message = str(reason)
+    elif len(shape) == 1:
+        message = f"state {index}: {reason}"
+    else:
+        message = f"state {index} (index {multi}): {reason}"
+    located = HillError(message)
+    located.index = index  # type: ignore[attr-defined]
+    located.multi_index = multi  # type: ignore[attr-defined]
+    located.reason = reason  # type: ignore[attr-defined]
+    return located
+
+
+def _check_params(params: object) -> Params:
+    if not isinstance(params, Params):
+        raise TypeError(f"params must be a hill.Params, got {type(params).__name__}")
+    return params
+
+
+@dataclass(frozen=True, eq=False)
+class MtcResult:
+    """The outputs of hill.evaluate: arrays of the inputs' broadcast shape (0-d for scalars).
+
+    Attributes (SI units): dot_l_ce (m/s, Eq. 19), f_mtc = f_see + f_sde (N),
+    f_see (N, Eq. 14), f_pee (N, Eq. 12), f_isom (1, Eq. 2), f_ce (N, Eq. 3/8),
+    f_sde (N, Eq. 13) as float64; branch as uint8 (BRANCH_CONCENTRIC = 0,
+    BRANCH_ECCENTRIC = 1); flags as uint8 bit sets of the FLAG_* constants
+    (numerical corner cases, see flag_names); model, the model name.
+    """
+
+    dot_l_ce: FloatArray
+    f_mtc: FloatArray
+    f_see: FloatArray
+    f_pee: FloatArray
+    f_isom: FloatArray
+    f_ce: FloatArray
+    f_sde: FloatArray
+    branch: UInt8Array
+    flags: UInt8Array
+    model: str
+
+    FIELDS = ("dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde", "branch", "flags")
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The broadcast shape of the inputs."""
+        return self.f_mtc.shape
+
+    def to_dict(self) -> dict[str, NDArray[Any]]:
+        """Return {name: array} for every output array."""
+        return {name: getattr(self, name) for name in self.FIELDS}
+
+    def __repr__(self) -> str:
+        if self.f_mtc.ndim == 0:
+            values = ", ".join(f"{n}={getattr(self, n).item()!r}" for n in self.FIELDS)
+            return f"MtcResult(model={self.model!r}, {values})"
+        return f"MtcResult(model={self.model!r}, shape={self.shape})"
+
+
+def evaluate(
+    params: Params,
+    l_ce: ArrayLike,
+    l_mtc: ArrayLike,
+    dot_l_mtc: ArrayLike,
+    q: ArrayLike,
+    *,
+    model: str = "haeufle2014",
+    threads: int | None = None,
+) -> MtcResult:
+    """Evaluate the MTC (model.md steps 1-10) at every broadcast state.
+
+    Args:
+        params: the muscle (hill.Params).
+        l_ce: CE length l_CE (m), the state variable.
+        l_mtc: MTC length l_MTC (m).
+        dot_l_mtc: MTC velocity dl_MTC/dt (m/s, positive = lengthening).
+        q: activity in [q_0, 1].
+        model: "haeufle2014" (concentric and eccentric hyperbolas) or "previous"
+            (the concentric hyperbola for every velocity, Guenther et al. 2007).
+        threads: None or 1 evaluates in the calling thread, n > 1 on n threads;
+            the results are identical.
+
+    The inputs are scalars or arrays of any real dtype and memory layout that
+    broadcast together; the GIL is released while computing.
+
+    Returns:
+        An MtcResult whose arrays have the broadcast shape (0-d for scalar inputs).
+
+    Raises:
+        HillError: a state outside the model's domain (non-finite values,
+            l_CE >= l_MTC, q outside [q_0, 1], ...), with the flat index in the
+            message and as attribute index (multi_index holds the N-d index);
+            inputs that do not broadcast; an unknown model name; threads < 1.
+        TypeError: params is not a Params or an input is not real-valued.
+    """
+    params = _check_params(params)
+    shape, (l_ce_, l_mtc_, dot_l_mtc_, q_) = _broadcast(
+        {"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}
+    )
+    try:
+        out = _hill.evaluate_flat(params, l_ce_, l_mtc_, dot_l_mtc_, q_, model, threads)
+    except HillError as err:
+        raise _located(err, shape) from None
+    dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags = out
+    return MtcResult(
+        dot_l_ce=dot_l_ce.reshape(shape),
+        f_mtc=f_mtc.reshape(shape),
+        f_see=f_see.reshape(shape),
+        f_pee=f_pee.reshape(shape),
+        f_isom=f_isom.reshape(shape),
+        f_ce=f_ce.reshape(shape),
+        f_sde=f_sde.reshape(shape),
+        branch=branch.reshape(shape),
+        flags=flags.reshape(shape),
+        model=model,
+    )
+
+
+def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArray:
+    """Return the static-equilibrium CE length l_CE (m) (paper, section 2.6 step 1).
+
+    Solves q F_isom(l_CE) F_max + F_PEE(l_CE) = F_SEE(l_MTC - l_CE) for
+    0 < l_CE < l_MTC at every broadcast (l_mtc, q); the result has the broadcast
+    shape (0-d for scalar inputs).
+
+    Raises:
+        HillError: an invalid input or no equilibrium (slack tendon,
+            l_MTC <= l_SEE0), with the index as in evaluate.
+    """
+    params = _check_params(params)
+    shape, (l_mtc_, q_) = _broadcast({"l_MTC": l_mtc, "q": q})
+    try:
+        out = _hill.equilibrium_l_ce_flat(params, l_mtc_, q_)
+    except HillError as err:
+        raise _located(err, shape) from None
+    return out.reshape(shape)
+
+
+_MUSCLE_SERIES = (
+    "q",
+    "l_mtc",
+    "lever_arm",
+    "l_ce",
+    "dot_l_ce",
+    "f_mtc",
+    "f_see",
+    "f_pee",
+    "f_isom",
+    "f_ce",
+    "f_sde",
+    "branch",
+    "flags",
+)
+
+
+class ArmResult:
+    """The outcome of hill.simulate_arm, laid out like scipy's OdeResult.
+
+    Attributes:
+        t: sample times (s), shape (n,): t = 0 and every accepted step, or t_eval.
+        y: states, shape (n_states, n): phi (rad), dphi/dt (rad/s), l_CE_flex,
+            l_CE_ext (m) and, with activation dynamics, both activation states.
+        phi, phi_deg, omega, omega_deg_s: elbow angle (rad, deg) and angular
+            velocity (rad/s, deg/s), shape (n,).
+        flexor_<name>, extensor_<name>: per-muscle series of shape (n,) for the
+            names q, l_mtc (m), lever_arm (m), l_ce (m), dot_l_ce (m/s), f_mtc,
+            f_see, f_pee, f_ce, f_sde (N), f_isom (1), branch (uint8: 0
+            concentric, 1 eccentric) and flags (uint8, FLAG_* bits).
+        summary: dict with model, t_reach_s (None if never reached),
+            omega_max_deg_s, t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals,
+            steps_accepted, steps_rejected.
+        model: the model name. nfev: right-hand-side evaluations.
+        status: 0; message: the solver's message; success: True (failures raise
+            IntegrationError instead).
+
+    Item access (result["t"]) and keys() work as for OdeResult.
+    """
+
+    t: FloatArray
+    y: NDArray[np.float64]
+    phi: FloatArray
+    phi_deg: FloatArray
+    omega: FloatArray
+    omega_deg_s: FloatArray
+    flexor_q: FloatArray
+    flexor_l_mtc: FloatArray
+    flexor_lever_arm: FloatArray
+    flexor_l_ce: FloatArray
+    flexor_dot_l_ce: FloatArray
+    flexor_f_mtc: FloatArray
+    flexor_f_see: FloatArray
+    flexor_f_pee: FloatArray
+    flexor_f_isom: FloatArray
+    flexor_f_ce: FloatArray
+    flexor_f_sde: FloatArray
+    flexor_branch: UInt8Array
+    flexor_flags: UInt8Array
+    extensor_q: FloatArray
+    extensor_l_mtc: FloatArray
+    extensor_lever_arm: FloatArray
+    extensor_l_ce: FloatArray
+    extensor_dot_l_ce: FloatArray
+    extensor_f_mtc: FloatArray
+    extensor_f_see: FloatArray
+    extensor_f_pee: FloatArray
+    extensor_f_isom: FloatArray
+    extensor_f_ce: FloatArray
+    extensor_f_sde: FloatArray
+    extensor_branch: UInt8Array
+    extensor_flags: UInt8Array
+    summary: dict[str, Any]
+    model: str
+    nfev: int
+    status: int
+    message: str
+    success: bool
+
+    def __init__(self, data: Mapping[str, Any]) -> None:
+        """Build from the dict returned by ArmModel._run."""
+        for key, value in data.items():
+            setattr(self, key, value)
+        self.model = str(self.summary["model"])
+        self.nfev = int(self.summary["rhs_evals"])
+        self.status = 0
+        self.message = "The solver successfully reached the end of the integration interval."
+        self.success = True
+
+    def keys(self) -> list[str]:
+        """Return the attribute names, as OdeResult.keys()."""
+        return list(vars(self))
+
+    def __getitem__(self, key: str) -> Any:
+        try:
+            return vars(self)[key]
+        except KeyError:
+            raise KeyError(key) from None
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.keys())
+
+    def __repr__(self) -> str:
+        s = self.summary
+        reach = "never" if s["t_reach_s"] is None else f"{s['t_reach_s']:.4f} s"
+        return (
+            f"ArmResult(model={self.model!r}, n={self.t.size}, t_reach={reach}, "
+            f"omega_max={s['omega_max_deg_s']:.1f} deg/s, phi_end={s['phi_end_deg']:.2f} deg, "
+            f"nfev={self.nfev})"
+        )
+
+
+def simulate_arm(
+    model: str = "haeufle2014",
+    *,
+    t_end: float | None = None,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    t_eval: ArrayLike | None = None,
+    activation: str | None = None,
+    params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
+    **overrides: Any,
+) -> ArmResult:
+    """Simulate the paper's elbow-arm scenario (arm-scenario.md) with hill-core's Dormand-Prince 5(4).
+
+    Args:
+        model: "haeufle2014" or "previous".
+        t_end: simulated time (s); None keeps the scenario's (default 1.0).
+        rtol, atol: the integrator's tolerances (every state component).
+        t_eval: ascending sample times within [0, t_end] (dense output); None
+            samples t = 0 and every accepted step.
+        activation: "none", "first-order" or "hatze"; None keeps the scenario's
+            (default "none").
+        params: the scenario: None (defaults), a hill.ArmScenario, a dict of
+            ArmScenario keywords, or the path of a TOML parameter file.
+        **overrides: ArmScenario keywords applied on top: I, q_flex, q_ext,
+            phi0_deg, phi_des_deg, reach_tol_deg, flex_lmtc=[...],
+            ext_lmtc=[...], tau_act, hatze_*, flexor=Params, extensor=Params.
+
+    Returns:
+        An ArmResult (t, y, named series, summary, nfev, status, message, success).
+
+    Raises:
+        HillError: an invalid parameter, tolerance or sample time.
+        IntegrationError: the integration failed (attribute t holds the time).
+        TypeError: an unknown keyword.
+    """
+    if t_end is not None:
+        overrides["t_end"] = t_end
+    arm = ArmModel(model, params=params, activation=activation, **overrides)
+    times = None
+    if t_eval is not None:
+        times = np.ascontiguousarray(_as_float64("t_eval", t_eval))
+        if times.ndim != 1:
+            raise HillError(f"t_eval must be 1-D, got shape {times.shape}")
+    return ArmResult(arm._run(rtol, atol, times))

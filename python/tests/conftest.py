@@ -1,0 +1,36 @@
+"""Shared fixtures: the golden data of the authors' Matlab code (tests/data/golden)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hill
+
+ROOT = Path(__file__).resolve().parents[2]
+GOLDEN = ROOT / "tests" / "data" / "golden"
+
+
+def _load(name: str) -> dict[str, np.ndarray]:
+    path = GOLDEN / name
+    if not path.exists():
+        pytest.skip(f"golden file {path} not found")
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=np.float64)
+    return {key: np.asarray(data[key]) for key in data.dtype.names or ()}
+
+
+@pytest.fixture(scope="session")
+def mtc_reference() -> dict[str, np.ndarray]:
+    """Columns of mtc_reference.csv (2000 states, both muscles)."""
+    return _load("mtc_reference.csv")
+
+
+@pytest.fixture(scope="session")
+def equilibrium_reference() -> dict[str, np.ndarray]:
+    """Columns of equilibrium_reference.csv."""
+    return _load("equilibrium_reference.csv")
+
+
+MUSCLES = {1: hill.Params.flexor_2014(), 2: hill.Params.extensor_2014()}

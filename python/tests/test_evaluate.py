@@ -1,0 +1,165 @@
+"""hill.evaluate / hill.equilibrium_l_ce: shapes, dtypes, layouts, threads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hill
+
+FLEXOR = hill.Params.flexor_2014()
+FIELDS = hill.MtcResult.FIELDS
+
+
+def random_states(n: int, seed: int = 1) -> tuple[np.ndarray, ...]:
+    """Valid flexor states over the golden files' domain (golden/README.md)."""
+    rng = np.random.default_rng(seed)
+    l_ce = FLEXOR.l_CEopt * rng.uniform(0.55, 1.5, n)
+    l_mtc = l_ce + FLEXOR.l_SEE0 * rng.uniform(0.99, 1.08, n)
+    dot = rng.uniform(-1.5, 1.5, n)
+    q = np.exp(rng.uniform(np.log(FLEXOR.q_0), 0.0, n))
+    return l_ce, l_mtc, dot, q
+
+
+def scalar_fields(i: int, *cols: np.ndarray, model: str = "haeufle2014") -> dict[str, object]:
+    out = hill.evaluate(FLEXOR, *(float(c[i]) for c in cols), model=model)
+    return {name: getattr(out, name)[()] for name in FIELDS}
+
+
+@pytest.mark.parametrize("model", hill.MODELS)
+def test_array_equals_elementwise_scalar_calls_exactly(model: str) -> None:
+    cols = random_states(300)
+    out = hill.evaluate(FLEXOR, *cols, model=model)
+    for i in range(cols[0].size):
+        expected = scalar_fields(i, *cols, model=model)
+        for name in FIELDS:
+            assert getattr(out, name)[i] == expected[name], (i, name)
+
+
+def test_dtypes_and_attributes() -> None:
+    out = hill.evaluate(FLEXOR, *random_states(10))
+    for name in ("dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde"):
+        assert getattr(out, name).dtype == np.float64
+    assert out.branch.dtype == np.uint8
+    assert out.flags.dtype == np.uint8
+    assert set(np.unique(out.branch)) <= {hill.BRANCH_CONCENTRIC, hill.BRANCH_ECCENTRIC}
+    assert out.model == "haeufle2014"
+    assert out.shape == (10,)
+    assert set(out.to_dict()) == set(FIELDS)
+
+
+def test_scalars_give_0d_arrays() -> None:
+    out = hill.evaluate(FLEXOR, 0.09, 0.27, 0.1, 0.5)
+    for name in FIELDS:
+        assert isinstance(getattr(out, name), np.ndarray)
+        assert getattr(out, name).shape == ()
+    assert "f_mtc=" in repr(out)
+    l_ce = hill.equilibrium_l_ce(FLEXOR, 0.264, 0.5)
+    assert isinstance(l_ce, np.ndarray) and l_ce.shape == ()
+
+
+def test_broadcasting_3x1_with_4() -> None:
+    l_ce = np.array([[0.085], [0.09], [0.095]])
+    q = np.array([0.01, 0.2, 0.6, 1.0])
+    out = hill.evaluate(FLEXOR, l_ce, 0.27, -0.2, q)
+    assert out.shape == (3, 4)
+    for name in FIELDS:
+        assert getattr(out, name).shape == (3, 4)
+    for i in range(3):
+        for j in range(4):
+            one = hill.evaluate(FLEXOR, l_ce[i, 0], 0.27, -0.2, q[j])
+            for name in FIELDS:
+                assert getattr(out, name)[i, j] == getattr(one, name)[()]
+
+
+def test_equilibrium_broadcasts() -> None:
+    l_mtc = np.array([[0.26], [0.27]])
+    q = np.array([0.05, 0.5, 1.0])
+    l_ce = hill.equilibrium_l_ce(FLEXOR, l_mtc, q)
+    assert l_ce.shape == (2, 3)
+    for i in range(2):
+        for j in range(3):
+            assert l_ce[i, j] == hill.equilibrium_l_ce(FLEXOR, l_mtc[i, 0], q[j])[()]
+
+
+def test_empty_input() -> None:
+    out = hill.evaluate(FLEXOR, np.empty((0, 3)), 0.27, 0.0, 0.5)
+    assert out.shape == (0, 3)
+    assert hill.equilibrium_l_ce(FLEXOR, np.empty(0), 0.5).shape == (0,)
+
+
+def test_input_dtypes_and_layouts() -> None:
+    l_ce, l_mtc, dot, q = random_states(24, seed=3)
+    reference = hill.evaluate(FLEXOR, l_ce, l_mtc, dot, q)
+
+    def same(out: hill.MtcResult, ref: hill.MtcResult) -> None:
+        for name in FIELDS:
+            np.testing.assert_array_equal(getattr(out, name), getattr(ref, name))
+
+    # lists
+    same(hill.evaluate(FLEXOR, list(l_ce), list(l_mtc), list(dot), list(q)), reference)
+    # non-contiguous views (every second element of a longer array)
+    wide = [np.repeat(c, 2) for c in (l_ce, l_mtc, dot, q)]
+    same(hill.evaluate(FLEXOR, *(c[::2] for c in wide)), reference)
+    # Fortran order, 2-D: results keep the C-order logical layout
+    grid = [np.asfortranarray(c.reshape(4, 6)) for c in (l_ce, l_mtc, dot, q)]
+    out = hill.evaluate(FLEXOR, *grid)
+    assert out.shape == (4, 6)
+    for name in FIELDS:
+        np.testing.assert_array_equal(getattr(out, name).reshape(-1), getattr(reference, name))
+    # float32: the same as evaluating the float32 values converted to float64
+    f32 = [c.astype(np.float32) for c in (l_ce, l_mtc, dot, q)]
+    same(hill.evaluate(FLEXOR, *f32), hill.evaluate(FLEXOR, *(c.astype(np.float64) for c in f32)))
+    # integers (and Python ints) are converted exactly
+    ints = hill.evaluate(FLEXOR, 0.09, np.array([0.27]), np.array([0, 1], dtype=np.int32), 1)
+    same(ints, hill.evaluate(FLEXOR, 0.09, 0.27, np.array([0.0, 1.0]), 1.0))
+    # big-endian input
+    same(hill.evaluate(FLEXOR, l_ce.astype(">f8"), l_mtc, dot, q), reference)
+
+
+def test_inputs_are_not_modified() -> None:
+    cols = random_states(50)
+    copies = [c.copy() for c in cols]
+    hill.evaluate(FLEXOR, *cols)
+    for c, k in zip(cols, copies):
+        np.testing.assert_array_equal(c, k)
+
+
+@pytest.mark.parametrize("model", hill.MODELS)
+def test_threads_identical_to_serial(model: str) -> None:
+    cols = random_states(100_003, seed=7)
+    serial = hill.evaluate(FLEXOR, *cols, model=model)
+    for threads in (1, 2, 3):
+        par = hill.evaluate(FLEXOR, *cols, model=model, threads=threads)
+        for name in FIELDS:
+            np.testing.assert_array_equal(getattr(par, name), getattr(serial, name))
+
+
+def test_flag_constants() -> None:
+    flags = [
+        hill.FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
+        hill.FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
+        hill.FLAG_C2_NEAR_ZERO,
+        hill.FLAG_ECCENTRIC_ROOT_NEGATIVE,
+    ]
+    assert sorted(flags) == [1, 2, 4, 8]
+    assert hill.flag_names(0) == []
+    assert hill.flag_names(hill.FLAG_C2_NEAR_ZERO) == ["c2_near_zero"]
+    assert len(hill.flag_names(15)) == 4
+
+
+def test_previous_model_is_always_concentric() -> None:
+    out = hill.evaluate(FLEXOR, *random_states(2000), model="previous")
+    assert np.all(out.branch == hill.BRANCH_CONCENTRIC)
+    assert np.all((out.flags & (hill.FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED | hill.FLAG_ECCENTRIC_ROOT_NEGATIVE)) == 0)
+
+
+def test_continuity_at_zero_velocity() -> None:
+    # model.md: both branches give F_CE = q F_isom F_max at dl_CE/dt = 0; at the static
+    # equilibrium with dl_MTC/dt = 0 the state is isometric for both models.
+    q = np.array([0.05, 0.3, 0.66, 1.0])
+    l_ce = hill.equilibrium_l_ce(FLEXOR, 0.27, q)
+    for model in hill.MODELS:
+        out = hill.evaluate(FLEXOR, l_ce, 0.27, 0.0, q, model=model)
+        np.testing.assert_allclose(out.dot_l_ce, 0.0, atol=1e-12)
+        np.testing.assert_allclose(out.f_ce, q * out.f_isom * FLEXOR.F_max, rtol=1e-9)

@@ -1,0 +1,83 @@
+"""The stubs match the extension module, the package type-checks, and the examples run."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run(*args: str, env: dict[str, str] | None = None, cwd: Path = ROOT) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600
+    )
+
+
+def test_stubtest() -> None:
+    pytest.importorskip("mypy")
+    result = run("-m", "mypy.stubtest", "hill._hill")
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_mypy_strict_on_the_package_source() -> None:
+    pytest.importorskip("mypy")
+    source = ROOT / "python" / "hill"
+    result = run("-m", "mypy", "--strict", str(source / "__init__.py"), str(source / "_hill.pyi"))
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+CLIENT = """
+import numpy as np
+import numpy.typing as npt
+import hill
+
+p: hill.Params = hill.Params.flexor_2014().replace(F_max=1000.0)
+out: hill.MtcResult = hill.evaluate(p, np.linspace(0.08, 0.1, 5), 0.27, [0.0], 0.5, threads=2)
+f: npt.NDArray[np.float64] = out.f_mtc
+l_ce: npt.NDArray[np.float64] = hill.equilibrium_l_ce(p, 0.27, 0.5)
+run: hill.ArmResult = hill.simulate_arm("previous", q_flex=0.5, t_eval=[0.0, 0.5])
+reach: float | None = run.summary["t_reach_s"]
+arm = hill.ArmModel(params=hill.ArmScenario(q_ext=0.2))
+dy: npt.NDArray[np.float64] = arm.rhs(0.0, arm.y0)
+names: list[str] = hill.flag_names(hill.FLAG_C2_NEAR_ZERO)
+value: float = p.F_max + arm.scenario.I
+try:
+    hill.Params(F_max=-1.0)
+except hill.HillError as e:
+    message: str = str(e)
+"""
+
+
+def test_the_installed_package_is_typed_for_users(tmp_path: Path) -> None:
+    pytest.importorskip("mypy")
+    client = tmp_path / "client.py"
+    client.write_text(CLIENT)
+    result = run("-m", "mypy", "--strict", "--no-incremental", str(client), cwd=tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+@pytest.mark.parametrize(
+    ("script", "png"),
+    [("fig3_force_velocity.py", "fig3_force_velocity.png"), ("fig5_arm.py", "fig5_arm.png")],
+)
+def test_examples_write_their_figures(tmp_path: Path, script: str, png: str) -> None:
+    pytest.importorskip("matplotlib")
+    path = ROOT / "examples" / script
+    if not path.exists():
+        pytest.skip(f"{path} not found")
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    result = run(str(path), str(tmp_path / "out"), env=env, cwd=tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+    out = tmp_path / "out" / png
+    assert out.exists() and out.stat().st_size > 10_000
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # The output directory may also come from the environment.
+    env["HILL_EXAMPLES_OUT"] = str(tmp_path / "env")
+    result = run(str(path), env=env, cwd=tmp_path)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert (tmp_path / "env" / png).stat().st_size > 10_000
