@@ -27,7 +27,7 @@ Main entry points:
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -74,6 +74,7 @@ __all__ = [
     "evaluate",
     "flag_names",
     "simulate_arm",
+    "sweep_arm",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -403,3 +404,83 @@ def simulate_arm(
         if times.ndim != 1:
             raise HillError(f"t_eval must be 1-D, got shape {times.shape}")
     return ArmResult(arm._run(rtol, atol, times))
+
+
+SUMMARY_KEYS = (
+    "model",
+    "t_reach_s",
+    "omega_max_deg_s",
+    "t_omega_max_s",
+    "phi_max_deg",
+    "phi_end_deg",
+    "rhs_evals",
+    "steps_accepted",
+    "steps_rejected",
+)
+
+
+def _sweep_columns(runs: Mapping[str, ArrayLike] | Sequence[Mapping[str, float]]) -> dict[str, FloatArray]:
+    """Normalise ``runs`` (a dict of equal-length arrays, or a list of dicts) to 1-d float64 columns."""
+    if isinstance(runs, Mapping):
+        cols = {str(k): np.ascontiguousarray(_as_float64(str(k), v)).reshape(-1) for k, v in runs.items()}
+        shapes = {k: np.shape(v) for k, v in runs.items()}
+        if any(len(s) > 1 for s in shapes.values()):
+            raise HillError(f"ragged sweep: every column must be 1-d, got shapes {shapes}")
+    else:
+        rows = list(runs)
+        names = list(dict.fromkeys(k for r in rows for k in r))
+        for i, r in enumerate(rows):
+            missing = [k for k in names if k not in r]
+            if missing:
+                raise HillError(f"ragged sweep: run {i} lacks {', '.join(missing)}")
+        cols = {k: np.array([r[k] for r in rows], dtype=np.float64) for k in names}
+    lengths = {k: v.size for k, v in cols.items()}
+    if len(set(lengths.values())) > 1:
+        raise HillError(f"ragged sweep: columns have different lengths {lengths}")
+    return cols
+
+
+def sweep_arm(
+    runs: Mapping[str, ArrayLike] | Sequence[Mapping[str, float]],
+    *,
+    model: str = "haeufle2014",
+    threads: int | None = None,
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
+) -> dict[str, NDArray[Any]]:
+    """Run the elbow-arm scenario once per run, in parallel, with the GIL released.
+
+    Args:
+        runs: the varied parameters: a dict of equal-length arrays, or a list of
+            dicts with the same keys. Names are the arm-scenario.md fields (I,
+            q_flex, q_ext, phi0_deg, t_end, flex_lmtc[0], ...) and muscle
+            parameters as "flexor.<code name>" / "extensor.<code name>"
+            (e.g. "flexor.F_max").
+        model: "haeufle2014" or "previous".
+        threads: worker threads; None uses every core.
+        rtol, atol: the integrator's tolerances.
+        params: the base scenario the runs modify (as for simulate_arm).
+
+    Returns:
+        A dict of 1-d arrays in input order: one per varied parameter, one per
+        summary key of simulate_arm(...).summary (t_reach_s is NaN where the
+        target was never reached; metrics are NaN / -1 where a run failed), and
+        "error" (the run's error message, "" where it succeeded). Each row equals
+        simulate_arm for that run exactly.
+
+    Raises:
+        HillError: an unknown parameter name, ragged columns, an empty sweep,
+            an unknown model.
+    """
+    cols = _sweep_columns(runs)
+    if threads is None:
+        threads = os.cpu_count() or 1
+    if threads < 1:
+        raise HillError(f"invalid input threads = {threads}: must be >= 1")
+    names = list(cols)
+    out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, int(threads), rtol, atol, params)
+    result: dict[str, NDArray[Any]] = {k: cols[k] for k in names}
+    for k in (*SUMMARY_KEYS, "error"):
+        result[k] = np.asarray(out[k])
+    return result

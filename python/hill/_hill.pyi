@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "sweep_arm_flat",
     "HillError",
     "IntegrationError",
     "Params",
@@ -224,3 +225,12 @@ def _bench_batch(
     threads: int | None = None,
     repeat: int = 5,
 ) -> list[float]: ...
+def sweep_arm_flat(
+    names: list[str],
+    columns: list[NDArray[np.float64]],
+    model: str,
+    threads: int,
+    rtol: float,
+    atol: float,
+    params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
+) -> dict[str, Any]: ...

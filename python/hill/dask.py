@@ -28,25 +28,7 @@ import hill
 __all__ = ["sweep_arm"]
 
 
-def _columns(runs: Mapping[str, Any] | Sequence[Mapping[str, Any]]) -> dict[str, np.ndarray]:
-    """Normalise ``runs`` (dict of arrays or list of dicts) to equal-length 1-d columns."""
-    if isinstance(runs, Mapping):
-        cols = {str(k): np.asarray(v, dtype=np.float64) for k, v in runs.items()}
-    else:
-        rows = list(runs)
-        names = sorted({k for r in rows for k in r})
-        for i, r in enumerate(rows):
-            missing = [k for k in names if k not in r]
-            if missing:
-                raise hill.HillError(f"run {i} lacks {', '.join(missing)} (every run must set the same parameters)")
-        cols = {k: np.asarray([r[k] for r in rows], dtype=np.float64) for k in names}
-    lengths = {k: v.shape for k, v in cols.items()}
-    if any(len(s) != 1 for s in lengths.values()) or len({s[0] for s in lengths.values()}) > 1:
-        raise hill.HillError(f"runs must be equal-length 1-d arrays, got shapes {lengths}")
-    return cols
-
-
-def _run_partition(cols: dict[str, np.ndarray], model: str, threads: int | None) -> dict[str, np.ndarray]:
+def _run_partition(cols: dict[str, Any], model: str, threads: int | None) -> dict[str, Any]:
     """Run one partition on a worker."""
     return hill.sweep_arm(cols, model=model, threads=threads)
 
@@ -58,7 +40,7 @@ def sweep_arm(
     partitions: int | None = None,
     model: str = "haeufle2014",
     threads: int | None = None,
-) -> dict[str, np.ndarray]:
+) -> dict[str, Any]:
     """Run :func:`hill.sweep_arm` over a Dask cluster; same result, in input order.
 
     Parameters
@@ -66,8 +48,8 @@ def sweep_arm(
     runs : dict of equal-length arrays, or list of dicts
         Parameter values per run, named as for :func:`hill.sweep_arm`.
     client : dask.distributed.Client, optional
-        Where to run; by default the current client (``distributed.get_client()``),
-        or Dask's local scheduler when there is none.
+        Where to run; by default the current client (``distributed.get_client()``);
+        with none, the runs are done locally by :func:`hill.sweep_arm`.
     partitions : int, optional
         Number of tasks; by default two per worker (at most one per run).
     model : {"haeufle2014", "previous"}
@@ -78,28 +60,30 @@ def sweep_arm(
     -------
     dict of numpy arrays
         Exactly what :func:`hill.sweep_arm` returns for all runs.
+
+    Raises
+    ------
+    hill.HillError
+        As :func:`hill.sweep_arm` (unknown names, ragged or empty runs), or
+        ``partitions < 1``.
     """
-    cols = _columns(runs)
+    cols = hill._sweep_columns(runs)
     n = len(next(iter(cols.values()))) if cols else 0
     if n == 0:
         return hill.sweep_arm(cols, model=model, threads=threads)
     if client is None:
         client = _default_client()
+    if client is None:
+        # No cluster to spread over: the local result is what a cluster would return.
+        return hill.sweep_arm(cols, model=model, threads=threads)
     if partitions is None:
-        workers = len(client.scheduler_info().get("workers", {})) if client is not None else 1
-        partitions = 2 * max(workers, 1)
+        partitions = 2 * max(len(client.scheduler_info().get("workers", {})), 1)
     if int(partitions) < 1:
         raise hill.HillError(f"invalid input partitions = {partitions}: must be >= 1")
     bounds = np.array_split(np.arange(n), min(int(partitions), n))
     parts = [{k: v[idx] for k, v in cols.items()} for idx in bounds]
-    if client is None:
-        import dask
-
-        tasks = [dask.delayed(_run_partition)(p, model, threads) for p in parts]
-        results = list(dask.compute(*tasks))
-    else:
-        futures = client.map(_run_partition, parts, model=model, threads=threads, pure=False)
-        results = client.gather(futures)
+    futures = client.map(_run_partition, parts, model=model, threads=threads, pure=False)
+    results: list[dict[str, Any]] = client.gather(futures)
     return {k: np.concatenate([r[k] for r in results]) for k in results[0]}
 
 

@@ -27,7 +27,8 @@ def test_stubtest() -> None:
 def test_mypy_strict_on_the_package_source() -> None:
     pytest.importorskip("mypy")
     source = ROOT / "python" / "hill"
-    result = run("-m", "mypy", "--strict", str(source / "__init__.py"), str(source / "_hill.pyi"))
+    files = [str(source / name) for name in ("__init__.py", "_hill.pyi", "dask.py")]
+    result = run("-m", "mypy", "--strict", *files)
     assert result.returncode == 0, result.stdout + result.stderr
 
 

@@ -1,0 +1,130 @@
+//! `hill._hill.sweep_arm_flat`: many arm runs in parallel, one summary row per run.
+
+use hill_core::{ArmScenario, Tolerances, sweep};
+use numpy::{IntoPyArray, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::batch::variant;
+use crate::errors::hill_error;
+use crate::scenario::resolve;
+
+/// Build one scenario per run from `base` and the named columns.
+fn scenarios(
+    base: &ArmScenario,
+    names: &[String],
+    columns: &[&[f64]],
+) -> PyResult<Vec<ArmScenario>> {
+    let n = columns.first().map_or(0, |c| c.len());
+    if n == 0 {
+        return Err(hill_error(
+            "empty sweep: no runs (give at least one parameter with at least one value)",
+        ));
+    }
+    for (name, col) in names.iter().zip(columns) {
+        if col.len() != n {
+            return Err(hill_error(format!(
+                "ragged sweep: column {name} has {} values, the first column {n}",
+                col.len()
+            )));
+        }
+        let mut probe = *base;
+        if probe.set(name, 0.0).is_err() {
+            let valid: Vec<String> = ArmScenario::names().map(|v| v.to_string()).collect();
+            let hint = hill_io::closest(name, valid.iter().map(String::as_str))
+                .map_or(String::new(), |c| format!("; did you mean '{c}'?"));
+            return Err(hill_error(format!(
+                "unknown sweep parameter '{name}'{hint}"
+            )));
+        }
+    }
+    Ok((0..n)
+        .map(|i| {
+            let mut s = *base;
+            for (name, col) in names.iter().zip(columns) {
+                // Every name was checked above.
+                let _ = s.set(name, col[i]);
+            }
+            s
+        })
+        .collect())
+}
+
+/// Run the arm scenario once per row of `columns` (named by `names`) on `threads` threads.
+///
+/// Returns a dict of arrays: the summary metrics (NaN / -1 where a run failed or never
+/// reached the target) and `error` (empty string for a successful run).
+#[pyfunction]
+#[pyo3(signature = (names, columns, model, threads, rtol, atol, params = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep_arm_flat<'py>(
+    py: Python<'py>,
+    names: Vec<String>,
+    columns: Vec<PyReadonlyArray1<'py, f64>>,
+    model: &str,
+    threads: usize,
+    rtol: f64,
+    atol: f64,
+    params: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let v = variant(model)?;
+    let base = resolve(py, params)?;
+    let cols: Vec<Vec<f64>> = columns
+        .iter()
+        .map(|c| c.as_array().iter().copied().collect())
+        .collect();
+    let slices: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    let runs = scenarios(&base, &names, &slices)?;
+    let tol = Tolerances { rtol, atol };
+    let rows = py.detach(|| sweep::sweep_parallel(&runs, v, tol, threads));
+    summary_columns(py, model, &rows)
+}
+
+/// Transpose the rows into the dict of arrays described on [`sweep_arm_flat`].
+fn summary_columns<'py>(
+    py: Python<'py>,
+    model: &str,
+    rows: &[Result<hill_core::Summary, hill_core::arm::ArmError>],
+) -> PyResult<Bound<'py, PyDict>> {
+    let float = |f: &dyn Fn(&hill_core::Summary) -> f64| -> Vec<f64> {
+        rows.iter()
+            .map(|r| r.as_ref().map_or(f64::NAN, f))
+            .collect()
+    };
+    let int = |f: &dyn Fn(&hill_core::Summary) -> u64| -> Vec<i64> {
+        rows.iter()
+            .map(|r| r.as_ref().map_or(-1, |s| f(s) as i64))
+            .collect()
+    };
+    let d = PyDict::new(py);
+    d.set_item("model", vec![model; rows.len()])?;
+    d.set_item(
+        "t_reach_s",
+        float(&|s| s.t_reach_s.unwrap_or(f64::NAN)).into_pyarray(py),
+    )?;
+    d.set_item(
+        "omega_max_deg_s",
+        float(&|s| s.omega_max_deg_s).into_pyarray(py),
+    )?;
+    d.set_item(
+        "t_omega_max_s",
+        float(&|s| s.t_omega_max_s).into_pyarray(py),
+    )?;
+    d.set_item("phi_max_deg", float(&|s| s.phi_max_deg).into_pyarray(py))?;
+    d.set_item("phi_end_deg", float(&|s| s.phi_end_deg).into_pyarray(py))?;
+    d.set_item("rhs_evals", int(&|s| s.rhs_evals).into_pyarray(py))?;
+    d.set_item(
+        "steps_accepted",
+        int(&|s| s.steps_accepted).into_pyarray(py),
+    )?;
+    d.set_item(
+        "steps_rejected",
+        int(&|s| s.steps_rejected).into_pyarray(py),
+    )?;
+    let errors: Vec<String> = rows
+        .iter()
+        .map(|r| r.as_ref().err().map_or(String::new(), |e| e.to_string()))
+        .collect();
+    d.set_item("error", errors)?;
+    Ok(d)
+}

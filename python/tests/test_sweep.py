@@ -1,0 +1,106 @@
+"""Parameter sweeps: hill.sweep_arm (threads) and hill.dask.sweep_arm (a LocalCluster)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hill
+
+SUMMARY = ["t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg",
+           "rhs_evals", "steps_accepted", "steps_rejected"]
+
+
+def grid() -> dict[str, np.ndarray]:
+    q = np.repeat([0.45, 0.66, 0.9], 3)
+    inertia = np.tile([0.04, 0.05, 0.06], 3)
+    f_max = np.linspace(1300.0, 1500.0, 9)
+    return {"q_flex": q, "I": inertia, "flexor.F_max": f_max}
+
+
+def one_by_one(runs: dict[str, np.ndarray], model: str) -> list[dict[str, object]]:
+    out = []
+    for i in range(len(runs["q_flex"])):
+        flexor = hill.Params.flexor_2014().replace(F_max=float(runs["flexor.F_max"][i]))
+        s = hill.simulate_arm(model, q_flex=float(runs["q_flex"][i]), I=float(runs["I"][i]), flexor=flexor)
+        out.append(s.summary)
+    return out
+
+
+def assert_rows_equal(rows: dict[str, np.ndarray], singles: list[dict[str, object]]) -> None:
+    for i, single in enumerate(singles):
+        assert rows["error"][i] == ""
+        assert rows["model"][i] == single["model"]
+        for key in SUMMARY:
+            want = single[key]
+            got = rows[key][i]
+            if want is None:
+                assert np.isnan(got), (i, key)
+            else:
+                assert got == want, (i, key, got, want)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+@pytest.mark.parametrize("model", ["haeufle2014", "previous"])
+def test_sweep_equals_single_runs_exactly(threads: int, model: str) -> None:
+    runs = grid()
+    rows = hill.sweep_arm(runs, model=model, threads=threads)
+    assert list(rows)[:3] == ["q_flex", "I", "flexor.F_max"]
+    np.testing.assert_array_equal(rows["q_flex"], runs["q_flex"])
+    assert_rows_equal(rows, one_by_one(runs, model))
+
+
+def test_list_of_dicts_equals_dict_of_arrays() -> None:
+    runs = grid()
+    as_list = [{k: float(v[i]) for k, v in runs.items()} for i in range(9)]
+    a, b = hill.sweep_arm(runs, threads=2), hill.sweep_arm(as_list, threads=1)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])
+
+
+def test_an_invalid_value_fails_only_its_row() -> None:
+    rows = hill.sweep_arm({"q_ext": [0.12, 3.0, 0.2]})
+    assert rows["error"][1] == "invalid parameter q_ext = 3: must be in [0.001, 1]"
+    assert np.isnan(rows["omega_max_deg_s"][1]) and rows["rhs_evals"][1] == -1
+    assert rows["error"][0] == rows["error"][2] == ""
+    assert rows["omega_max_deg_s"][0] > 0
+
+
+def test_bad_grids_are_rejected_with_a_message() -> None:
+    with pytest.raises(hill.HillError, match=r"unknown sweep parameter 'q_flx'; did you mean 'q_flex'\?"):
+        hill.sweep_arm({"q_flx": [0.5]})
+    with pytest.raises(hill.HillError, match="ragged sweep"):
+        hill.sweep_arm({"q_flex": [0.5, 0.6], "I": [0.05]})
+    with pytest.raises(hill.HillError, match="ragged sweep"):
+        hill.sweep_arm([{"q_flex": 0.5}, {"I": 0.05}])
+    with pytest.raises(hill.HillError, match="empty sweep"):
+        hill.sweep_arm({"q_flex": []})
+    with pytest.raises(hill.HillError, match="empty sweep"):
+        hill.sweep_arm([])
+    with pytest.raises(hill.HillError, match="unknown model"):
+        hill.sweep_arm({"q_flex": [0.5]}, model="hill")
+    with pytest.raises(hill.HillError, match="threads"):
+        hill.sweep_arm({"q_flex": [0.5]}, threads=0)
+
+
+def test_dask_local_cluster_returns_exactly_the_local_result() -> None:
+    distributed = pytest.importorskip("distributed")
+    import hill.dask
+
+    runs = grid()
+    local = hill.sweep_arm(runs, threads=1)
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    try:
+        with distributed.Client(cluster) as client:
+            for partitions in (1, 3, 9, 20):
+                remote = hill.dask.sweep_arm(runs, client=client, partitions=partitions, threads=1)
+                assert list(remote) == list(local)
+                for k in local:
+                    np.testing.assert_array_equal(remote[k], local[k], err_msg=f"{k}, {partitions}")
+            default = hill.dask.sweep_arm(runs, client=client)
+            np.testing.assert_array_equal(default["omega_max_deg_s"], local["omega_max_deg_s"])
+    finally:
+        cluster.close()
+    assert cluster.status.name == "closed"
