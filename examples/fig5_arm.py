@@ -20,7 +20,7 @@ import numpy as np  # noqa: E402
 
 import hill  # noqa: E402
 
-PAPER = {"haeufle2014": (0.29, 868.0), "previous": (0.5, 572.0)}
+PAPER = hill.PAPER  # model -> (t_reach in s, omega_max in deg/s), paper section 3
 
 
 def output_dir() -> Path:

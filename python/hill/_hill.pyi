@@ -25,6 +25,7 @@ __all__ = [
     "BRANCH_CONCENTRIC",
     "BRANCH_ECCENTRIC",
     "MODELS",
+    "PAPER",
     "ACTIVATIONS",
     "__version__",
 ]
@@ -38,6 +39,8 @@ FLAG_ECCENTRIC_ROOT_NEGATIVE: int
 BRANCH_CONCENTRIC: int
 BRANCH_ECCENTRIC: int
 MODELS: tuple[str, ...]
+PAPER: dict[str, tuple[float, float]]
+"""The paper's section-3 figures per model: (t_reach in s, omega_max in deg/s)."""
 ACTIVATIONS: tuple[str, ...]
 
 class HillError(ValueError): ...

@@ -48,6 +48,11 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MODELS", pyo3::types::PyTuple::new(py, models)?)?;
     let acts: Vec<&str> = ActivationModel::ALL.iter().map(|a| a.name()).collect();
     m.add("ACTIVATIONS", pyo3::types::PyTuple::new(py, acts)?)?;
+    let paper = pyo3::types::PyDict::new(py);
+    for (v, t_reach, omega_max) in hill_core::arm::PAPER {
+        paper.set_item(v.name(), (t_reach, omega_max))?;
+    }
+    m.add("PAPER", paper)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
