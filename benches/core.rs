@@ -13,24 +13,8 @@ fn states() -> [(&'static str, MtcInput); 2] {
     let m = MuscleParams::flexor_2014().validate().unwrap();
     let l_ce = m.equilibrium_l_ce(0.264, 0.5).unwrap();
     [
-        (
-            "concentric",
-            MtcInput {
-                l_ce,
-                l_mtc: 0.264,
-                dot_l_mtc: -0.3,
-                q: 0.5,
-            },
-        ),
-        (
-            "eccentric",
-            MtcInput {
-                l_ce,
-                l_mtc: 0.264,
-                dot_l_mtc: 0.3,
-                q: 0.5,
-            },
-        ),
+        ("concentric", MtcInput { l_ce, l_mtc: 0.264, dot_l_mtc: -0.3, q: 0.5 }),
+        ("eccentric", MtcInput { l_ce, l_mtc: 0.264, dot_l_mtc: 0.3, q: 0.5 }),
     ]
 }
 
@@ -66,11 +50,7 @@ impl Batch {
             input[2].push(2.0 * x - 1.0);
             input[3].push(0.05 + 0.9 * x);
         }
-        Batch {
-            input,
-            out: std::array::from_fn(|_| vec![0.0; n]),
-            bytes: [vec![0; n], vec![0; n]],
-        }
+        Batch { input, out: std::array::from_fn(|_| vec![0.0; n]), bytes: [vec![0; n], vec![0; n]] }
     }
 
     fn split(&mut self) -> (Inputs<'_>, Outputs<'_>) {
@@ -78,23 +58,8 @@ impl Batch {
         let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut self.out;
         let [branch, flags] = &mut self.bytes;
         (
-            Inputs {
-                l_ce,
-                l_mtc,
-                dot_l_mtc,
-                q,
-            },
-            Outputs {
-                dot_l_ce,
-                f_mtc,
-                f_see,
-                f_pee,
-                f_isom,
-                f_ce,
-                f_sde,
-                branch,
-                flags,
-            },
+            Inputs { l_ce, l_mtc, dot_l_mtc, q },
+            Outputs { dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags },
         )
     }
 }
@@ -138,11 +103,7 @@ fn arm(c: &mut Criterion) {
         let model = ArmScenario::default().model(variant).unwrap();
         group.bench_function(variant.name(), |b| {
             b.iter(|| {
-                model.simulate(
-                    black_box(Tolerances::default()),
-                    SampleTimes::Steps,
-                    &mut |_| {},
-                )
+                model.simulate(black_box(Tolerances::default()), SampleTimes::Steps, &mut |_| {})
             })
         });
     }

@@ -12,9 +12,8 @@ use crate::output::{Json, emit, num};
 use crate::plot::{self, Line, Panel};
 
 /// Per-muscle series columns (JSON keys and CSV headers get a `flexor_`/`extensor_` prefix).
-const MUSCLE_COLUMNS: [&str; 8] = [
-    "l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q",
-];
+const MUSCLE_COLUMNS: [&str; 8] =
+    ["l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q"];
 
 /// Most samples `--dt` may ask for per run.
 const MAX_GRID: f64 = 1e7;
@@ -25,15 +24,10 @@ const MAX_GRID: f64 = 1e7;
 /// Bad options or parameters (exit 2), a failed integration (exit 1), write errors.
 pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.series && args.format == ArmFormat::Table {
-        return Err(CliError::Usage(
-            "--series needs --format csv or --format json".into(),
-        ));
+        return Err(CliError::Usage("--series needs --format csv or --format json".into()));
     }
     let scenario = scenario(args)?;
-    let tol = Tolerances {
-        rtol: args.rtol,
-        atol: args.atol,
-    };
+    let tol = Tolerances { rtol: args.rtol, atol: args.atol };
     let grid = args.dt.map(|dt| grid(dt, scenario.arm.t_end)).transpose()?;
     let keep = args.series || args.plot.is_some();
     let runs = args
@@ -92,17 +86,12 @@ fn simulate(
         return Ok(model.run(tol, grid)?);
     }
     let summary = model.simulate(tol, SampleTimes::Steps, &mut |_| {})?;
-    Ok(Run {
-        summary,
-        samples: Vec::new(),
-    })
+    Ok(Run { summary, samples: Vec::new() })
 }
 
 fn muscle_values(m: &MuscleSample) -> [f64; 8] {
     let o = &m.mtc;
-    [
-        m.l_ce, o.dot_l_ce, o.f_mtc, o.f_ce, o.f_see, o.f_pee, o.f_sde, m.q,
-    ]
+    [m.l_ce, o.dot_l_ce, o.f_mtc, o.f_ce, o.f_see, o.f_pee, o.f_sde, m.q]
 }
 
 /// One cell of the time series: a number or a branch name.
@@ -190,13 +179,7 @@ fn table(runs: &[Run]) -> String {
             .iter()
             .zip(&widths)
             .enumerate()
-            .map(|(i, (c, &w))| {
-                if i == 0 {
-                    format!("{c:<w$}")
-                } else {
-                    format!("{c:>w$}")
-                }
-            })
+            .map(|(i, (c, &w))| if i == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") })
             .collect();
         let _ = writeln!(s, "{}", line.join("  ").trim_end());
     }
@@ -205,9 +188,8 @@ fn table(runs: &[Run]) -> String {
 }
 
 fn table_row(s: &Summary) -> Vec<String> {
-    let (p_reach, p_omega) = paper(s.model).map_or(("—".into(), "—".into()), |(t, w)| {
-        (format!("{t}"), format!("{w}"))
-    });
+    let (p_reach, p_omega) = paper(s.model)
+        .map_or(("—".into(), "—".into()), |(t, w)| (format!("{t}"), format!("{w}")));
     vec![
         s.model.name().to_owned(),
         s.t_reach_s.map_or("never".into(), |t| format!("{t:.4}")),
@@ -304,10 +286,7 @@ fn series_json(samples: &[Sample]) -> Json {
         });
         Json::Arr(cells.collect())
     };
-    let fields = series_columns()
-        .into_iter()
-        .enumerate()
-        .map(|(i, name)| (name, column(i)));
+    let fields = series_columns().into_iter().enumerate().map(|(i, name)| (name, column(i)));
     Json::Obj(fields.collect())
 }
 
@@ -347,11 +326,7 @@ fn lines(
 
 /// Return the Fig. 5 look-alike: angle (with φ_des), angular velocity, both MTC forces.
 fn figure(runs: &[Run], phi_des: f64) -> String {
-    let t_max = runs
-        .iter()
-        .flat_map(|r| r.samples.last())
-        .map(|s| s.t)
-        .fold(0.0, f64::max);
+    let t_max = runs.iter().flat_map(|r| r.samples.last()).map(|s| s.t).fold(0.0, f64::max);
     let mut angle = lines(runs, str::to_owned, false, |s| s.phi_deg);
     angle.push(Line {
         label: format!("φ_des = {phi_des}°"),
@@ -360,18 +335,8 @@ fn figure(runs: &[Run], phi_des: f64) -> String {
         points: vec![(0.0, phi_des), (t_max, phi_des)],
     });
     let omega = lines(runs, str::to_owned, false, |s| s.omega_deg_s);
-    let mut forces = lines(
-        runs,
-        |m| format!("flexor, {m}"),
-        false,
-        |s| s.muscles[0].mtc.f_mtc,
-    );
-    forces.extend(lines(
-        runs,
-        |m| format!("extensor, {m}"),
-        true,
-        |s| s.muscles[1].mtc.f_mtc,
-    ));
+    let mut forces = lines(runs, |m| format!("flexor, {m}"), false, |s| s.muscles[0].mtc.f_mtc);
+    forces.extend(lines(runs, |m| format!("extensor, {m}"), true, |s| s.muscles[1].mtc.f_mtc));
     let panel = |title: &str, y_label: &str, lines| Panel {
         title: title.into(),
         x_label: "t (s)".into(),
@@ -383,11 +348,7 @@ fn figure(runs: &[Run], phi_des: f64) -> String {
         panel("Angular velocity", "φ̇ (°/s)", omega),
         panel("MTC forces", "F_MTC (N)", forces),
     ];
-    plot::figure(
-        "Elbow-arm scenario (cf. Haeufle et al. 2014, Fig. 5)",
-        &panels,
-        1,
-    )
+    plot::figure("Elbow-arm scenario (cf. Haeufle et al. 2014, Fig. 5)", &panels, 1)
 }
 
 #[cfg(test)]

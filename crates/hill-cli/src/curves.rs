@@ -28,17 +28,9 @@ pub fn run(args: &CurvesArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let q = HillError::check_input("q", args.q, Allowed::Closed(p.q_0, 1.0))?;
     let l_ce =
         HillError::check_input("l_CE", args.l_ce.unwrap_or(p.l_ce_opt), Allowed::Above(0.0))?;
-    let ctx = Ctx {
-        m: &m,
-        q,
-        l_ce,
-        n: args.points as usize,
-    };
+    let ctx = Ctx { m: &m, q, l_ce, n: args.points as usize };
     let curves = args.curve.map_or(ALL.to_vec(), |c| vec![c]);
-    let tables = curves
-        .iter()
-        .map(|&c| ctx.table(c))
-        .collect::<Result<Vec<_>, _>>()?;
+    let tables = curves.iter().map(|&c| ctx.table(c)).collect::<Result<Vec<_>, _>>()?;
     match &args.plot {
         Some(path) => {
             let panels: Vec<Panel> = tables.iter().map(CurveTable::panel).collect();
@@ -46,11 +38,7 @@ pub fn run(args: &CurvesArgs, out: &mut dyn Write) -> Result<(), CliError> {
                 "{} element curves (cf. Haeufle et al. 2014, Figs. 2–4)",
                 args.muscle.name()
             );
-            emit(
-                Some(path),
-                out,
-                &plot::figure(&title, &panels, panels.len().min(2)),
-            )
+            emit(Some(path), out, &plot::figure(&title, &panels, panels.len().min(2)))
         }
         None => emit(args.output.as_deref(), out, &tables[0].csv()),
     }
@@ -92,12 +80,7 @@ impl CurveTable {
             label: c.label.into(),
             color: c.color,
             dashed: c.dashed,
-            points: self
-                .x
-                .iter()
-                .copied()
-                .zip(c.values.iter().copied())
-                .collect(),
+            points: self.x.iter().copied().zip(c.values.iter().copied()).collect(),
         });
         Panel {
             title: self.title.clone(),
@@ -122,23 +105,14 @@ fn column(
     color: &'static str,
     values: Vec<f64>,
 ) -> Column {
-    Column {
-        name,
-        label,
-        color,
-        dashed: false,
-        plotted: true,
-        values,
-    }
+    Column { name, label, color, dashed: false, plotted: true, values }
 }
 
 impl Ctx<'_> {
     /// Return `n` evenly spaced values from `lo` to `hi`.
     fn span(&self, lo: f64, hi: f64) -> Vec<f64> {
         let last = (self.n - 1) as f64;
-        (0..self.n)
-            .map(|i| lo + (hi - lo) * i as f64 / last)
-            .collect()
+        (0..self.n).map(|i| lo + (hi - lo) * i as f64 / last).collect()
     }
 
     fn table(&self, curve: Curve) -> Result<CurveTable, CliError> {
@@ -159,10 +133,7 @@ impl Ctx<'_> {
 
     fn concentric(&self, l_ce: f64) -> (f64, HillParameters) {
         let f_isom = force_length::f_isom(self.m, l_ce);
-        (
-            f_isom,
-            force_velocity::concentric(self.m, l_ce, f_isom, self.q),
-        )
+        (f_isom, force_velocity::concentric(self.m, l_ce, f_isom, self.q))
     }
 
     fn force_length(&self) -> CurveTable {
@@ -173,10 +144,7 @@ impl Ctx<'_> {
             let (f, hill) = self.concentric(l);
             force_velocity::force(self.m, hill, f, self.q, 0.0)
         });
-        let f_pee = x
-            .iter()
-            .map(|&l| parallel_elastic::force(self.m, l))
-            .collect();
+        let f_pee = x.iter().map(|&l| parallel_elastic::force(self.m, l)).collect();
         let mut isom = column("F_isom", "F_isom", plot::GREY, f_isom);
         isom.plotted = false;
         CurveTable {
@@ -200,39 +168,24 @@ impl Ctx<'_> {
         let v_max = scale * self.q * f_isom / conc.a_rel;
         let x = self.span(-v_max, 0.5 * scale);
         let force = |hill, v| force_velocity::force(self.m, hill, f_isom, self.q, v);
-        let f2014 = x
-            .iter()
-            .map(|&v| force(if v > 0.0 { ecc } else { conc }, v))
-            .collect();
+        let f2014 = x.iter().map(|&v| force(if v > 0.0 { ecc } else { conc }, v)).collect();
         let previous = x.iter().map(|&v| force(conc, v)).collect();
         let mut prev = column("F_CE_previous", "previous model", plot::RED, previous);
         prev.dashed = true;
         CurveTable {
-            title: format!(
-                "Force–velocity, l_CE = {} m, q = {} (Eq. 3, 8)",
-                self.l_ce, self.q
-            ),
+            title: format!("Force–velocity, l_CE = {} m, q = {} (Eq. 3, 8)", self.l_ce, self.q),
             x_name: "dot_l_CE",
             x_label: "l̇_CE (m/s)",
             y_label: "F_CE (N)",
-            columns: vec![
-                column("F_CE_haeufle2014", "2014 model", plot::BLUE, f2014),
-                prev,
-            ],
+            columns: vec![column("F_CE_haeufle2014", "2014 model", plot::BLUE, f2014), prev],
             x,
         }
     }
 
     fn pee(&self) -> CurveTable {
         let p = self.m.params();
-        let x = self.span(
-            (p.l_pee0_rel - 0.1) * p.l_ce_opt,
-            (1.1 + p.delta_w_des) * p.l_ce_opt,
-        );
-        let f = x
-            .iter()
-            .map(|&l| parallel_elastic::force(self.m, l))
-            .collect();
+        let x = self.span((p.l_pee0_rel - 0.1) * p.l_ce_opt, (1.1 + p.delta_w_des) * p.l_ce_opt);
+        let f = x.iter().map(|&l| parallel_elastic::force(self.m, l)).collect();
         CurveTable {
             title: "Parallel elastic element (Eq. 12)".into(),
             x_name: "l_CE",
@@ -245,14 +198,9 @@ impl Ctx<'_> {
 
     fn see(&self) -> CurveTable {
         let p = self.m.params();
-        let x = self.span(
-            0.99 * p.l_see0,
-            (1.0 + p.delta_u_see_nll + 2.0 * p.delta_u_see_l) * p.l_see0,
-        );
-        let f = x
-            .iter()
-            .map(|&l| serial_elastic::force(self.m, l))
-            .collect();
+        let x = self
+            .span(0.99 * p.l_see0, (1.0 + p.delta_u_see_nll + 2.0 * p.delta_u_see_l) * p.l_see0);
+        let f = x.iter().map(|&l| serial_elastic::force(self.m, l)).collect();
         CurveTable {
             title: "Serial elastic element (Eq. 14)".into(),
             x_name: "l_SEE",
@@ -267,10 +215,7 @@ impl Ctx<'_> {
     /// with `F_CE + F_PEE = F_MTC` (the force balance, Eq. 1).
     fn sde(&self) -> CurveTable {
         let x = self.span(0.0, self.m.params().f_max);
-        let d = x
-            .iter()
-            .map(|&f| serial_damping::force(self.m, f, 0.0, 1.0, 0.0))
-            .collect();
+        let d = x.iter().map(|&f| serial_damping::force(self.m, f, 0.0, 1.0, 0.0)).collect();
         CurveTable {
             title: "Serial damping element (Eq. 13)".into(),
             x_name: "F_MTC",

@@ -71,8 +71,7 @@ impl CliError {
 }
 
 fn name(path: &Option<PathBuf>, default: &str) -> String {
-    path.as_ref()
-        .map_or(default.to_owned(), |p| p.display().to_string())
+    path.as_ref().map_or(default.to_owned(), |p| p.display().to_string())
 }
 
 impl fmt::Display for CliError {
@@ -86,16 +85,12 @@ impl fmt::Display for CliError {
                 write!(f, "cannot write {}: {source}", name(path, "stdout"))
             }
             CliError::Csv { line, message } => write!(f, "line {line}: {message}"),
-            CliError::Grid {
-                path,
-                line: Some(line),
-                message,
-            } => write!(f, "{}: line {line}: {message}", path.display()),
-            CliError::Grid {
-                path,
-                line: None,
-                message,
-            } => write!(f, "{}: {message}", path.display()),
+            CliError::Grid { path, line: Some(line), message } => {
+                write!(f, "{}: line {line}: {message}", path.display())
+            }
+            CliError::Grid { path, line: None, message } => {
+                write!(f, "{}: {message}", path.display())
+            }
             CliError::Usage(m) | CliError::NonFinite(m) => write!(f, "{m}"),
             CliError::Model(e) => write!(f, "{e}"),
             CliError::Arm(e) => write!(f, "{e}"),
@@ -128,9 +123,5 @@ impl From<ArmError> for CliError {
 /// # Errors
 /// [`CliError::NonFinite`].
 pub fn finite(what: impl FnOnce() -> String, x: f64) -> Result<f64, CliError> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(CliError::NonFinite(format!("{} is {x}", what())))
-    }
+    if x.is_finite() { Ok(x) } else { Err(CliError::NonFinite(format!("{} is {x}", what()))) }
 }

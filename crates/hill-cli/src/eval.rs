@@ -16,9 +16,8 @@ const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
 /// The optional muscle column.
 const MUSCLE: &str = "muscle";
 /// The output columns, after the input columns.
-const OUTPUTS: [&str; 9] = [
-    "F_MTC", "dot_l_CE", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE", "branch", "flags",
-];
+const OUTPUTS: [&str; 9] =
+    ["F_MTC", "dot_l_CE", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE", "branch", "flags"];
 
 /// Run `hill eval`.
 ///
@@ -166,12 +165,7 @@ fn evaluate_parallel(
     let (l_ce, l_mtc) = (column(|i| i.l_ce), column(|i| i.l_mtc));
     let (dot_l_mtc, q) = (column(|i| i.dot_l_mtc), column(|i| i.q));
     let which: Vec<u32> = rows.iter().map(|r| r.muscle as u32).collect();
-    let inputs = batch::Inputs {
-        l_ce: &l_ce,
-        l_mtc: &l_mtc,
-        dot_l_mtc: &dot_l_mtc,
-        q: &q,
-    };
+    let inputs = batch::Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
     let mut cols = [(); 7].map(|()| vec![0.0; n]);
     let (mut branch, mut flags) = (vec![0u8; n], vec![0u8; n]);
     let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut cols;
@@ -204,11 +198,7 @@ fn evaluate_parallel(
             f_isom: f_isom[i],
             f_ce: f_ce[i],
             f_sde: f_sde[i],
-            branch: if branch[i] == 1 {
-                Branch::Eccentric
-            } else {
-                Branch::Concentric
-            },
+            branch: if branch[i] == 1 { Branch::Eccentric } else { Branch::Concentric },
             flags: Flags::from_bits_truncate(flags[i]),
         })
         .collect();
@@ -223,10 +213,7 @@ fn parse_header(line: usize, text: &str) -> Result<Header, CliError> {
             let hint = hill_io::closest(n, known.clone())
                 .map_or(String::new(), |k| format!("; did you mean `{k}`?"));
             let all = known.clone().collect::<Vec<_>>().join(", ");
-            return Err(csv_error(
-                line,
-                format!("unknown column `{n}`{hint} (columns: {all})"),
-            ));
+            return Err(csv_error(line, format!("unknown column `{n}`{hint} (columns: {all})")));
         }
         if names[..i].contains(n) {
             return Err(csv_error(line, format!("column `{n}` appears twice")));
@@ -246,11 +233,7 @@ fn parse_header(line: usize, text: &str) -> Result<Header, CliError> {
         })?;
     }
     let muscle = find(MUSCLE);
-    Ok(Header {
-        names,
-        inputs,
-        muscle,
-    })
+    Ok(Header { names, inputs, muscle })
 }
 
 /// One parsed input row, not yet evaluated.
@@ -265,11 +248,8 @@ struct Parsed {
 fn parse_row(h: &Header, line: usize, text: &str) -> Result<Parsed, CliError> {
     let fields: Vec<String> = text.split(',').map(|f| f.trim().to_owned()).collect();
     if fields.len() != h.names.len() {
-        let msg = format!(
-            "expected {} fields as in the header, found {}",
-            h.names.len(),
-            fields.len()
-        );
+        let msg =
+            format!("expected {} fields as in the header, found {}", h.names.len(), fields.len());
         return Err(csv_error(line, msg));
     }
     let value = |c: usize| {
@@ -277,12 +257,7 @@ fn parse_row(h: &Header, line: usize, text: &str) -> Result<Parsed, CliError> {
         f.parse::<f64>()
             .map_err(|_| csv_error(line, format!("`{}` = `{f}` is not a number", INPUTS[c])))
     };
-    let input = MtcInput {
-        l_ce: value(0)?,
-        l_mtc: value(1)?,
-        dot_l_mtc: value(2)?,
-        q: value(3)?,
-    };
+    let input = MtcInput { l_ce: value(0)?, l_mtc: value(1)?, dot_l_mtc: value(2)?, q: value(3)? };
     let muscle = match h.muscle.map(|i| fields[i].as_str()) {
         None | Some("flexor") => 0,
         Some("extensor") => 1,
@@ -293,18 +268,11 @@ fn parse_row(h: &Header, line: usize, text: &str) -> Result<Parsed, CliError> {
             ));
         }
     };
-    Ok(Parsed {
-        line,
-        fields,
-        input,
-        muscle,
-    })
+    Ok(Parsed { line, fields, input, muscle })
 }
 
 fn numbers(o: &MtcOutput) -> [f64; 7] {
-    [
-        o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde,
-    ]
+    [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde]
 }
 
 impl Table {
@@ -313,12 +281,7 @@ impl Table {
         for r in &self.rows {
             let values: Vec<String> = numbers(&r.out).into_iter().map(num).collect();
             let (branch, flags) = (r.out.branch.name(), r.out.flags);
-            let _ = writeln!(
-                s,
-                "{},{},{branch},{flags}",
-                r.fields.join(","),
-                values.join(",")
-            );
+            let _ = writeln!(s, "{},{},{branch},{flags}", r.fields.join(","), values.join(","));
         }
         s
     }
@@ -330,11 +293,7 @@ impl Table {
             let outputs = OUTPUTS.iter().zip(numbers(&r.out));
             let mut fields = vec![("line".to_owned(), Json::Int(r.line as u64))];
             fields.push((MUSCLE.into(), Json::Str(r.muscle.into())));
-            fields.extend(
-                inputs
-                    .chain(outputs)
-                    .map(|(k, x)| ((*k).to_owned(), Json::Num(x))),
-            );
+            fields.extend(inputs.chain(outputs).map(|(k, x)| ((*k).to_owned(), Json::Num(x))));
             fields.push(("branch".into(), Json::Str(r.out.branch.name().into())));
             fields.push(("flags".into(), Json::Str(r.out.flags.to_string())));
             Json::Obj(fields)
@@ -365,21 +324,12 @@ mod tests {
     #[test]
     fn header_errors_name_the_column() {
         let m = muscles();
-        let e = evaluate("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1)
-            .err()
-            .unwrap();
+        let e =
+            evaluate("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
         assert!(e.to_string().contains("did you mean `l_CE`?"), "{e}");
-        let e = evaluate("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1)
-            .err()
-            .unwrap();
-        assert!(
-            e.to_string()
-                .starts_with("line 3: missing column `dot_l_MTC`"),
-            "{e}"
-        );
-        let e = evaluate("", &m, ModelVariant::Haeufle2014, 1)
-            .err()
-            .unwrap();
+        let e = evaluate("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
+        assert!(e.to_string().starts_with("line 3: missing column `dot_l_MTC`"), "{e}");
+        let e = evaluate("", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
         assert_eq!(csv_line(e), 1);
     }
 
@@ -387,9 +337,7 @@ mod tests {
     fn rows_keep_their_line_numbers_and_columns_any_order() {
         let text =
             "q,muscle,l_MTC,l_CE,dot_l_MTC\n\n0.5,extensor,0.28,0.09,0\n0.5,flexor,0.264,x,0\n";
-        let e = evaluate(text, &muscles(), ModelVariant::Previous, 1)
-            .err()
-            .unwrap();
+        let e = evaluate(text, &muscles(), ModelVariant::Previous, 1).err().unwrap();
         assert_eq!(csv_line(e), 4);
         let t = evaluate(
             &text[..text.rfind("0.5,flexor").unwrap()],

@@ -66,13 +66,7 @@ impl Json {
             Json::Str(t) => quote(s, t),
             Json::Arr(items) => {
                 let one_line = items.iter().all(Json::is_scalar);
-                container(
-                    s,
-                    indent,
-                    ('[', ']'),
-                    one_line,
-                    items.iter().map(|v| (None, v)),
-                );
+                container(s, indent, ('[', ']'), one_line, items.iter().map(|v| (None, v)));
             }
             Json::Obj(fields) => {
                 let one_line = fields.iter().all(|(_, v)| v.is_scalar());
@@ -141,10 +135,7 @@ pub fn emit(path: Option<&Path>, out: &mut dyn Write, text: &str) -> Result<(), 
         Some(p) => std::fs::write(p, text),
         None => out.write_all(text.as_bytes()).and_then(|()| out.flush()),
     };
-    result.map_err(|source| CliError::Write {
-        path: path.map(Path::to_path_buf),
-        source,
-    })
+    result.map_err(|source| CliError::Write { path: path.map(Path::to_path_buf), source })
 }
 
 #[cfg(test)]

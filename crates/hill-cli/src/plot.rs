@@ -59,10 +59,7 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize) -> String {
     );
     text(&mut s, w / 2.0, 22.0, "middle", 15.0, title, "");
     for (i, p) in panels.iter().enumerate() {
-        let (x0, y0) = (
-            PANEL_W * (i % columns) as f64,
-            TITLE_H + PANEL_H * (i / columns) as f64,
-        );
+        let (x0, y0) = (PANEL_W * (i % columns) as f64, TITLE_H + PANEL_H * (i / columns) as f64);
         panel(&mut s, i, p, x0, y0);
     }
     s.push_str("</svg>\n");
@@ -81,27 +78,18 @@ impl Frame {
     fn at(&self, x: f64, y: f64) -> (f64, f64) {
         let fx = (x - self.x.0) / (self.x.1 - self.x.0);
         let fy = (y - self.y.0) / (self.y.1 - self.y.0);
-        (
-            self.px.0 + fx * (self.px.1 - self.px.0),
-            self.py.1 - fy * (self.py.1 - self.py.0),
-        )
+        (self.px.0 + fx * (self.px.1 - self.px.0), self.py.1 - fy * (self.py.1 - self.py.0))
     }
 }
 
 fn panel(s: &mut String, index: usize, p: &Panel, x0: f64, y0: f64) {
     let pts = || {
-        p.lines
-            .iter()
-            .flat_map(|l| l.points.iter())
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
+        p.lines.iter().flat_map(|l| l.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite())
     };
     let x = padded(range(pts().map(|q| q.0)), 0.0);
     let yr = padded(range(pts().map(|q| q.1)), 0.0);
     let (ystep, _) = ticks(yr);
-    let y = (
-        (yr.0 / ystep + 1e-9).floor() * ystep,
-        (yr.1 / ystep - 1e-9).ceil() * ystep,
-    );
+    let y = ((yr.0 / ystep + 1e-9).floor() * ystep, (yr.1 / ystep - 1e-9).ceil() * ystep);
     let f = Frame {
         x,
         y: padded(y, 0.03),
@@ -109,10 +97,7 @@ fn panel(s: &mut String, index: usize, p: &Panel, x0: f64, y0: f64) {
         py: (y0 + TOP, y0 + PANEL_H - BOTTOM),
     };
     axes(s, index, p, &f);
-    let _ = writeln!(
-        s,
-        "<g clip-path=\"url(#clip{index})\" fill=\"none\" stroke-width=\"1.6\">"
-    );
+    let _ = writeln!(s, "<g clip-path=\"url(#clip{index})\" fill=\"none\" stroke-width=\"1.6\">");
     for l in &p.lines {
         polyline(s, l, &f);
     }
@@ -150,15 +135,7 @@ fn axes(s: &mut String, index: usize, p: &Panel, f: &Frame) {
         );
         text(s, l - 8.0, py + 4.0, "end", 11.0, &tick_label(v, ystep), "");
     }
-    text(
-        s,
-        (l + r) / 2.0,
-        t - 9.0,
-        "middle",
-        13.0,
-        &p.title,
-        "font-weight=\"bold\"",
-    );
+    text(s, (l + r) / 2.0, t - 9.0, "middle", 13.0, &p.title, "font-weight=\"bold\"");
     text(s, (l + r) / 2.0, b + 36.0, "middle", 12.0, &p.x_label, "");
     let (cx, cy) = (l - 58.0, (t + b) / 2.0);
     let rot = format!("transform=\"rotate(-90 {cx:.2} {cy:.2})\"");
@@ -174,20 +151,12 @@ fn tick_line(s: &mut String, x1: f64, y1: f64, x2: f64, y2: f64) {
 
 fn polyline(s: &mut String, l: &Line, f: &Frame) {
     let mut d = String::new();
-    for (i, &(x, y)) in l
-        .points
-        .iter()
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
-        .enumerate()
+    for (i, &(x, y)) in l.points.iter().filter(|(x, y)| x.is_finite() && y.is_finite()).enumerate()
     {
         let (px, py) = f.at(x, y);
         let _ = write!(d, "{}{px:.2},{py:.2}", if i == 0 { "M" } else { " L" });
     }
-    let dash = if l.dashed {
-        " stroke-dasharray=\"7 4\""
-    } else {
-        ""
-    };
+    let dash = if l.dashed { " stroke-dasharray=\"7 4\"" } else { "" };
     let _ = writeln!(s, "<path d=\"{d}\" stroke=\"{}\"{dash}/>", l.color);
 }
 
@@ -196,15 +165,8 @@ fn legend(s: &mut String, lines: &[Line], f: &Frame) {
     if labelled.is_empty() {
         return;
     }
-    let chars = labelled
-        .iter()
-        .map(|l| l.label.chars().count())
-        .max()
-        .unwrap_or(0);
-    let (w, h) = (
-        40.0 + 6.5 * chars as f64,
-        8.0 + 16.0 * labelled.len() as f64,
-    );
+    let chars = labelled.iter().map(|l| l.label.chars().count()).max().unwrap_or(0);
+    let (w, h) = (40.0 + 6.5 * chars as f64, 8.0 + 16.0 * labelled.len() as f64);
     let (x, y) = legend_corner(lines, f, w, h);
     let _ = writeln!(
         s,
@@ -213,11 +175,7 @@ fn legend(s: &mut String, lines: &[Line], f: &Frame) {
     );
     for (i, l) in labelled.iter().enumerate() {
         let ly = y + 12.0 + 16.0 * i as f64;
-        let dash = if l.dashed {
-            " stroke-dasharray=\"7 4\""
-        } else {
-            ""
-        };
+        let dash = if l.dashed { " stroke-dasharray=\"7 4\"" } else { "" };
         let _ = writeln!(
             s,
             "<line x1=\"{:.2}\" y1=\"{ly:.2}\" x2=\"{:.2}\" y2=\"{ly:.2}\" stroke=\"{}\" stroke-width=\"1.6\"{dash}/>",
@@ -231,22 +189,14 @@ fn legend(s: &mut String, lines: &[Line], f: &Frame) {
 
 /// Return the top-left pixel of the legend box: the inner corner covering fewest data points.
 fn legend_corner(lines: &[Line], f: &Frame, w: f64, h: f64) -> (f64, f64) {
-    let (l, r, t, b) = (
-        f.px.0 + 6.0,
-        f.px.1 - w - 6.0,
-        f.py.0 + 6.0,
-        f.py.1 - h - 6.0,
-    );
+    let (l, r, t, b) = (f.px.0 + 6.0, f.px.1 - w - 6.0, f.py.0 + 6.0, f.py.1 - h - 6.0);
     let covered = |(x, y): (f64, f64)| {
         let pts = lines.iter().flat_map(|line| line.points.iter());
         pts.map(|&(px, py)| f.at(px, py))
             .filter(|&(px, py)| (x..=x + w).contains(&px) && (y..=y + h).contains(&py))
             .count()
     };
-    [(r, t), (l, t), (r, b), (l, b)]
-        .into_iter()
-        .min_by_key(|&c| covered(c))
-        .unwrap_or((r, t))
+    [(r, t), (l, t), (r, b), (l, b)].into_iter().min_by_key(|&c| covered(c)).unwrap_or((r, t))
 }
 
 fn text(s: &mut String, x: f64, y: f64, anchor: &str, size: f64, body: &str, extra: &str) {
@@ -258,16 +208,13 @@ fn text(s: &mut String, x: f64, y: f64, anchor: &str, size: f64, body: &str, ext
 }
 
 fn escape(t: &str) -> String {
-    t.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// Return `(min, max)` of `values`, `(0, 1)` when there are none.
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(v), b.max(v))
-    });
+    let (lo, hi) =
+        values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if lo.is_finite() { (lo, hi) } else { (0.0, 1.0) }
 }
 
@@ -299,10 +246,7 @@ pub fn ticks((lo, hi): (f64, f64)) -> (f64, Vec<f64>) {
 fn tick_label(v: f64, step: f64) -> String {
     let decimals = (-step.log10().floor()).max(0.0) as usize;
     let s = format!("{v:.decimals$}");
-    if s.trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
         s.trim_start_matches('-').to_owned()
     } else {
         s

@@ -53,10 +53,7 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let grid = Grid::load(&args.grid)?;
     let base = crate::load_scenario(args.params.as_deref())?;
     let variant: ModelVariant = args.model.into();
-    let tol = Tolerances {
-        rtol: args.rtol,
-        atol: args.atol,
-    };
+    let tol = Tolerances { rtol: args.rtol, atol: args.atol };
     let threads = args.threads.map_or_else(
         || std::thread::available_parallelism().map_or(1, NonZeroUsize::get),
         |n| n as usize,
@@ -84,11 +81,9 @@ fn run_all(
     if let Ok(style) =
         ProgressStyle::with_template("{wide_bar} {human_pos}/{human_len} runs  {rate}  eta {eta}")
     {
-        bar.set_style(
-            style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.0} runs/s", s.per_sec());
-            }),
-        );
+        bar.set_style(style.with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+            let _ = write!(w, "{:.0} runs/s", s.per_sec());
+        }));
     }
     let start = Instant::now();
     let mut shown = false;
@@ -99,9 +94,7 @@ fn run_all(
         for i in first..(first + chunk).min(n) {
             scenarios.push(grid.scenario(base, i)?);
         }
-        results.extend(hill_core::sweep::sweep_parallel(
-            &scenarios, variant, tol, threads,
-        ));
+        results.extend(hill_core::sweep::sweep_parallel(&scenarios, variant, tol, threads));
         if !shown && start.elapsed() >= SHOW_PROGRESS_AFTER {
             shown = true;
             bar.set_draw_target(ProgressDrawTarget::stderr());
@@ -152,10 +145,7 @@ enum Runs {
 impl Grid {
     /// Read the grid file at `path` (`.toml` or `.csv`).
     fn load(path: &Path) -> Result<Grid, CliError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         let parse = match ext.as_deref() {
             Some("toml") => parse_toml,
             Some("csv") => parse_csv,
@@ -166,10 +156,8 @@ impl Grid {
                 )));
             }
         };
-        let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
-            path: Some(path.to_path_buf()),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| CliError::Read { path: Some(path.to_path_buf()), source })?;
         parse(&text).map_err(|(line, message)| CliError::Grid {
             path: path.to_path_buf(),
             line,
@@ -215,11 +203,7 @@ type GridError = (Option<usize>, String);
 
 /// Check that `name` is a parameter [`ArmScenario::set`] knows.
 fn check_name(name: &str) -> Result<(), String> {
-    if ArmScenario::default().set(name, 0.0).is_ok() {
-        Ok(())
-    } else {
-        Err(unknown(name))
-    }
+    if ArmScenario::default().set(name, 0.0).is_ok() { Ok(()) } else { Err(unknown(name)) }
 }
 
 /// Return the message for the unknown parameter `name`, with the closest valid name.
@@ -236,9 +220,7 @@ fn unknown(name: &str) -> String {
         let keys = hill_core::MuscleParams::NAMES;
         hill_io::closest(name, keys).map(|k| format!("flexor.{k}"))
     };
-    let hint = hill_io::closest(name, candidates())
-        .map(str::to_owned)
-        .or_else(muscle_key);
+    let hint = hill_io::closest(name, candidates()).map(str::to_owned).or_else(muscle_key);
     match hint {
         Some(n) => format!("unknown parameter `{name}`; did you mean `{n}`?"),
         None => {
@@ -271,18 +253,12 @@ fn parse_csv(text: &str) -> Result<Grid, GridError> {
         .map(|(i, l)| (i + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let Some((header_line, header)) = lines.next() else {
-        return Err((
-            None,
-            "empty sweep: no header line of parameter names (and no rows)".into(),
-        ));
+        return Err((None, "empty sweep: no header line of parameter names (and no rows)".into()));
     };
     let names: Vec<String> = header.split(',').map(|f| f.trim().to_owned()).collect();
     for n in &names {
         if n.is_empty() {
-            return Err((
-                Some(header_line),
-                "empty parameter name in the header".into(),
-            ));
+            return Err((Some(header_line), "empty parameter name in the header".into()));
         }
         check_name(n).map_err(|m| (Some(header_line), m))?;
     }
@@ -302,25 +278,18 @@ fn parse_csv(text: &str) -> Result<Grid, GridError> {
             .iter()
             .zip(&fields)
             .map(|(n, f)| {
-                f.parse::<f64>()
-                    .map_err(|_| (Some(line), format!("`{n}` = `{f}` is not a number")))
+                f.parse::<f64>().map_err(|_| (Some(line), format!("`{n}` = `{f}` is not a number")))
             })
             .collect::<Result<Vec<f64>, _>>()?;
         rows.push(row);
     }
     if rows.is_empty() {
-        return Err((
-            Some(header_line),
-            "empty sweep: no rows of values after the header".into(),
-        ));
+        return Err((Some(header_line), "empty sweep: no rows of values after the header".into()));
     }
     if rows.len() > MAX_RUNS {
         return Err((None, too_many(rows.len())));
     }
-    Ok(Grid {
-        names,
-        runs: Runs::Rows(rows),
-    })
+    Ok(Grid { names, runs: Runs::Rows(rows) })
 }
 
 fn too_many(n: impl std::fmt::Display) -> String {
@@ -363,18 +332,13 @@ fn parse_toml(text: &str) -> Result<Grid, GridError> {
         axes.push(axis);
     }
     check_unique(&names, |i| line(leaves[i].at))?;
-    let runs = axes
-        .iter()
-        .try_fold(1usize, |n, a| n.checked_mul(a.len()))
-        .filter(|&n| n <= MAX_RUNS);
+    let runs =
+        axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.len())).filter(|&n| n <= MAX_RUNS);
     if runs.is_none() {
         let product: f64 = axes.iter().map(|a| a.len() as f64).product();
         return Err((None, too_many(product)));
     }
-    Ok(Grid {
-        names,
-        runs: Runs::Product(axes),
-    })
+    Ok(Grid { names, runs: Runs::Product(axes) })
 }
 
 /// Collect the non-table values of `table` with their dotted names (`[arm]` keys unprefixed).
@@ -387,11 +351,7 @@ fn flatten<'a, 'i>(table: &'a DeTable<'i>, prefix: &str, leaves: &mut Vec<Leaf<'
         };
         match value.get_ref() {
             DeValue::Table(t) => flatten(t, &name, leaves),
-            _ => leaves.push(Leaf {
-                name,
-                at: key.span().start,
-                value,
-            }),
+            _ => leaves.push(Leaf { name, at: key.span().start, value }),
         }
     }
 }
@@ -402,11 +362,7 @@ fn axis(name: &str, v: &Spanned<DeValue<'_>>) -> Result<Vec<f64>, (usize, String
         DeValue::Array(_) => "an array".to_owned(),
         other => {
             let t = other.type_str();
-            let article = if t.starts_with(['a', 'e', 'i', 'o', 'u']) {
-                "an"
-            } else {
-                "a"
-            };
+            let article = if t.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
             format!("{article} {t}")
         }
     };
@@ -416,20 +372,14 @@ fn axis(name: &str, v: &Spanned<DeValue<'_>>) -> Result<Vec<f64>, (usize, String
             .enumerate()
             .map(|(i, item)| {
                 number(item.get_ref()).ok_or_else(|| {
-                    let msg = format!(
-                        "`{name}`: value {} must be a number, not {}",
-                        i + 1,
-                        found(item)
-                    );
+                    let msg =
+                        format!("`{name}`: value {} must be a number, not {}", i + 1, found(item));
                     (item.span().start, msg)
                 })
             })
             .collect(),
         value => number(value).map(|x| vec![x]).ok_or_else(|| {
-            let msg = format!(
-                "`{name}` must be a number or a list of numbers, not {}",
-                found(v)
-            );
+            let msg = format!("`{name}` must be a number or a list of numbers, not {}", found(v));
             (v.span().start, msg)
         }),
     }
@@ -440,9 +390,7 @@ fn number(v: &DeValue<'_>) -> Option<f64> {
     match v {
         DeValue::Float(x) => x.as_str().parse().ok(),
         DeValue::Integer(i) if i.radix() == 10 => i.as_str().parse().ok(),
-        DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
-            .ok()
-            .map(|i| i as f64),
+        DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix()).ok().map(|i| i as f64),
         _ => None,
     }
 }
@@ -489,11 +437,7 @@ fn csv(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> String {
 
 fn json(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> Json {
     let runs = outcomes.iter().enumerate().map(|(i, o)| {
-        let params = grid
-            .names
-            .iter()
-            .cloned()
-            .zip(grid.values(i).into_iter().map(Json::Num));
+        let params = grid.names.iter().cloned().zip(grid.values(i).into_iter().map(Json::Num));
         let mut fields: Vec<(String, Json)> = params.collect();
         fields.push(("model".into(), Json::Str(variant.name().into())));
         let metrics = match o {
@@ -511,10 +455,7 @@ fn json(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> Json {
         };
         let names = METRICS[1..METRICS.len() - 1].iter();
         fields.extend(names.map(|n| (*n).to_owned()).zip(metrics));
-        let error = o
-            .as_ref()
-            .err()
-            .map_or(Json::Null, |e| Json::Str(e.clone()));
+        let error = o.as_ref().err().map_or(Json::Null, |e| Json::Str(e.clone()));
         fields.push(("error".into(), error));
         Json::Obj(fields)
     });
@@ -550,16 +491,7 @@ mod tests {
              [arm]\nI = 0x10\n[extensor]\nF_max = [3e3, 4_000]\n",
         )
         .unwrap();
-        assert_eq!(
-            g.names,
-            [
-                "extensor.l_SEE0",
-                "flexor.F_max",
-                "t_end",
-                "I",
-                "extensor.F_max"
-            ]
-        );
+        assert_eq!(g.names, ["extensor.l_SEE0", "flexor.F_max", "t_end", "I", "extensor.F_max"]);
         assert_eq!(g.values(3), [0.1, 2.0, 0.5, 16.0, 4000.0]);
     }
 
@@ -567,10 +499,7 @@ mod tests {
     fn grid_errors_name_the_line() {
         let e = parse_toml("q_flex = [0.5]\nI = [1, \"x\"]\n").unwrap_err();
         assert_eq!(e.0, Some(2));
-        assert!(
-            e.1.contains("`I`: value 2 must be a number, not a string"),
-            "{e:?}"
-        );
+        assert!(e.1.contains("`I`: value 2 must be a number, not a string"), "{e:?}");
         let e = parse_toml("q_flex = [0.5]\n[flexor]\nF_max = []\n").unwrap_err();
         assert_eq!(e.0, Some(3));
         assert!(e.1.starts_with("empty sweep"), "{e:?}");
@@ -586,9 +515,7 @@ mod tests {
         let e = parse_toml("a = [").unwrap_err();
         assert!(e.1.starts_with("invalid TOML"), "{e:?}");
         let ten = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
-        let names = [
-            "I", "q_flex", "q_ext", "t_end", "phi0_deg", "tau_act", "hatze_m",
-        ];
+        let names = ["I", "q_flex", "q_ext", "t_end", "phi0_deg", "tau_act", "hatze_m"];
         let axes: String = names.iter().map(|n| format!("{n} = {ten}\n")).collect();
         assert_eq!(parse_toml(&axes).unwrap().len(), MAX_RUNS);
         let e = parse_toml(&format!("{axes}hatze_c = {ten}\n")).unwrap_err();
@@ -605,9 +532,7 @@ mod tests {
         .unwrap();
         assert_eq!(g.len(), 144);
         let base = ArmScenario::default();
-        let all: Vec<ArmScenario> = (0..g.len())
-            .map(|i| g.scenario(&base, i).unwrap())
-            .collect();
+        let all: Vec<ArmScenario> = (0..g.len()).map(|i| g.scenario(&base, i).unwrap()).collect();
         let (v, tol) = (ModelVariant::Haeufle2014, Tolerances::default());
         let one_call = hill_core::sweep::sweep_parallel(&all, v, tol, 2);
         assert!(one_call[48].is_err() && one_call[0].is_ok() && one_call[96].is_ok());

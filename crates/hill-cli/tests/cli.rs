@@ -19,22 +19,13 @@ struct Out {
 fn hill_with(args: &[&str], stdin: Option<&str>) -> Out {
     let mut child = Command::new(env!("CARGO_BIN_EXE_hill"))
         .args(args)
-        .stdin(if stdin.is_some() {
-            Stdio::piped()
-        } else {
-            Stdio::null()
-        })
+        .stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("hill runs");
     if let Some(text) = stdin {
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(text.as_bytes())
-            .unwrap();
+        child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
     }
     let o = child.wait_with_output().unwrap();
     let out = Out {
@@ -43,11 +34,7 @@ fn hill_with(args: &[&str], stdin: Option<&str>) -> Out {
         stderr: String::from_utf8(o.stderr).unwrap(),
     };
     assert!(!out.stderr.contains("panicked"), "panic: {}", out.stderr);
-    assert!(
-        !out.stdout.contains("NaN") && !out.stdout.contains("inf"),
-        "{}",
-        out.stdout
-    );
+    assert!(!out.stdout.contains("NaN") && !out.stdout.contains("inf"), "{}", out.stdout);
     out
 }
 
@@ -94,22 +81,13 @@ fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
 }
 
 fn nums(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
 fn golden(name: &str) -> Vec<Vec<String>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/golden")
-        .join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/golden").join(name);
     let text = std::fs::read_to_string(path).unwrap();
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect()
+    text.lines().skip(1).map(|l| l.split(',').map(String::from).collect()).collect()
 }
 
 fn muscle_name(code: &str) -> &'static str {
@@ -147,21 +125,12 @@ fn help_lists_every_subcommand() {
 fn arm_table_lists_both_models_with_the_papers_figures() {
     let table = ok(&["arm"]);
     let lines: Vec<&str> = table.lines().collect();
-    assert!(
-        lines[0].starts_with("model") && lines[0].contains("paper t_reach"),
-        "{table}"
-    );
+    assert!(lines[0].starts_with("model") && lines[0].contains("paper t_reach"), "{table}");
     let row_2014 = lines.iter().find(|l| l.starts_with("haeufle2014")).unwrap();
     let row_prev = lines.iter().find(|l| l.starts_with("previous")).unwrap();
     // Paper, section 3: 0.29 s / 868 °/s (2014 model), 0.5 s / 572 °/s (previous model).
-    assert!(
-        row_2014.contains(" 0.29 ") && row_2014.contains(" 868 "),
-        "{row_2014}"
-    );
-    assert!(
-        row_prev.contains(" 0.5 ") && row_prev.contains(" 572 "),
-        "{row_prev}"
-    );
+    assert!(row_2014.contains(" 0.29 ") && row_2014.contains(" 868 "), "{row_2014}");
+    assert!(row_prev.contains(" 0.5 ") && row_prev.contains(" 572 "), "{row_prev}");
 }
 
 const SUMMARY_KEYS: [&str; 9] = [
@@ -182,12 +151,7 @@ fn arm_json_2014_model_reaches_the_target_sooner_and_faster() {
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 2);
     for run in runs {
-        let mut keys: Vec<&str> = run
-            .as_object()
-            .unwrap()
-            .keys()
-            .map(String::as_str)
-            .collect();
+        let mut keys: Vec<&str> = run.as_object().unwrap().keys().map(String::as_str).collect();
         let mut expected = SUMMARY_KEYS.to_vec();
         keys.sort_unstable();
         expected.sort_unstable();
@@ -215,42 +179,21 @@ fn arm_csv_summary_carries_the_same_numbers_as_json() {
     let header: Vec<&str> = lines[0].split(',').collect();
     let row: Vec<&str> = lines[1].split(',').collect();
     let run = &v["runs"][0];
-    for key in [
-        "omega_max_deg_s",
-        "t_omega_max_s",
-        "phi_max_deg",
-        "phi_end_deg",
-    ] {
+    for key in ["omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg"] {
         let i = header.iter().position(|h| *h == key).unwrap();
-        assert_eq!(
-            row[i].parse::<f64>().unwrap(),
-            run[key].as_f64().unwrap(),
-            "{key}"
-        );
+        assert_eq!(row[i].parse::<f64>().unwrap(), run[key].as_f64().unwrap(), "{key}");
     }
-    let i = header
-        .iter()
-        .position(|h| *h == "paper_omega_max_deg_s")
-        .unwrap();
+    let i = header.iter().position(|h| *h == "paper_omega_max_deg_s").unwrap();
     assert_eq!(row[i], "572");
 }
 
 #[test]
 fn arm_series_has_every_column_and_satisfies_the_force_balance() {
-    let v = json(&ok(&[
-        "arm",
-        "--format",
-        "json",
-        "--series",
-        "--model",
-        "haeufle2014",
-    ]));
+    let v = json(&ok(&["arm", "--format", "json", "--series", "--model", "haeufle2014"]));
     let s = &v["runs"][0]["series"];
     let mut names = vec!["t".to_owned(), "phi_deg".into(), "omega_deg_s".into()];
     for m in ["flexor", "extensor"] {
-        for c in [
-            "l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q", "branch",
-        ] {
+        for c in ["l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q", "branch"] {
             names.push(format!("{m}_{c}"));
         }
     }
@@ -280,10 +223,7 @@ fn arm_series_has_every_column_and_satisfies_the_force_balance() {
             );
         }
         for b in s[format!("{m}_branch")].as_array().unwrap() {
-            assert!(
-                matches!(b.as_str(), Some("concentric" | "eccentric")),
-                "{b}"
-            );
+            assert!(matches!(b.as_str(), Some("concentric" | "eccentric")), "{b}");
         }
     }
 }
@@ -291,9 +231,7 @@ fn arm_series_has_every_column_and_satisfies_the_force_balance() {
 #[test]
 fn arm_initial_ce_lengths_are_the_static_equilibrium() {
     // arm-scenario.md: l_CE(0) from the equilibrium at l_MTC(45°) with each muscle's q.
-    let v = json(&ok(&[
-        "arm", "--format", "json", "--series", "--model", "previous",
-    ]));
+    let v = json(&ok(&["arm", "--format", "json", "--series", "--model", "previous"]));
     let s = &v["runs"][0]["series"];
     let phi = std::f64::consts::FRAC_PI_4;
     let cases = [
@@ -301,29 +239,16 @@ fn arm_initial_ce_lengths_are_the_static_equilibrium() {
         ("extensor", 0.2260 + 0.025 * phi, "0.12"),
     ];
     for (m, l_mtc, q) in cases {
-        let l = ok(&[
-            "equilibrium",
-            "--muscle",
-            m,
-            "--l-mtc",
-            &l_mtc.to_string(),
-            "--q",
-            q,
-        ]);
+        let l = ok(&["equilibrium", "--muscle", m, "--l-mtc", &l_mtc.to_string(), "--q", q]);
         let expected: f64 = l.trim().parse().unwrap();
-        assert!(
-            close(nums(&s[format!("{m}_l_ce")])[0], expected, 1e-12, 0.0),
-            "{m}"
-        );
+        assert!(close(nums(&s[format!("{m}_l_ce")])[0], expected, 1e-12, 0.0), "{m}");
     }
 }
 
 #[test]
 fn arm_flexor_forces_of_both_models_agree_at_first() {
     // arm-scenario.md: within 1 % over the first 20 ms.
-    let v = json(&ok(&[
-        "arm", "--format", "json", "--series", "--dt", "0.001", "--t-end", "0.02",
-    ]));
+    let v = json(&ok(&["arm", "--format", "json", "--series", "--dt", "0.001", "--t-end", "0.02"]));
     let f = |i: usize| nums(&v["runs"][i]["series"]["flexor_f_mtc"]);
     let (a, b) = (f(0), f(1));
     assert_eq!(a.len(), 21);
@@ -333,11 +258,7 @@ fn arm_flexor_forces_of_both_models_agree_at_first() {
     let previous = &v["runs"][1]["series"];
     for side in ["flexor_branch", "extensor_branch"] {
         assert!(
-            previous[side]
-                .as_array()
-                .unwrap()
-                .iter()
-                .all(|b| b == "concentric"),
+            previous[side].as_array().unwrap().iter().all(|b| b == "concentric"),
             "previous model has no eccentric branch"
         );
     }
@@ -348,11 +269,7 @@ fn arm_series_csv_on_a_time_grid() {
     let csv = ok(&["arm", "--format", "csv", "--series", "--dt", "0.1"]);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 2 * 11, "header + 11 samples per model");
-    assert!(
-        lines[0].starts_with("model,t,phi_deg,omega_deg_s,flexor_l_ce,"),
-        "{}",
-        lines[0]
-    );
+    assert!(lines[0].starts_with("model,t,phi_deg,omega_deg_s,flexor_l_ce,"), "{}", lines[0]);
     let width = lines[0].split(',').count();
     assert_eq!(width, 1 + 3 + 2 * 9);
     assert!(lines[1..].iter().all(|l| l.split(',').count() == width));
@@ -406,32 +323,16 @@ fn arm_params_file_and_flags_override_it() {
         ok(&["arm", "--format", "json"])
     );
 
-    let file = write(
-        &dir,
-        "short.toml",
-        "[arm]\nt_end = 0.5\nactivation = \"hatze\"\n",
-    );
+    let file = write(&dir, "short.toml", "[arm]\nt_end = 0.5\nactivation = \"hatze\"\n");
     let v = json(&ok(&[
         "arm", "--format", "json", "--series", "--model", "previous", "--params", &file,
     ]));
     let t = nums(&v["runs"][0]["series"]["t"]);
     assert_eq!(*t.last().unwrap(), 0.5);
-    assert!(
-        nums(&v["runs"][0]["series"]["flexor_q"])[0] < 0.66,
-        "Hatze activation starts at rest"
-    );
+    assert!(nums(&v["runs"][0]["series"]["flexor_q"])[0] < 0.66, "Hatze activation starts at rest");
     // Flags win over the file: back to the default scenario.
-    let overridden = ok(&[
-        "arm",
-        "--format",
-        "json",
-        "--params",
-        &file,
-        "--t-end",
-        "1",
-        "--activation",
-        "none",
-    ]);
+    let overridden =
+        ok(&["arm", "--format", "json", "--params", &file, "--t-end", "1", "--activation", "none"]);
     assert_eq!(overridden, ok(&["arm", "--format", "json"]));
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -449,18 +350,12 @@ fn arm_parameter_file_errors_exit_2() {
     let dir = temp_dir("arm-errors");
     let typo = write(&dir, "typo.toml", "[flexor]\nF_mx = 1500\n");
     let e = fails(&["arm", "--params", &typo], None, 2);
-    assert!(
-        e.contains("unknown key `F_mx` in [flexor]; did you mean `F_max`?"),
-        "{e}"
-    );
+    assert!(e.contains("unknown key `F_mx` in [flexor]; did you mean `F_max`?"), "{e}");
     assert!(e.contains("typo.toml"), "{e}");
 
     let bad = write(&dir, "bad.toml", "[flexor]\nF_max = -1\n");
     let e = fails(&["arm", "--params", &bad], None, 2);
-    assert!(
-        e.contains("invalid parameter F_max = -1: must be finite and > 0"),
-        "{e}"
-    );
+    assert!(e.contains("invalid parameter F_max = -1: must be finite and > 0"), "{e}");
 
     let syntax = write(&dir, "syntax.toml", "[arm]\nt_end = \n");
     let e = fails(&["arm", "--params", &syntax], None, 2);
@@ -468,10 +363,7 @@ fn arm_parameter_file_errors_exit_2() {
 
     let missing = dir.join("missing.toml");
     let e = fails(&["arm", "--params", missing.to_str().unwrap()], None, 2);
-    assert!(
-        e.contains("cannot read") && e.contains("missing.toml"),
-        "{e}"
-    );
+    assert!(e.contains("cannot read") && e.contains("missing.toml"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }
 
@@ -483,11 +375,7 @@ fn arm_invalid_options_exit_2() {
     assert!(e.contains("rtol"), "{e}");
     let e = fails(&["arm", "--series"], None, 2);
     assert!(e.contains("--series"), "{e}");
-    let e = fails(
-        &["arm", "--series", "--format", "json", "--dt", "0"],
-        None,
-        2,
-    );
+    let e = fails(&["arm", "--series", "--format", "json", "--dt", "0"], None, 2);
     assert!(e.contains("--dt"), "{e}");
     // clap's own usage errors keep clap's exit code 2.
     let o = hill_with(&["arm", "--model", "fastest"], None);
@@ -500,11 +388,7 @@ fn arm_failed_integration_exits_1() {
     // A flexor path that shortens through zero as the elbow flexes: l_MTC drops below l_CE.
     let dir = temp_dir("arm-fail");
     let file = write(&dir, "path.toml", "[arm]\nflex_lmtc = [0.45, -0.2, 0.0]\n");
-    let e = fails(
-        &["arm", "--params", &file, "--model", "haeufle2014"],
-        None,
-        1,
-    );
+    let e = fails(&["arm", "--params", &file, "--model", "haeufle2014"], None, 1);
     assert!(e.contains("failed at t = ") && e.contains("l_CE"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -513,10 +397,7 @@ fn arm_failed_integration_exits_1() {
 
 /// Every 97th golden row as `hill eval` input, with its expected outputs.
 fn golden_sample() -> (String, Vec<Vec<String>>) {
-    let rows: Vec<Vec<String>> = golden("mtc_reference.csv")
-        .into_iter()
-        .step_by(97)
-        .collect();
+    let rows: Vec<Vec<String>> = golden("mtc_reference.csv").into_iter().step_by(97).collect();
     let mut csv = String::from("muscle,l_CE,l_MTC,dot_l_MTC,q\n");
     for r in &rows {
         csv += &format!("{},{}\n", muscle_name(&r[0]), r[1..5].join(","));
@@ -537,38 +418,19 @@ fn eval_matches_the_authors_code() {
     assert_eq!(lines.len(), rows.len() + 1);
     for (line, expected) in lines[1..].iter().zip(&rows) {
         let got: Vec<&str> = line.split(',').collect();
-        assert_eq!(
-            got[1..5].join(","),
-            expected[1..5].join(","),
-            "inputs are echoed"
-        );
+        assert_eq!(got[1..5].join(","), expected[1..5].join(","), "inputs are echoed");
         for k in 0..7 {
-            let (a, b): (f64, f64) = (
-                got[5 + k].parse().unwrap(),
-                expected[5 + k].parse().unwrap(),
-            );
+            let (a, b): (f64, f64) =
+                (got[5 + k].parse().unwrap(), expected[5 + k].parse().unwrap());
             let floor = if k == 1 { 1e-12 } else { 1e-9 };
-            assert!(
-                close(a, b, 1e-9, floor),
-                "column {k}: {a} vs golden {b}\n{line}"
-            );
+            assert!(close(a, b, 1e-9, floor), "column {k}: {a} vs golden {b}\n{line}");
         }
-        let (f_mtc, f_see, f_sde): (f64, f64, f64) = (
-            got[5].parse().unwrap(),
-            got[7].parse().unwrap(),
-            got[11].parse().unwrap(),
-        );
-        assert!(
-            close(f_mtc, f_see + f_sde, 1e-12, 1e-9),
-            "F_MTC = F_SEE + F_SDE"
-        );
+        let (f_mtc, f_see, f_sde): (f64, f64, f64) =
+            (got[5].parse().unwrap(), got[7].parse().unwrap(), got[11].parse().unwrap());
+        assert!(close(f_mtc, f_see + f_sde, 1e-12, 1e-9), "F_MTC = F_SEE + F_SDE");
         // model.md step 7: the eccentric branch exactly when the concentric root is > 0.
         let golden_velocity: f64 = expected[6].parse().unwrap();
-        let branch = if golden_velocity > 0.0 {
-            "eccentric"
-        } else {
-            "concentric"
-        };
+        let branch = if golden_velocity > 0.0 { "eccentric" } else { "concentric" };
         assert_eq!(got[12], branch, "{line}");
     }
 }
@@ -578,19 +440,14 @@ fn eval_json_from_a_file_with_the_previous_model() {
     let dir = temp_dir("eval-json");
     let (input, rows) = golden_sample();
     let file = write(&dir, "states.csv", &input);
-    let v = json(&ok(&[
-        "eval", "--input", &file, "--format", "json", "--model", "previous",
-    ]));
+    let v = json(&ok(&["eval", "--input", &file, "--format", "json", "--model", "previous"]));
     assert_eq!(v["model"], "previous");
     let out = v["rows"].as_array().unwrap();
     assert_eq!(out.len(), rows.len());
     for (r, g) in out.iter().zip(&rows) {
         assert_eq!(r["muscle"], muscle_name(&g[0]));
         assert_eq!(r["l_CE"].as_f64().unwrap(), g[1].parse::<f64>().unwrap());
-        assert_eq!(
-            r["branch"], "concentric",
-            "the previous model has one branch"
-        );
+        assert_eq!(r["branch"], "concentric", "the previous model has one branch");
         let sum = r["F_SEE"].as_f64().unwrap() + r["F_SDE"].as_f64().unwrap();
         assert!(close(r["F_MTC"].as_f64().unwrap(), sum, 1e-12, 1e-9));
         assert!(r["flags"].is_string());
@@ -612,36 +469,16 @@ fn eval_isometric_state_of_model_md() {
 #[test]
 fn eval_bad_rows_report_their_line_and_exit_2() {
     let header = "l_CE,l_MTC,dot_l_MTC,q\n";
-    let e = fails(
-        &["eval"],
-        Some(&format!("{header}0.09,0.264,0,0.5\n0.09,abc,0,0.5\n")),
-        2,
-    );
-    assert!(
-        e.starts_with("error: line 3: `l_MTC` = `abc` is not a number"),
-        "{e}"
-    );
+    let e = fails(&["eval"], Some(&format!("{header}0.09,0.264,0,0.5\n0.09,abc,0,0.5\n")), 2);
+    assert!(e.starts_with("error: line 3: `l_MTC` = `abc` is not a number"), "{e}");
     let e = fails(&["eval"], Some(&format!("{header}\n0.3,0.264,0,0.5\n")), 2);
-    assert!(
-        e.starts_with("error: line 3: invalid input l_CE = 0.3"),
-        "{e}"
-    );
+    assert!(e.starts_with("error: line 3: invalid input l_CE = 0.3"), "{e}");
     let e = fails(&["eval"], Some(&format!("{header}0.09,0.264,0\n")), 2);
     assert!(e.starts_with("error: line 2: expected 4 fields"), "{e}");
-    let e = fails(
-        &["eval"],
-        Some("l_CE,l_MTC,dot_l_MTC,q,muscle\n0.09,0.27,0,0.5,biceps\n"),
-        2,
-    );
-    assert!(
-        e.contains("line 2") && e.contains("flexor or extensor"),
-        "{e}"
-    );
+    let e = fails(&["eval"], Some("l_CE,l_MTC,dot_l_MTC,q,muscle\n0.09,0.27,0,0.5,biceps\n"), 2);
+    assert!(e.contains("line 2") && e.contains("flexor or extensor"), "{e}");
     let e = fails(&["eval"], Some("l_ce,l_MTC,dot_l_MTC,q\n"), 2);
-    assert!(
-        e.contains("line 1: unknown column `l_ce`; did you mean `l_CE`?"),
-        "{e}"
-    );
+    assert!(e.contains("line 1: unknown column `l_ce`; did you mean `l_CE`?"), "{e}");
     let e = fails(&["eval"], Some("l_CE,l_MTC,q\n"), 2);
     assert!(e.contains("missing column `dot_l_MTC`"), "{e}");
     let e = fails(&["eval", "--input", "/nonexistent/states.csv"], None, 2);
@@ -652,11 +489,7 @@ fn eval_bad_rows_report_their_line_and_exit_2() {
 
 #[test]
 fn equilibrium_matches_model_md() {
-    for (q, l_ce) in [
-        ("0.01", 0.0893969762),
-        ("0.5", 0.0840122266),
-        ("1.0", 0.0806196902),
-    ] {
+    for (q, l_ce) in [("0.01", 0.0893969762), ("0.5", 0.0840122266), ("1.0", 0.0806196902)] {
         let out = ok(&["equilibrium", "--l-mtc", "0.264", "--q", q]);
         let got: f64 = out.trim().parse().unwrap();
         assert!((got - l_ce).abs() < 1e-10, "q = {q}: {got}");
@@ -666,15 +499,8 @@ fn equilibrium_matches_model_md() {
 #[test]
 fn equilibrium_matches_the_golden_file() {
     for r in golden("equilibrium_reference.csv").iter().step_by(7) {
-        let out = ok(&[
-            "equilibrium",
-            "--muscle",
-            muscle_name(&r[0]),
-            "--l-mtc",
-            &r[1],
-            "--q",
-            &r[2],
-        ]);
+        let out =
+            ok(&["equilibrium", "--muscle", muscle_name(&r[0]), "--l-mtc", &r[1], "--q", &r[2]]);
         let (got, expected): (f64, f64) = (out.trim().parse().unwrap(), r[3].parse().unwrap());
         assert!((got - expected).abs() < 1e-12, "{r:?}: {got}");
     }
@@ -699,9 +525,7 @@ fn curve(args: &[&str]) -> (Vec<String>, Vec<Vec<f64>>) {
     let out = ok(&full);
     let mut lines = out.lines();
     let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
+    let rows = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
     (header, rows)
 }
 
@@ -712,10 +536,7 @@ fn curve_force_length_and_pee() {
     assert_eq!(rows.len(), 50);
     for r in &rows {
         assert!(r[1] > 0.0 && r[1] <= 1.0);
-        assert!(
-            close(r[2], 0.5 * r[1] * 1420.0, 1e-12, 1e-9),
-            "isometric F_CE = q F_isom F_max"
-        );
+        assert!(close(r[2], 0.5 * r[1] * 1420.0, 1e-12, 1e-9), "isometric F_CE = q F_isom F_max");
         if r[0] < 0.9 * 0.092 {
             assert_eq!(r[3], 0.0, "no PEE force below l_PEE,0");
         }
@@ -725,11 +546,8 @@ fn curve_force_length_and_pee() {
     // model.md Eq. 12: F_PEE(l_CE = (1 + ΔW_des) l_CE,opt) = 𝓕_PEE F_max = 2 · 1550 N.
     let k_pee = 2.0 * 1550.0 / (0.093f64 * (0.35 + 1.0 - 0.9)).powf(2.5);
     for r in &rows {
-        let expected = if r[0] < 0.9 * 0.093 {
-            0.0
-        } else {
-            k_pee * (r[0] - 0.9 * 0.093).powf(2.5)
-        };
+        let expected =
+            if r[0] < 0.9 * 0.093 { 0.0 } else { k_pee * (r[0] - 0.9 * 0.093).powf(2.5) };
         assert!(close(r[1], expected, 1e-12, 1e-9), "{r:?}");
     }
 }
@@ -749,10 +567,7 @@ fn curve_force_velocity_of_both_models() {
             assert_eq!(r[1], r[2], "identical concentric branches");
             assert!(r[1] <= f_iso + 1e-9);
         } else {
-            assert!(
-                r[1] > f_iso && r[1] < 1.5 * f_iso,
-                "eccentric asymptote F_e q F_isom F_max"
-            );
+            assert!(r[1] > f_iso && r[1] < 1.5 * f_iso, "eccentric asymptote F_e q F_isom F_max");
         }
     }
     // Eq. 9: at 0 the eccentric slope is S_e = 2 times the concentric one; the eccentric
@@ -782,10 +597,7 @@ fn curve_see_and_sde_follow_the_derived_constants() {
     assert_eq!(h, ["F_MTC", "d_SE"]);
     // model.md: d_SE,max = 514.49 N·s/m; R_SE = 0.01 of it at zero force.
     assert_eq!(rows.len(), 3);
-    assert!(
-        (rows[2][1] - 514.49).abs() < 0.005 && (rows[0][1] - 5.1449).abs() < 5e-5,
-        "{rows:?}"
-    );
+    assert!((rows[2][1] - 514.49).abs() < 0.005 && (rows[0][1] - 5.1449).abs() < 5e-5, "{rows:?}");
 }
 
 #[test]
@@ -794,25 +606,13 @@ fn curves_plot_all_panels_or_one() {
     let all = dir.join("all.svg");
     assert!(ok(&["curves", "--plot", all.to_str().unwrap()]).is_empty());
     let svg = std::fs::read_to_string(&all).unwrap();
-    for t in [
-        "Force–length",
-        "Force–velocity",
-        "Parallel elastic",
-        "Serial elastic",
-        "Serial damping",
-    ] {
+    for t in
+        ["Force–length", "Force–velocity", "Parallel elastic", "Serial elastic", "Serial damping"]
+    {
         assert!(svg.contains(t), "{t}");
     }
     let one = dir.join("fv.svg");
-    ok(&[
-        "curves",
-        "--curve",
-        "fv",
-        "--muscle",
-        "extensor",
-        "--plot",
-        one.to_str().unwrap(),
-    ]);
+    ok(&["curves", "--curve", "fv", "--muscle", "extensor", "--plot", one.to_str().unwrap()]);
     let svg = std::fs::read_to_string(&one).unwrap();
     assert_eq!(svg.matches("<path ").count(), 2, "2014 and previous model");
     assert!(svg.contains("stroke-dasharray") && !svg.contains("NaN"));
@@ -825,15 +625,8 @@ fn curves_errors_exit_2() {
     assert!(e.contains("q = 2"), "{e}");
     let e = fails(&["curves", "--curve", "fv", "--l-ce", "-0.1"], None, 2);
     assert!(e.contains("l_CE = -0.1"), "{e}");
-    assert_eq!(
-        hill_with(&["curves"], None).code,
-        2,
-        "clap: --curve or --plot"
-    );
-    assert_eq!(
-        hill_with(&["curves", "--curve", "fl", "--points", "1"], None).code,
-        2
-    );
+    assert_eq!(hill_with(&["curves"], None).code, 2, "clap: --curve or --plot");
+    assert_eq!(hill_with(&["curves", "--curve", "fl", "--points", "1"], None).code, 2);
 }
 
 // ---------------------------------------------------------------- params
@@ -856,11 +649,7 @@ fn params_prints_the_defaults_of_model_md_and_reads_back() {
     }
     let dir = temp_dir("params");
     let file = write(&dir, "p.toml", &text);
-    assert_eq!(
-        ok(&["params", "--params", &file]),
-        text,
-        "normalised file is a fixed point"
-    );
+    assert_eq!(ok(&["params", "--params", &file]), text, "normalised file is a fixed point");
     let partial = write(&dir, "partial.toml", "[extensor]\nF_max = 1600\n");
     let merged = ok(&["params", "--params", &partial]);
     assert!(merged.contains("F_max = 1600.0 ") && merged.contains("F_max = 1420.0 "));
@@ -875,10 +664,7 @@ fn params_preset_prints_one_section() {
     );
     assert!(text.contains("F_max = 1550.0 ") && text.contains("l_CEopt = 0.093 "));
     assert_eq!(text.lines().count(), 21, "header + 20 keys");
-    let e = hill_with(
-        &["params", "--preset", "flexor", "--params", "x.toml"],
-        None,
-    );
+    let e = hill_with(&["params", "--preset", "flexor", "--params", "x.toml"], None);
     assert_eq!(e.code, 2, "clap: --preset conflicts with --params");
 }
 
@@ -891,25 +677,16 @@ const SWEEP_COLUMNS: &str = "model,t_reach_s,omega_max_deg_s,t_omega_max_s,phi_m
 /// Return the default flexor path coefficients, read from `hill params`.
 fn default_flex_lmtc() -> [f64; 3] {
     let text = ok(&["params"]);
-    let line = text
-        .lines()
-        .find(|l| l.starts_with("flex_lmtc = ["))
-        .unwrap();
+    let line = text.lines().find(|l| l.starts_with("flex_lmtc = [")).unwrap();
     let inner = &line[line.find('[').unwrap() + 1..line.find(']').unwrap()];
-    let c: Vec<f64> = inner
-        .split(',')
-        .map(|x| x.trim().parse().unwrap())
-        .collect();
+    let c: Vec<f64> = inner.split(',').map(|x| x.trim().parse().unwrap()).collect();
     [c[0], c[1], c[2]]
 }
 
 /// Return a parameter file (the `hill params` format) that sets `values` (sweep names).
 fn params_file(values: &[(String, f64)]) -> String {
-    let mut sections: [(&str, String); 3] = [
-        ("flexor", String::new()),
-        ("extensor", String::new()),
-        ("arm", String::new()),
-    ];
+    let mut sections: [(&str, String); 3] =
+        [("flexor", String::new()), ("extensor", String::new()), ("arm", String::new())];
     let mut flex = default_flex_lmtc();
     let mut flex_set = false;
     for (name, v) in values {
@@ -926,23 +703,15 @@ fn params_file(values: &[(String, f64)]) -> String {
         *text += &format!("{key} = {v:?}\n");
     }
     if flex_set {
-        sections[2].1 += &format!(
-            "flex_lmtc = [{:?}, {:?}, {:?}]\n",
-            flex[0], flex[1], flex[2]
-        );
+        sections[2].1 += &format!("flex_lmtc = [{:?}, {:?}, {:?}]\n", flex[0], flex[1], flex[2]);
     }
-    sections
-        .iter()
-        .map(|(s, body)| format!("[{s}]\n{body}"))
-        .collect()
+    sections.iter().map(|(s, body)| format!("[{s}]\n{body}")).collect()
 }
 
 /// Run `hill arm --model model --format json` with a parameter file setting `values`.
 fn arm_summary(dir: &Path, model: &str, values: &[(String, f64)]) -> Value {
     let file = write(dir, "run.toml", &params_file(values));
-    let v = json(&ok(&[
-        "arm", "--model", model, "--format", "json", "--params", &file,
-    ]));
+    let v = json(&ok(&["arm", "--model", model, "--format", "json", "--params", &file]));
     v["runs"][0].clone()
 }
 
@@ -960,25 +729,17 @@ fn check_against_arm(
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), expected.len());
     // One line per run object (containers of scalars are written on one line).
-    let lines: Vec<&str> = text
-        .lines()
-        .filter(|l| l.trim_start().starts_with('{'))
-        .skip(1)
-        .collect();
+    let lines: Vec<&str> =
+        text.lines().filter(|l| l.trim_start().starts_with('{')).skip(1).collect();
     assert_eq!(lines.len(), runs.len());
     for ((run, values), line) in runs.iter().zip(expected).zip(lines) {
         let mut want: Vec<&str> = values.iter().map(|(n, _)| n.as_str()).collect();
         want.extend(SUMMARY_KEYS);
         want.push("error");
         assert_eq!(run.as_object().unwrap().len(), want.len(), "{run}");
-        let at: Vec<usize> = want
-            .iter()
-            .map(|k| line.find(&format!("\"{k}\":")).unwrap())
-            .collect();
-        assert!(
-            at.is_sorted(),
-            "columns in grid order, then the summary: {line}"
-        );
+        let at: Vec<usize> =
+            want.iter().map(|k| line.find(&format!("\"{k}\":")).unwrap()).collect();
+        assert!(at.is_sorted(), "columns in grid order, then the summary: {line}");
         for (name, x) in values {
             assert_eq!(run[name].as_f64().unwrap(), *x, "{name}");
         }
@@ -999,9 +760,7 @@ fn named(pairs: &[(&str, f64)]) -> Vec<(String, f64)> {
 fn csv_rows(text: &str) -> (String, Vec<Vec<String>>) {
     let mut lines = text.lines();
     let header = lines.next().unwrap().to_owned();
-    let rows = lines
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
+    let rows = lines.map(|l| l.split(',').map(String::from).collect()).collect();
     (header, rows)
 }
 
@@ -1052,18 +811,13 @@ fn sweep_toml_grid_is_the_cartesian_product_and_each_run_equals_hill_arm() {
         }
     }
     for model in ["haeufle2014", "previous"] {
-        let text = ok(&[
-            "sweep", "--grid", &grid, "--model", model, "--format", "json",
-        ]);
+        let text = ok(&["sweep", "--grid", &grid, "--model", model, "--format", "json"]);
         check_against_arm(&dir, &text, model, &[], &expected);
         let v = json(&text);
 
         // The CSV carries the same rows.
         let (header, rows) = csv_rows(&ok(&["sweep", "--grid", &grid, "--model", model]));
-        assert_eq!(
-            header,
-            format!("I,q_flex,extensor.F_max,flexor.F_max,{SWEEP_COLUMNS}")
-        );
+        assert_eq!(header, format!("I,q_flex,extensor.F_max,flexor.F_max,{SWEEP_COLUMNS}"));
         for (row, run) in rows.iter().zip(v["runs"].as_array().unwrap()) {
             assert_eq!(row.len(), 14);
             for (i, key) in ["I", "q_flex", "extensor.F_max", "flexor.F_max"]
@@ -1102,16 +856,8 @@ fn sweep_csv_grid_keeps_row_order_and_the_base_parameter_file() {
         .iter()
         .map(|&(c, q, l)| named(&[("flex_lmtc[0]", c), ("q_flex", q), ("extensor.l_SEE0", l)]))
         .collect();
-    let text = ok(&[
-        "sweep", "--grid", &grid, "--params", &base, "--format", "json",
-    ]);
-    check_against_arm(
-        &dir,
-        &text,
-        "haeufle2014",
-        &named(&[("t_end", 0.6)]),
-        &expected,
-    );
+    let text = ok(&["sweep", "--grid", &grid, "--params", &base, "--format", "json"]);
+    check_against_arm(&dir, &text, "haeufle2014", &named(&[("t_end", 0.6)]), &expected);
     let v = json(&text);
     let t_end_differs = json(&ok(&["sweep", "--grid", &grid, "--format", "json"]));
     assert_ne!(
@@ -1125,32 +871,16 @@ fn sweep_csv_grid_keeps_row_order_and_the_base_parameter_file() {
 fn sweep_output_is_identical_on_one_and_two_threads() {
     let dir = temp_dir("sweep-threads");
     // 150 runs: several chunks of the progress loop on either thread count.
-    let q: Vec<String> = (0..10)
-        .map(|i| format!("{}", 0.3 + 0.07 * i as f64))
-        .collect();
-    let inertia: Vec<String> = (0..15)
-        .map(|i| format!("{}", 0.03 + 0.002 * i as f64))
-        .collect();
+    let q: Vec<String> = (0..10).map(|i| format!("{}", 0.3 + 0.07 * i as f64)).collect();
+    let inertia: Vec<String> = (0..15).map(|i| format!("{}", 0.03 + 0.002 * i as f64)).collect();
     let grid = write(
         &dir,
         "grid.toml",
-        &format!(
-            "q_flex = [{}]\nI = [{}]\n",
-            q.join(", "),
-            inertia.join(", ")
-        ),
+        &format!("q_flex = [{}]\nI = [{}]\n", q.join(", "), inertia.join(", ")),
     );
     for format in ["csv", "json"] {
         let run = |threads: &str| {
-            ok(&[
-                "sweep",
-                "--grid",
-                &grid,
-                "--format",
-                format,
-                "--threads",
-                threads,
-            ])
+            ok(&["sweep", "--grid", &grid, "--format", format, "--threads", threads])
         };
         let one = run("1");
         assert_eq!(one, run("2"), "{format}");
@@ -1164,11 +894,7 @@ fn sweep_output_is_identical_on_one_and_two_threads() {
 #[test]
 fn sweep_invalid_value_fails_only_its_run() {
     let dir = temp_dir("sweep-invalid");
-    let grid = write(
-        &dir,
-        "grid.csv",
-        "q_ext,q_flex\n0.1,0.66\n3,0.66\n0.2,0.7\n",
-    );
+    let grid = write(&dir, "grid.csv", "q_ext,q_flex\n0.1,0.66\n3,0.66\n0.2,0.7\n");
     let out = dir.join("out.csv");
     let printed = ok(&["sweep", "--grid", &grid, "-o", out.to_str().unwrap()]);
     assert!(printed.is_empty());
@@ -1189,12 +915,7 @@ fn sweep_invalid_value_fails_only_its_run() {
     let v = json(&ok(&["sweep", "--grid", &grid, "--format", "json"]));
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 3);
-    assert!(
-        runs[1]["error"]
-            .as_str()
-            .unwrap()
-            .contains("q_ext = 3: must be in")
-    );
+    assert!(runs[1]["error"].as_str().unwrap().contains("q_ext = 3: must be in"));
     for key in SUMMARY_KEYS.iter().skip(1) {
         assert_eq!(runs[1][key], Value::Null, "{key}");
     }
@@ -1248,21 +969,13 @@ fn sweep_bad_grids_exit_2_with_a_message() {
             "q_flex,I\n# nothing yet\n",
             "no-rows.csv: line 1: empty sweep: no rows of values after the header",
         ),
-        (
-            "nothing.toml",
-            "# no axes\n",
-            "nothing.toml: empty sweep: no parameters",
-        ),
+        ("nothing.toml", "# no axes\n", "nothing.toml: empty sweep: no parameters"),
         (
             "twice.toml",
             "\"flexor.F_max\" = 1\n[flexor]\nF_max = [2]\n",
             "twice.toml: line 3: parameter `flexor.F_max` appears twice (first on line 1)",
         ),
-        (
-            "syntax.toml",
-            "I = [0.05\n",
-            "syntax.toml: line 1: invalid TOML",
-        ),
+        ("syntax.toml", "I = [0.05\n", "syntax.toml: line 1: invalid TOML"),
         ("grid.json", "{}", "--grid "),
     ];
     for (name, text, message) in cases {
@@ -1275,19 +988,12 @@ fn sweep_bad_grids_exit_2_with_a_message() {
     assert!(e.contains(".toml") && e.contains(".csv"), "{e}");
     let missing = dir.join("missing.csv");
     let e = fails(&["sweep", "--grid", missing.to_str().unwrap()], None, 2);
-    assert!(
-        e.contains("cannot read") && e.contains("missing.csv"),
-        "{e}"
-    );
+    assert!(e.contains("cannot read") && e.contains("missing.csv"), "{e}");
     let ok_grid = write(&dir, "ok.toml", "I = 0.05\n");
     let o = hill_with(&["sweep", "--grid", &ok_grid, "--threads", "0"], None);
     assert_eq!(o.code, 2, "{}", o.stderr);
     let bad_base = write(&dir, "base.toml", "[arm]\nq_flex = 7\n");
-    let e = fails(
-        &["sweep", "--grid", &ok_grid, "--params", &bad_base],
-        None,
-        2,
-    );
+    let e = fails(&["sweep", "--grid", &ok_grid, "--params", &bad_base], None, 2);
     assert!(e.contains("q_flex = 7"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }
@@ -1306,15 +1012,7 @@ fn eval_on_two_threads_matches_one_thread_on_every_golden_row() {
         for format in ["csv", "json"] {
             let run = |threads: &str| {
                 ok_with(
-                    &[
-                        "eval",
-                        "--model",
-                        model,
-                        "--format",
-                        format,
-                        "--threads",
-                        threads,
-                    ],
+                    &["eval", "--model", model, "--format", format, "--threads", threads],
                     Some(&input),
                 )
             };
@@ -1331,8 +1029,5 @@ fn eval_on_two_threads_matches_one_thread_on_every_golden_row() {
     let e1 = fails(&["eval", "--threads", "1"], Some(&bad), 2);
     let e2 = fails(&["eval", "--threads", "2"], Some(&bad), 2);
     assert_eq!(e1, e2);
-    assert!(
-        e2.starts_with(&format!("error: line {bad_line}: invalid input l_CE = 0.3")),
-        "{e2}"
-    );
+    assert!(e2.starts_with(&format!("error: line {bad_line}: invalid input l_CE = 0.3")), "{e2}");
 }

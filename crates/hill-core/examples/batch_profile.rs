@@ -10,9 +10,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let m = MuscleParams::flexor_2014()
-        .validate()
-        .expect("preset is valid");
+    let m = MuscleParams::flexor_2014().validate().expect("preset is valid");
     let p = *m.params();
     let (mut l_ce, mut l_mtc, mut v, mut q) = (vec![], vec![], vec![], vec![]);
     for i in 0..n {
@@ -30,26 +28,9 @@ fn main() {
         let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut f[..] else {
             unreachable!()
         };
-        let [branch, flags] = &mut b[..] else {
-            unreachable!()
-        };
-        let inputs = Inputs {
-            l_ce: &l_ce,
-            l_mtc: &l_mtc,
-            dot_l_mtc: &v,
-            q: &q,
-        };
-        let mut out = Outputs {
-            dot_l_ce,
-            f_mtc,
-            f_see,
-            f_pee,
-            f_isom,
-            f_ce,
-            f_sde,
-            branch,
-            flags,
-        };
+        let [branch, flags] = &mut b[..] else { unreachable!() };
+        let inputs = Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &v, q: &q };
+        let mut out = Outputs { dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags };
         batch::evaluate(&m, ModelVariant::Haeufle2014, &inputs, &mut out).expect("valid states");
         sum += out.f_mtc[n / 2];
     }

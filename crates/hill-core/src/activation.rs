@@ -17,11 +17,8 @@ pub enum ActivationModel {
 
 impl ActivationModel {
     /// Every model, in declaration order.
-    pub const ALL: [ActivationModel; 3] = [
-        ActivationModel::None,
-        ActivationModel::FirstOrder,
-        ActivationModel::Hatze,
-    ];
+    pub const ALL: [ActivationModel; 3] =
+        [ActivationModel::None, ActivationModel::FirstOrder, ActivationModel::Hatze];
 
     /// Return the name used by files and front ends (`none`, `first-order`, `hatze`).
     pub const fn name(self) -> &'static str {
@@ -90,14 +87,8 @@ pub struct Hatze {
 
 impl Hatze {
     /// The constants of arm-scenario.md.
-    pub const KISTEMAKER_2006: Hatze = Hatze {
-        m: 11.25,
-        c: 1.373e-4,
-        eta: 5.27e4,
-        k: 2.9,
-        q0: 0.005,
-        nu: 3.0,
-    };
+    pub const KISTEMAKER_2006: Hatze =
+        Hatze { m: 11.25, c: 1.373e-4, eta: 5.27e4, k: 2.9, q0: 0.005, nu: 3.0 };
 
     /// Check the constants.
     ///

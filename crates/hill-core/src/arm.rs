@@ -210,16 +210,8 @@ impl ArmScenario {
         let extensor = self.extensor.validate()?;
         let check = HillError::check_parameter;
         check("I", a.inertia, Allowed::Above(0.0))?;
-        check(
-            "q_flex",
-            a.q_flex,
-            Allowed::Closed(flexor.params().q_0, 1.0),
-        )?;
-        check(
-            "q_ext",
-            a.q_ext,
-            Allowed::Closed(extensor.params().q_0, 1.0),
-        )?;
+        check("q_flex", a.q_flex, Allowed::Closed(flexor.params().q_0, 1.0))?;
+        check("q_ext", a.q_ext, Allowed::Closed(extensor.params().q_0, 1.0))?;
         check("phi0_deg", a.phi0_deg, Allowed::Finite)?;
         check("phi_des_deg", a.phi_des_deg, Allowed::Finite)?;
         check("reach_tol_deg", a.reach_tol_deg, Allowed::AtLeast(0.0))?;
@@ -235,16 +227,8 @@ impl ArmScenario {
             ActivationModel::Hatze => a.hatze.validate()?,
         }
         Ok(ArmModel {
-            flexor: ArmMuscle {
-                muscle: flexor,
-                lmtc: a.flex_lmtc,
-                u: a.q_flex,
-            },
-            extensor: ArmMuscle {
-                muscle: extensor,
-                lmtc: a.ext_lmtc,
-                u: a.q_ext,
-            },
+            flexor: ArmMuscle { muscle: flexor, lmtc: a.flex_lmtc, u: a.q_flex },
+            extensor: ArmMuscle { muscle: extensor, lmtc: a.ext_lmtc, u: a.q_ext },
             arm: *a,
             variant,
         })
@@ -282,14 +266,12 @@ impl ArmModel {
     fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
         match self.arm.activation {
             ActivationModel::None => Ok(m.u),
-            ActivationModel::FirstOrder => Ok(FirstOrder {
-                tau: self.arm.tau_act,
+            ActivationModel::FirstOrder => {
+                Ok(FirstOrder { tau: self.arm.tau_act }.activity(act, m.muscle.params().q_0))
             }
-            .activity(act, m.muscle.params().q_0)),
-            ActivationModel::Hatze => self
-                .arm
-                .hatze
-                .activity(act, l_ce / m.muscle.params().l_ce_opt),
+            ActivationModel::Hatze => {
+                self.arm.hatze.activity(act, l_ce / m.muscle.params().l_ce_opt)
+            }
         }
     }
 
@@ -297,10 +279,7 @@ impl ArmModel {
     fn activation_rate(&self, m: &ArmMuscle, act: f64) -> f64 {
         match self.arm.activation {
             ActivationModel::None => 0.0,
-            ActivationModel::FirstOrder => FirstOrder {
-                tau: self.arm.tau_act,
-            }
-            .rate(m.u, act),
+            ActivationModel::FirstOrder => FirstOrder { tau: self.arm.tau_act }.rate(m.u, act),
             ActivationModel::Hatze => self.arm.hatze.rate(m.u, act),
         }
     }
@@ -323,9 +302,7 @@ impl ArmModel {
             if self.arm.activation == ActivationModel::Hatze {
                 // q depends on l_CE: iterate the fixed point q(l_CE) ↔ l_CE(q) to convergence.
                 for _ in 0..50 {
-                    let next = m
-                        .muscle
-                        .equilibrium_l_ce(l_mtc, self.activity(m, act, l_ce)?)?;
+                    let next = m.muscle.equilibrium_l_ce(l_mtc, self.activity(m, act, l_ce)?)?;
                     let done = crate::math::abs(next - l_ce) <= 4.0 * f64::EPSILON * l_ce;
                     l_ce = next;
                     if done {
@@ -365,20 +342,9 @@ impl ArmModel {
         let act = if y.len() == 6 { y[a_idx] } else { m.u };
         let q = self.activity(m, act, l_ce)?;
         let (l_mtc, dl_dphi) = m.path(y[state::PHI]);
-        let input = MtcInput {
-            l_ce,
-            l_mtc,
-            dot_l_mtc: dl_dphi * y[state::OMEGA],
-            q,
-        };
+        let input = MtcInput { l_ce, l_mtc, dot_l_mtc: dl_dphi * y[state::OMEGA], q };
         let mtc = m.muscle.evaluate(self.variant, &input)?;
-        Ok(MuscleSample {
-            q,
-            l_mtc,
-            lever_arm: -dl_dphi,
-            l_ce,
-            mtc,
-        })
+        Ok(MuscleSample { q, l_mtc, lever_arm: -dl_dphi, l_ce, mtc })
     }
 
     /// Evaluate both muscles at state `y` (length [`Self::dim`]): flexor first.
@@ -434,10 +400,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Tolerances {
-            rtol: 1e-6,
-            atol: 1e-9,
-        }
+        Tolerances { rtol: 1e-6, atol: 1e-9 }
     }
 }
 
@@ -489,10 +452,8 @@ pub struct Summary {
 }
 
 /// The paper's figures for the side-by-side table (section 3): `(model, t_reach (s), ω_max (°/s))`.
-pub const PAPER: [(ModelVariant, f64, f64); 2] = [
-    (ModelVariant::Haeufle2014, 0.29, 868.0),
-    (ModelVariant::Previous, 0.5, 572.0),
-];
+pub const PAPER: [(ModelVariant, f64, f64); 2] =
+    [(ModelVariant::Haeufle2014, 0.29, 868.0), (ModelVariant::Previous, 0.5, 572.0)];
 
 /// Why a run failed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -601,30 +562,19 @@ impl ArmModel {
             Event::new(|_: &Ode<'_>, _t, y: &SVector<f64, N>| y[state::OMEGA]).falling(),
         );
         let mut peaks = Peaks::new(y0[state::PHI], y0[state::OMEGA]);
-        let mut sampler = Sampler {
-            model: self,
-            times,
-            next: 0,
-            error: None,
-            observer,
-        };
+        let mut sampler = Sampler { model: self, times, next: 0, error: None, observer };
         sampler.start(y0.as_slice());
-        let solution = solve(
-            Ode { model: self },
-            0.0,
-            y0,
-            self.arm.t_end,
-            &options,
-            &mut events,
-            |obs| match obs {
-                Observation::Event(hit) => peaks.event(hit.index, hit.t, hit.y.as_slice()),
-                Observation::Step(step) => {
-                    peaks.step(step);
-                    sampler.step(step);
+        let solution =
+            solve(Ode { model: self }, 0.0, y0, self.arm.t_end, &options, &mut events, |obs| {
+                match obs {
+                    Observation::Event(hit) => peaks.event(hit.index, hit.t, hit.y.as_slice()),
+                    Observation::Step(step) => {
+                        peaks.step(step);
+                        sampler.step(step);
+                    }
                 }
-            },
-        )
-        .map_err(ArmError::from_solve)?;
+            })
+            .map_err(ArmError::from_solve)?;
         if let Some(e) = sampler.error {
             return Err(ArmError::Model { t: e.0, error: e.1 });
         }
@@ -665,11 +615,7 @@ struct Peaks {
 
 impl Peaks {
     fn new(phi0: f64, omega0: f64) -> Self {
-        Peaks {
-            t_reach: None,
-            omega_max: (0.0, omega0),
-            phi_max: phi0,
-        }
+        Peaks { t_reach: None, omega_max: (0.0, omega0), phi_max: phi0 }
     }
 
     /// Take a state into account (step ends and event points).
@@ -749,11 +695,7 @@ impl Sampler<'_, '_> {
                 while self.next < ts.len() && ts[self.next] <= step.t_end() {
                     let t = ts[self.next];
                     self.next += 1;
-                    let y = if t == step.t_end() {
-                        *step.y_end()
-                    } else {
-                        step.eval(t)
-                    };
+                    let y = if t == step.t_end() { *step.y_end() } else { step.eval(t) };
                     self.emit(t, y.as_slice());
                 }
             }
@@ -765,36 +707,22 @@ impl ArmError {
     fn from_solve(e: SolveError<HillError>) -> Self {
         match e {
             SolveError::System { t, error } => ArmError::Model { t, error },
-            SolveError::InvalidOption {
-                name,
-                value,
-                allowed,
+            SolveError::InvalidOption { name, value, allowed }
+            | SolveError::InvalidTime { name, value, allowed } => {
+                ArmError::Setup(HillError::InvalidParameter { name, value, allowed })
             }
-            | SolveError::InvalidTime {
-                name,
-                value,
-                allowed,
-            } => ArmError::Setup(HillError::InvalidParameter {
-                name,
-                value,
-                allowed,
-            }),
-            SolveError::StepSizeUnderflow { t, .. } => ArmError::Integration {
-                t,
-                reason: "step size underflow",
-            },
-            SolveError::StepBudgetExhausted { t, .. } => ArmError::Integration {
-                t,
-                reason: "step budget exhausted",
-            },
-            SolveError::NonFiniteState { t, .. } => ArmError::Integration {
-                t,
-                reason: "non-finite state",
-            },
-            SolveError::NonFiniteDerivative { t, .. } => ArmError::Integration {
-                t,
-                reason: "non-finite derivative",
-            },
+            SolveError::StepSizeUnderflow { t, .. } => {
+                ArmError::Integration { t, reason: "step size underflow" }
+            }
+            SolveError::StepBudgetExhausted { t, .. } => {
+                ArmError::Integration { t, reason: "step budget exhausted" }
+            }
+            SolveError::NonFiniteState { t, .. } => {
+                ArmError::Integration { t, reason: "non-finite state" }
+            }
+            SolveError::NonFiniteDerivative { t, .. } => {
+                ArmError::Integration { t, reason: "non-finite derivative" }
+            }
             SolveError::NonFiniteEvent { t, .. } => ArmError::Integration {
                 t,
                 reason: "non-finite event function (muscle model failed)",

@@ -67,15 +67,8 @@ pub enum BatchError {
 impl fmt::Display for BatchError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            BatchError::LengthMismatch {
-                name,
-                len,
-                expected,
-            } => {
-                write!(
-                    f,
-                    "column {name} has {len} entries, expected {expected} (as l_CE)"
-                )
+            BatchError::LengthMismatch { name, len, expected } => {
+                write!(f, "column {name} has {len} entries, expected {expected} (as l_CE)")
             }
             BatchError::State { index, error } => write!(f, "state {index}: {error}"),
         }
@@ -91,17 +84,11 @@ impl Inputs<'_> {
     /// [`BatchError::LengthMismatch`] naming the first column of another length.
     pub fn checked_len(&self) -> Result<usize, BatchError> {
         let n = self.l_ce.len();
-        for (name, len) in [
-            ("l_MTC", self.l_mtc.len()),
-            ("dot_l_MTC", self.dot_l_mtc.len()),
-            ("q", self.q.len()),
-        ] {
+        for (name, len) in
+            [("l_MTC", self.l_mtc.len()), ("dot_l_MTC", self.dot_l_mtc.len()), ("q", self.q.len())]
+        {
             if len != n {
-                return Err(BatchError::LengthMismatch {
-                    name,
-                    len,
-                    expected: n,
-                });
+                return Err(BatchError::LengthMismatch { name, len, expected: n });
             }
         }
         Ok(n)
@@ -115,18 +102,8 @@ impl Inputs<'_> {
         let (dot_l_mtc, dot_l_mtc2) = self.dot_l_mtc.split_at(mid);
         let (q, q2) = self.q.split_at(mid);
         (
-            Inputs {
-                l_ce,
-                l_mtc,
-                dot_l_mtc,
-                q,
-            },
-            Inputs {
-                l_ce: l_ce2,
-                l_mtc: l_mtc2,
-                dot_l_mtc: dot_l_mtc2,
-                q: q2,
-            },
+            Inputs { l_ce, l_mtc, dot_l_mtc, q },
+            Inputs { l_ce: l_ce2, l_mtc: l_mtc2, dot_l_mtc: dot_l_mtc2, q: q2 },
         )
     }
 
@@ -154,11 +131,7 @@ impl Outputs<'_> {
             ("flags", self.flags.len()),
         ];
         match cols.into_iter().find(|&(_, len)| len != n) {
-            Some((name, len)) => Err(BatchError::LengthMismatch {
-                name,
-                len,
-                expected: n,
-            }),
+            Some((name, len)) => Err(BatchError::LengthMismatch { name, len, expected: n }),
             None => Ok(()),
         }
     }
@@ -184,9 +157,7 @@ impl Outputs<'_> {
                 (Outputs { $($f: $f.0),* }, Outputs { $($f: $f.1),* })
             }};
         }
-        split!(
-            dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags
-        )
+        split!(dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags)
     }
 }
 
@@ -223,11 +194,7 @@ pub fn evaluate_each(
 fn check_table(table: &[Muscle], which: &[u32], inputs: &Inputs<'_>) -> Result<usize, BatchError> {
     let n = inputs.checked_len()?;
     if which.len() != n {
-        return Err(BatchError::LengthMismatch {
-            name: "muscle",
-            len: which.len(),
-            expected: n,
-        });
+        return Err(BatchError::LengthMismatch { name: "muscle", len: which.len(), expected: n });
     }
     match which.iter().position(|&w| w as usize >= table.len()) {
         Some(index) => {
@@ -255,14 +222,15 @@ fn evaluate_with<'m>(
     for i in 0..n {
         let o = muscle(offset + i)
             .evaluate(variant, &inputs.get(i))
-            .map_err(|error| BatchError::State {
-                index: offset + i,
-                error,
-            })?;
+            .map_err(|error| BatchError::State { index: offset + i, error })?;
         out.set(i, &o);
     }
     Ok(())
 }
+
+/// Smallest number of states one thread takes: below it, splitting costs more than it saves.
+#[cfg(feature = "parallel")]
+const MIN_CHUNK: usize = 4096;
 
 /// Evaluate one muscle over many states on `threads` threads (rayon), same results as [`evaluate`].
 ///
@@ -278,10 +246,13 @@ pub fn evaluate_parallel(
 ) -> Result<(), BatchError> {
     let n = inputs.checked_len()?;
     out.check_len(n)?;
-    let chunk = n.div_ceil(threads.max(1) * 4).max(1024);
-    crate::parallel::install(threads, || {
-        par_chunks(&|_| m, variant, inputs, out, 0, chunk)
-    })
+    let chunk = n.div_ceil(threads.max(1) * 4).max(MIN_CHUNK);
+    if threads <= 1 || n <= chunk {
+        // Too small to split: no hand-off to the pool.
+        let mut out = out;
+        return evaluate_with(|_| m, variant, inputs, &mut out, 0);
+    }
+    crate::parallel::install(threads, || par_chunks(&|_| m, variant, inputs, out, 0, chunk))
 }
 
 /// [`evaluate_each`] on `threads` threads (rayon), same results.
@@ -299,11 +270,13 @@ pub fn evaluate_each_parallel(
 ) -> Result<(), BatchError> {
     let n = check_table(table, which, inputs)?;
     out.check_len(n)?;
-    let chunk = n.div_ceil(threads.max(1) * 4).max(1024);
+    let chunk = n.div_ceil(threads.max(1) * 4).max(MIN_CHUNK);
     let muscle = |i: usize| &table[which[i] as usize];
-    crate::parallel::install(threads, || {
-        par_chunks(&muscle, variant, inputs, out, 0, chunk)
-    })
+    if threads <= 1 || n <= chunk {
+        let mut out = out;
+        return evaluate_with(muscle, variant, inputs, &mut out, 0);
+    }
+    crate::parallel::install(threads, || par_chunks(&muscle, variant, inputs, out, 0, chunk))
 }
 
 #[cfg(feature = "parallel")]

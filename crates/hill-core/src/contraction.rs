@@ -73,14 +73,8 @@ impl Flags {
     pub const ECCENTRIC_ROOT_NEGATIVE: Flags = Flags(8);
 
     const NAMED: [(Flags, &'static str); 4] = [
-        (
-            Flags::CONCENTRIC_DISCRIMINANT_CLAMPED,
-            "concentric_discriminant_clamped",
-        ),
-        (
-            Flags::ECCENTRIC_DISCRIMINANT_CLAMPED,
-            "eccentric_discriminant_clamped",
-        ),
+        (Flags::CONCENTRIC_DISCRIMINANT_CLAMPED, "concentric_discriminant_clamped"),
+        (Flags::ECCENTRIC_DISCRIMINANT_CLAMPED, "eccentric_discriminant_clamped"),
         (Flags::C2_NEAR_ZERO, "c2_near_zero"),
         (Flags::ECCENTRIC_ROOT_NEGATIVE, "eccentric_root_negative"),
     ];
@@ -107,10 +101,7 @@ impl Flags {
 
     /// Iterate over the names of the set flags.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
-        Self::NAMED
-            .into_iter()
-            .filter(move |(f, _)| self.contains(*f))
-            .map(|(_, n)| n)
+        Self::NAMED.into_iter().filter(move |(f, _)| self.contains(*f)).map(|(_, n)| n)
     }
 }
 
@@ -282,11 +273,7 @@ impl Quadratic {
         let s = sign * math::sqrt(math::select(clamped, 0.0, disc));
         let stable = 2.0 * self.c0 / (-self.c1 - s);
         let plain = (-self.c1 + s) / (2.0 * self.c2);
-        let value = math::select(
-            clamped,
-            0.0,
-            math::select((-self.c1) * s < 0.0, stable, plain),
-        );
+        let value = math::select(clamped, 0.0, math::select((-self.c1) * s < 0.0, stable, plain));
         let near_zero = math::abs(self.c2) <= C2_RELATIVE_FLOOR * self.c2_scale;
         let flags = Flags::from_bits_truncate(
             (near_zero as u8 * Flags::C2_NEAR_ZERO.bits()) | (clamped as u8 * clamp_flag.bits()),
@@ -298,23 +285,9 @@ impl Quadratic {
 /// Name the first non-finite output (the cold path of [`Muscle::evaluate`]).
 #[cold]
 fn non_finite(input: &MtcInput, outputs: [(&'static str, f64); 3]) -> HillError {
-    let name = outputs
-        .iter()
-        .find(|(_, v)| !v.is_finite())
-        .map_or("F_MTC", |(n, _)| n);
-    let MtcInput {
-        l_ce,
-        l_mtc,
-        dot_l_mtc,
-        q,
-    } = *input;
-    HillError::NonFiniteOutput {
-        name,
-        l_ce,
-        l_mtc,
-        dot_l_mtc,
-        q,
-    }
+    let name = outputs.iter().find(|(_, v)| !v.is_finite()).map_or("F_MTC", |(n, _)| n);
+    let MtcInput { l_ce, l_mtc, dot_l_mtc, q } = *input;
+    HillError::NonFiniteOutput { name, l_ce, l_mtc, dot_l_mtc, q }
 }
 
 /// `|C_2|` below this fraction of its scale is round-off (≈ 1000 ulps).
@@ -329,23 +302,14 @@ impl Muscle {
     #[inline]
     pub fn check_input(&self, input: &MtcInput) -> Result<(), HillError> {
         // Fast path: NaN fails every comparison; a finite l_MTC bounds l_CE from above.
-        let MtcInput {
-            l_ce,
-            l_mtc,
-            dot_l_mtc,
-            q,
-        } = *input;
+        let MtcInput { l_ce, l_mtc, dot_l_mtc, q } = *input;
         let valid = l_ce > 0.0
             && l_ce < l_mtc
             && l_mtc.is_finite()
             && dot_l_mtc.is_finite()
             && q >= self.params().q_0
             && q <= 1.0;
-        if valid {
-            Ok(())
-        } else {
-            self.input_error(input)
-        }
+        if valid { Ok(()) } else { self.input_error(input) }
     }
 
     /// Name the first offending input quantity (the cold path of [`Muscle::check_input`]).
@@ -356,11 +320,7 @@ impl Muscle {
         check("l_MTC", input.l_mtc, Allowed::Above(0.0))?;
         check("dot_l_MTC", input.dot_l_mtc, Allowed::Finite)?;
         check("q", input.q, Allowed::Closed(self.params().q_0, 1.0))?;
-        check(
-            "l_CE",
-            input.l_ce,
-            Allowed::BelowQuantity("l_MTC", input.l_mtc),
-        )?;
+        check("l_CE", input.l_ce, Allowed::BelowQuantity("l_MTC", input.l_mtc))?;
         Ok(())
     }
 
@@ -405,11 +365,8 @@ impl Muscle {
             Quadratic::new(self, conc, &fb).solve(-1.0, Flags::CONCENTRIC_DISCRIMINANT_CLAMPED);
         let re = Quadratic::new(self, ecc, &fb).solve(1.0, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED);
         let eccentric = variant == ModelVariant::Haeufle2014 && rc.value > 0.0;
-        let (hill, root, branch) = if eccentric {
-            (ecc, re, Branch::Eccentric)
-        } else {
-            (conc, rc, Branch::Concentric)
-        };
+        let (hill, root, branch) =
+            if eccentric { (ecc, re, Branch::Eccentric) } else { (conc, rc, Branch::Concentric) };
         let flags = rc.flags
             | Flags::from_bits_truncate(
                 eccentric as u8
@@ -417,28 +374,18 @@ impl Muscle {
                         | ((re.value < 0.0) as u8 * Flags::ECCENTRIC_ROOT_NEGATIVE.bits())),
             );
         if !(rc.disc.is_finite() && root.disc.is_finite()) {
-            let disc = if rc.disc.is_finite() {
-                root.disc
-            } else {
-                rc.disc
-            };
+            let disc = if rc.disc.is_finite() { root.disc } else { rc.disc };
             return Err(non_finite(input, [("C_1^2 - 4 C_2 C_0", disc); 3]));
         }
         let dot_l_ce = root.value;
         if !dot_l_ce.is_finite() {
-            return Err(HillError::SingularContraction {
-                l_ce,
-                l_mtc: input.l_mtc,
-            });
+            return Err(HillError::SingularContraction { l_ce, l_mtc: input.l_mtc });
         }
         let f_ce = force_velocity::force(self, hill, fb.f_isom, q, dot_l_ce);
         let f_sde = serial_damping::force(self, f_ce, fb.f_pee, input.dot_l_mtc, dot_l_ce);
         let f_mtc = fb.f_see + f_sde;
         if !(f_mtc.is_finite() && f_ce.is_finite() && fb.f_pee.is_finite()) {
-            return Err(non_finite(
-                input,
-                [("F_MTC", f_mtc), ("F_CE", f_ce), ("F_PEE", fb.f_pee)],
-            ));
+            return Err(non_finite(input, [("F_MTC", f_mtc), ("F_CE", f_ce), ("F_PEE", fb.f_pee)]));
         }
         Ok(MtcOutput {
             dot_l_ce,
@@ -459,12 +406,7 @@ mod tests {
     use super::*;
 
     fn quad(c2: f64, c1: f64, c0: f64) -> Quadratic {
-        Quadratic {
-            c2,
-            c1,
-            c0,
-            c2_scale: 1.0,
-        }
+        Quadratic { c2, c1, c0, c2_scale: 1.0 }
     }
 
     #[test]
@@ -499,11 +441,6 @@ mod tests {
     #[test]
     fn the_root_escaping_to_infinity_is_not_finite() {
         // C_2 = 0 with the "+" root: evaluate turns this into SingularContraction.
-        assert!(
-            !quad(0.0, -2.0, 4.0)
-                .solve(1.0, Flags::NONE)
-                .value
-                .is_finite()
-        );
+        assert!(!quad(0.0, -2.0, 4.0).solve(1.0, Flags::NONE).value.is_finite());
     }
 }

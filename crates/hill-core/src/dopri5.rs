@@ -285,11 +285,7 @@ impl<const N: usize> Options<N> {
             if allowed.admits(value) {
                 Ok(())
             } else {
-                Err(SolveError::InvalidOption {
-                    name,
-                    value,
-                    allowed,
-                })
+                Err(SolveError::InvalidOption { name, value, allowed })
             }
         };
         for i in 0..N {
@@ -400,10 +396,7 @@ impl<E> SolveError<E> {
     /// Return whether this is a failure of the right-hand side inside a trial step
     /// (an error or a non-finite derivative), which a shorter step may avoid.
     fn is_stage_failure(&self) -> bool {
-        matches!(
-            self,
-            SolveError::System { .. } | SolveError::NonFiniteDerivative { .. }
-        )
+        matches!(self, SolveError::System { .. } | SolveError::NonFiniteDerivative { .. })
     }
 
     /// Return the time at which a runtime failure happened (`None` for invalid arguments).
@@ -423,40 +416,23 @@ impl<E> SolveError<E> {
 impl<E: fmt::Display> fmt::Display for SolveError<E> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SolveError::InvalidOption {
-                name,
-                value,
-                allowed,
-            } => {
+            SolveError::InvalidOption { name, value, allowed } => {
                 write!(f, "invalid integrator option {name} = {value}: {allowed}")
             }
-            SolveError::InvalidTime {
-                name,
-                value,
-                allowed,
-            } => {
+            SolveError::InvalidTime { name, value, allowed } => {
                 write!(f, "invalid time {name} = {value}: {allowed}")
             }
             SolveError::StepSizeUnderflow { t, h } => {
-                write!(
-                    f,
-                    "step size underflow at t = {t}: h = {h} is below 16 eps |t|"
-                )
+                write!(f, "step size underflow at t = {t}: h = {h} is below 16 eps |t|")
             }
             SolveError::StepBudgetExhausted { t, max_steps } => {
-                write!(
-                    f,
-                    "step budget of {max_steps} attempts exhausted at t = {t}"
-                )
+                write!(f, "step budget of {max_steps} attempts exhausted at t = {t}")
             }
             SolveError::NonFiniteState { t, component } => {
                 write!(f, "non-finite state component y[{component}] at t = {t}")
             }
             SolveError::NonFiniteDerivative { t, component } => {
-                write!(
-                    f,
-                    "non-finite derivative component dy[{component}] at t = {t}"
-                )
+                write!(f, "non-finite derivative component dy[{component}] at t = {t}")
             }
             SolveError::NonFiniteEvent { t, index } => {
                 write!(f, "non-finite value of event function {index} at t = {t}")
@@ -498,13 +474,7 @@ impl<const N: usize> DenseStep<N> {
             t_end: t,
             h: 0.0,
             y_end: y,
-            r: [
-                y,
-                SVector::zeros(),
-                SVector::zeros(),
-                SVector::zeros(),
-                SVector::zeros(),
-            ],
+            r: [y, SVector::zeros(), SVector::zeros(), SVector::zeros(), SVector::zeros()],
         }
     }
 
@@ -636,13 +606,7 @@ impl<G> Event<G> {
     where
         G: FnMut(&S, f64, &SVector<f64, N>) -> f64,
     {
-        Event {
-            direction: Direction::Either,
-            terminal: false,
-            g_start: f64::NAN,
-            root: None,
-            g,
-        }
+        Event { direction: Direction::Either, terminal: false, g_start: f64::NAN, root: None, g }
     }
 
     /// Return this event firing only on `direction` crossings.
@@ -999,11 +963,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
     ) -> Result<Option<EventHit<N>>, SolveError<S::Error>> {
         if !(t_target.is_finite() && t_target >= self.t) {
             let allowed = Allowed::AtLeast(self.t);
-            return Err(SolveError::InvalidTime {
-                name: "t_target",
-                value: t_target,
-                allowed,
-            });
+            return Err(SolveError::InvalidTime { name: "t_target", value: t_target, allowed });
         }
         if t_target == self.t {
             return Ok(None);
@@ -1050,10 +1010,9 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
                 || self.t + self.h == self.t
             {
                 // Shrinking towards a boundary the system rejects: report the system's error.
-                return Err(last_failure.unwrap_or(SolveError::StepSizeUnderflow {
-                    t: self.t,
-                    h: self.h,
-                }));
+                return Err(
+                    last_failure.unwrap_or(SolveError::StepSizeUnderflow { t: self.t, h: self.h })
+                );
             }
             let (h, t_new) = match limit {
                 Some(tl) if self.t + 1.01 * self.h >= tl => (tl - self.t, tl),
@@ -1083,11 +1042,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
                 self.accept(&trial, h, t_new);
                 // A step clipped to the target says nothing against the longer proposal.
                 let keep = h < self.h && !rejected_here;
-                self.h = if keep {
-                    math::max(h_new, self.h)
-                } else {
-                    h_new
-                };
+                self.h = if keep { math::max(h_new, self.h) } else { h_new };
                 return Ok(());
             }
             self.stats.rejected += 1;
@@ -1112,11 +1067,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
         let k7 = eval(sys, stats, t_new, &y1)?;
         let delta = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
         let err = self.error_norm(&delta, &y, &y1);
-        Ok(Trial {
-            k: [k1, k2, k3, k4, k5, k6, k7],
-            y1,
-            err,
-        })
+        Ok(Trial { k: [k1, k2, k3, k4, k5, k6, k7], y1, err })
     }
 
     /// Return `√(1/N Σᵢ (δᵢ / scᵢ)²)` with `scᵢ = atolᵢ + rtolᵢ max(|y₀ᵢ|, |y₁ᵢ|)`.
@@ -1128,9 +1079,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
     ) -> f64 {
         let sum: f64 = (0..N)
             .map(|i| {
-                let sc = self
-                    .options
-                    .scale(i, math::max(math::abs(y0[i]), math::abs(y1[i])));
+                let sc = self.options.scale(i, math::max(math::abs(y0[i]), math::abs(y1[i])));
                 ratio(delta[i], sc)
             })
             .map(|r| r * r)
@@ -1143,10 +1092,8 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
         let fac11 = math::powf(err, EXPO1);
         if err <= 1.0 {
             let fac = fac11 / math::powf(self.err_old, BETA) / SAFETY;
-            let mut h_new = math::min(
-                h / math::max(FACC2, math::min(FACC1, fac)),
-                self.options.h_max(),
-            );
+            let mut h_new =
+                math::min(h / math::max(FACC2, math::min(FACC1, fac)), self.options.h_max());
             if self.rejected_last {
                 h_new = math::min(h_new, h);
             }
@@ -1166,13 +1113,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
         let bspl = k1 * h - y_diff;
         let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
         let r = [self.y, y_diff, bspl, y_diff - k7 * h - bspl, r5];
-        self.dense = DenseStep {
-            t_start: self.t,
-            t_end: t_new,
-            h,
-            y_end: trial.y1,
-            r,
-        };
+        self.dense = DenseStep { t_start: self.t, t_end: t_new, h, y_end: trial.y1, r };
         self.t = t_new;
         self.y = trial.y1;
         self.f = *k7;
@@ -1202,13 +1143,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
         let t_stop = self.locate_events(events)?;
         let mut stop = None;
         while let Some((index, t, direction, terminal)) = next_root(events, t_stop) {
-            let hit = EventHit {
-                index,
-                t,
-                y: self.dense.eval(t),
-                direction,
-                terminal,
-            };
+            let hit = EventHit { index, t, y: self.dense.eval(t), direction, terminal };
             observer(Observation::Event(&hit));
             if terminal && stop.is_none() {
                 stop = Some(hit);
@@ -1232,10 +1167,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
             let Some(ev) = events.get(index) else {
                 continue;
             };
-            let (g0, g1) = (
-                ev.g_start,
-                g_checked(ev, sys, index, dense.t_end, &dense.y_end)?,
-            );
+            let (g0, g1) = (ev.g_start, g_checked(ev, sys, index, dense.t_end, &dense.y_end)?);
             ev.g_start = g1;
             let Some(sense) = ev.direction.crossing(g0, g1) else {
                 continue;
@@ -1299,12 +1231,7 @@ pub fn solve<S: System<N>, Ev: EventSet<S, N> + ?Sized, const N: usize>(
 ) -> Result<Solution<N>, SolveError<S::Error>> {
     let mut stepper = Stepper::new(system, t0, y0, options)?;
     let event = stepper.advance_to_with(t_end, events, observer)?;
-    Ok(Solution {
-        t: stepper.t,
-        y: stepper.y,
-        stats: stepper.stats,
-        event,
-    })
+    Ok(Solution { t: stepper.t, y: stepper.y, stats: stepper.stats, event })
 }
 
 /// Return `dy = f(t, y)`, counting the call and rejecting non-finite components.
@@ -1316,9 +1243,7 @@ fn eval<S: System<N>, const N: usize>(
 ) -> Result<SVector<f64, N>, SolveError<S::Error>> {
     let mut dy = SVector::zeros();
     stats.nfev += 1;
-    system
-        .rhs(t, y, &mut dy)
-        .map_err(|error| SolveError::System { t, error })?;
+    system.rhs(t, y, &mut dy).map_err(|error| SolveError::System { t, error })?;
     match dy.iter().position(|v| !v.is_finite()) {
         Some(component) => Err(SolveError::NonFiniteDerivative { t, component }),
         None => Ok(dy),
@@ -1349,27 +1274,15 @@ fn hinit<S: System<N>, const N: usize>(
     f0: &SVector<f64, N>,
 ) -> Result<f64, SolveError<S::Error>> {
     let sc = SVector::<f64, N>::from_fn(|i, _| options.scale(i, math::abs(y0[i])));
-    let norm2 = |v: &SVector<f64, N>| {
-        (0..N)
-            .map(|i| ratio(v[i], sc[i]))
-            .map(|r| r * r)
-            .sum::<f64>()
-    };
+    let norm2 =
+        |v: &SVector<f64, N>| (0..N).map(|i| ratio(v[i], sc[i])).map(|r| r * r).sum::<f64>();
     let (dnf, dny) = (norm2(f0), norm2(y0));
-    let h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        math::sqrt(dny / dnf) * 0.01
-    };
+    let h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { math::sqrt(dny / dnf) * 0.01 };
     let h = math::min(h, options.h_max());
     let f1 = eval(system, stats, t0 + h, &(y0 + f0 * h))?;
     let der2 = math::sqrt(norm2(&(f1 - f0))) / h;
     let der12 = math::max(der2, math::sqrt(dnf));
-    let h1 = if der12 <= 1e-15 {
-        math::max(1e-6, h * 1e-3)
-    } else {
-        math::powf(0.01 / der12, 0.2)
-    };
+    let h1 = if der12 <= 1e-15 { math::max(1e-6, h * 1e-3) } else { math::powf(0.01 / der12, 0.2) };
     Ok(math::min(math::min(100.0 * h, h1), options.h_max()))
 }
 
@@ -1382,11 +1295,7 @@ fn g_checked<S, E, const N: usize>(
     y: &SVector<f64, N>,
 ) -> Result<f64, SolveError<E>> {
     let g = (ev.g)(system, t, y);
-    if g.is_finite() {
-        Ok(g)
-    } else {
-        Err(SolveError::NonFiniteEvent { t, index })
-    }
+    if g.is_finite() { Ok(g) } else { Err(SolveError::NonFiniteEvent { t, index }) }
 }
 
 /// Locate the root of `g(t, u(t))` on the dense output `u` where `g` goes `g₀ → g₁`.
@@ -1412,11 +1321,7 @@ fn locate_root<S, E, const N: usize>(
             (root.0, root.1, other.0)
         }
     };
-    Ok(if fb == 0.0 || (fb > 0.0) == (g1 > 0.0) {
-        b
-    } else {
-        c
-    })
+    Ok(if fb == 0.0 || (fb > 0.0) == (g1 > 0.0) { b } else { c })
 }
 
 /// Take the earliest unreported root at or before `t_stop` out of `events`.

@@ -51,14 +51,7 @@ impl Muscle {
             return Ok(hi);
         }
         if (f_lo < 0.0) == (f_hi < 0.0) {
-            return Err(HillError::NoEquilibrium {
-                l_mtc,
-                q,
-                lo,
-                hi,
-                f_lo,
-                f_hi,
-            });
+            return Err(HillError::NoEquilibrium { l_mtc, q, lo, hi, f_lo, f_hi });
         }
         let mut f = |l_ce| Ok::<f64, core::convert::Infallible>(f(l_ce));
         match roots::brent(&mut f, (lo, f_lo), (hi, f_hi), 0.0, MAX_ITERATIONS) {

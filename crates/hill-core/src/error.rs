@@ -128,11 +128,7 @@ impl HillError {
         if allowed.admits(value) {
             Ok(value)
         } else {
-            Err(HillError::InvalidParameter {
-                name,
-                value,
-                allowed,
-            })
+            Err(HillError::InvalidParameter { name, value, allowed })
         }
     }
 
@@ -144,11 +140,7 @@ impl HillError {
         if allowed.admits(value) {
             Ok(value)
         } else {
-            Err(HillError::InvalidInput {
-                name,
-                value,
-                allowed,
-            })
+            Err(HillError::InvalidInput { name, value, allowed })
         }
     }
 }
@@ -156,18 +148,10 @@ impl HillError {
 impl fmt::Display for HillError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            HillError::InvalidParameter {
-                name,
-                value,
-                allowed,
-            } => {
+            HillError::InvalidParameter { name, value, allowed } => {
                 write!(f, "invalid parameter {name} = {value}: {allowed}")
             }
-            HillError::InvalidInput {
-                name,
-                value,
-                allowed,
-            } => {
+            HillError::InvalidInput { name, value, allowed } => {
                 write!(f, "invalid input {name} = {value}: {allowed}")
             }
             HillError::SingularContraction { l_ce, l_mtc } => write!(
@@ -175,36 +159,18 @@ impl fmt::Display for HillError {
                 "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
                  C_2 and C_1 of Eq. 16 both vanish"
             ),
-            HillError::NonFiniteOutput {
-                name,
-                l_ce,
-                l_mtc,
-                dot_l_mtc,
-                q,
-            } => write!(
+            HillError::NonFiniteOutput { name, l_ce, l_mtc, dot_l_mtc, q } => write!(
                 f,
                 "{name} is not finite at l_CE = {l_ce} m, l_MTC = {l_mtc} m, \
                  dot_l_MTC = {dot_l_mtc} m/s, q = {q}: the state is outside the model's numerical range"
             ),
-            HillError::NoEquilibrium {
-                l_mtc,
-                q,
-                lo,
-                hi,
-                f_lo,
-                f_hi,
-            } => write!(
+            HillError::NoEquilibrium { l_mtc, q, lo, hi, f_lo, f_hi } => write!(
                 f,
                 "no static equilibrium for l_MTC = {l_mtc} m, q = {q}: force imbalance \
                  {f_lo} N at l_CE = {lo} m and {f_hi} N at l_CE = {hi} m have the same sign \
                  (slack tendon needs l_MTC > l_SEE0)"
             ),
-            HillError::EquilibriumNotConverged {
-                l_mtc,
-                q,
-                iterations,
-                width,
-            } => write!(
+            HillError::EquilibriumNotConverged { l_mtc, q, iterations, width } => write!(
                 f,
                 "static equilibrium for l_MTC = {l_mtc} m, q = {q} did not converge in \
                  {iterations} iterations (bracket width {width} m)"

@@ -177,11 +177,7 @@ impl MuscleParams {
         check("S_eccentric", self.s_e, Above(0.0))?;
         check("F_eccentric", self.f_e, Above(1.0))?;
         check("L_PEE0", self.l_pee0_rel, Above(0.0))?;
-        check(
-            "L_PEE0",
-            self.l_pee0_rel,
-            Allowed::Below(1.0 + self.delta_w_des),
-        )?;
+        check("L_PEE0", self.l_pee0_rel, Allowed::Below(1.0 + self.delta_w_des))?;
         check("v_PEE", self.nu_pee, Above(0.0))?;
         check("F_PEE", self.f_pee, Allowed::AtLeast(0.0))?;
         check("l_SEE0", self.l_see0, Above(0.0))?;

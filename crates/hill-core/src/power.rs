@@ -60,10 +60,7 @@ mod tests {
             for i in 0..=1000 {
                 let x = i as f64 * 1e-3 * 3.7;
                 let (fast, reference) = (p.of(x), math::powf(x, nu));
-                assert!(
-                    (fast - reference).abs() <= 4.0 * f64::EPSILON * reference,
-                    "{nu} {x}"
-                );
+                assert!((fast - reference).abs() <= 4.0 * f64::EPSILON * reference, "{nu} {x}");
             }
         }
         assert_eq!(Power::new(2.7), Power::General(2.7));

@@ -50,10 +50,7 @@ pub(crate) fn brent<E>(
         let tol = 2.0 * f64::EPSILON * math::max(math::abs(b), scale);
         let m = 0.5 * (c - b);
         if math::abs(m) <= tol || fb == 0.0 {
-            return Ok(Bracket::Converged {
-                root: (b, fb),
-                other: (c, fc),
-            });
+            return Ok(Bracket::Converged { root: (b, fb), other: (c, fc) });
         }
         if math::abs(e) >= tol && math::abs(fa) > math::abs(fb) {
             (d, e) = interpolate((a, fa), (b, fb), (c, fc), m, tol, (d, e));
@@ -70,10 +67,7 @@ pub(crate) fn brent<E>(
         };
         fb = f(b)?;
     }
-    Ok(Bracket::Exhausted {
-        root: (b, fb),
-        other: (c, fc),
-    })
+    Ok(Bracket::Exhausted { root: (b, fb), other: (c, fc) })
 }
 
 /// Brent's inverse quadratic / secant step, or bisection when it would not shrink enough.
@@ -90,10 +84,7 @@ fn interpolate(
         (2.0 * m * s, 1.0 - s)
     } else {
         let (qa, r) = (fa / fc, fb / fc);
-        (
-            s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0)),
-            (qa - 1.0) * (r - 1.0) * (s - 1.0),
-        )
+        (s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0)), (qa - 1.0) * (r - 1.0) * (s - 1.0))
     };
     if p > 0.0 {
         q = -q;

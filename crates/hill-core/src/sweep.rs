@@ -32,10 +32,8 @@ impl ArmScenario {
 
     /// Iterate over every name [`ArmScenario::set`] accepts.
     pub fn names() -> impl Iterator<Item = SweepName> {
-        let arm = crate::ArmParams::NAMES
-            .into_iter()
-            .filter(|n| *n != "activation")
-            .map(SweepName::Arm);
+        let arm =
+            crate::ArmParams::NAMES.into_iter().filter(|n| *n != "activation").map(SweepName::Arm);
         let flexor = MuscleParams::NAMES.into_iter().map(SweepName::Flexor);
         let extensor = MuscleParams::NAMES.into_iter().map(SweepName::Extensor);
         arm.chain(flexor).chain(extensor)
@@ -72,8 +70,7 @@ pub fn run_one(
     variant: ModelVariant,
     tol: Tolerances,
 ) -> Result<Summary, ArmError> {
-    s.model(variant)?
-        .simulate(tol, SampleTimes::Steps, &mut |_| {})
+    s.model(variant)?.simulate(tol, SampleTimes::Steps, &mut |_| {})
 }
 
 /// Simulate every scenario in turn; row `i` is run `i`'s summary or error.

@@ -6,19 +6,11 @@ use hill_core::{
 };
 
 fn run(v: ModelVariant, tol: Tolerances) -> Summary {
-    ArmScenario::default()
-        .model(v)
-        .unwrap()
-        .simulate(tol, SampleTimes::Steps, &mut |_| {})
-        .unwrap()
+    ArmScenario::default().model(v).unwrap().simulate(tol, SampleTimes::Steps, &mut |_| {}).unwrap()
 }
 
 fn samples(s: &ArmScenario, v: ModelVariant, t_eval: Option<&[f64]>) -> Vec<Sample> {
-    s.model(v)
-        .unwrap()
-        .run(Tolerances::default(), t_eval)
-        .unwrap()
-        .samples
+    s.model(v).unwrap().run(Tolerances::default(), t_eval).unwrap().samples
 }
 
 #[test]
@@ -40,17 +32,10 @@ fn flexor_forces_agree_at_first_and_part_once_the_extensor_lengthens_fast() {
     assert_eq!(new.len(), t.len());
     for (a, b) in new.iter().zip(&old).take_while(|(a, _)| a.t <= 0.02) {
         let (fa, fb) = (a.muscles[0].mtc.f_mtc, b.muscles[0].mtc.f_mtc);
-        assert!(
-            (fa - fb).abs() <= 0.01 * fb.abs(),
-            "t = {}: {fa} vs {fb}",
-            a.t
-        );
+        assert!((fa - fb).abs() <= 0.01 * fb.abs(), "t = {}: {fa} vs {fb}", a.t);
     }
     // The extensor is lengthening on the eccentric branch in the 2014 model ...
-    let eccentric = new
-        .iter()
-        .filter(|s| s.muscles[1].mtc.branch == Branch::Eccentric)
-        .count();
+    let eccentric = new.iter().filter(|s| s.muscles[1].mtc.branch == Branch::Eccentric).count();
     assert!(eccentric > 10, "{eccentric} eccentric extensor samples");
     // ... and the flexor forces part later on.
     let parted = new.iter().zip(&old).any(|(a, b)| {
@@ -63,31 +48,12 @@ fn flexor_forces_agree_at_first_and_part_once_the_extensor_lengthens_fast() {
 #[test]
 fn summary_is_tolerance_independent_to_within_the_tolerance() {
     for v in ModelVariant::ALL {
-        let loose = run(
-            v,
-            Tolerances {
-                rtol: 1e-6,
-                atol: 1e-9,
-            },
-        );
-        let tight = run(
-            v,
-            Tolerances {
-                rtol: 1e-9,
-                atol: 1e-12,
-            },
-        );
+        let loose = run(v, Tolerances { rtol: 1e-6, atol: 1e-9 });
+        let tight = run(v, Tolerances { rtol: 1e-9, atol: 1e-12 });
         let close = |a: f64, b: f64, what: &str| {
-            assert!(
-                (a - b).abs() <= 1e-4 * b.abs().max(1.0),
-                "{v:?} {what}: {a} vs {b}"
-            );
+            assert!((a - b).abs() <= 1e-4 * b.abs().max(1.0), "{v:?} {what}: {a} vs {b}");
         };
-        close(
-            loose.t_reach_s.unwrap(),
-            tight.t_reach_s.unwrap(),
-            "t_reach",
-        );
+        close(loose.t_reach_s.unwrap(), tight.t_reach_s.unwrap(), "t_reach");
         close(loose.omega_max_deg_s, tight.omega_max_deg_s, "omega_max");
         close(loose.t_omega_max_s, tight.t_omega_max_s, "t_omega_max");
         close(loose.phi_max_deg, tight.phi_max_deg, "phi_max");
@@ -104,11 +70,7 @@ fn the_arm_starts_at_rest_in_muscle_equilibrium() {
         assert_eq!(first.omega_deg_s, 0.0);
         assert!((first.phi_deg - 45.0).abs() < 1e-12);
         for m in first.muscles {
-            assert!(
-                m.mtc.dot_l_ce.abs() < 1e-10,
-                "dot_l_CE(0) = {}",
-                m.mtc.dot_l_ce
-            );
+            assert!(m.mtc.dot_l_ce.abs() < 1e-10, "dot_l_CE(0) = {}", m.mtc.dot_l_ce);
         }
     }
 }
@@ -117,21 +79,9 @@ fn the_arm_starts_at_rest_in_muscle_equilibrium() {
 fn events_match_the_sampled_time_series() {
     let s = ArmScenario::default();
     let model = s.model(ModelVariant::Haeufle2014).unwrap();
-    let run = model
-        .run(
-            Tolerances {
-                rtol: 1e-9,
-                atol: 1e-12,
-            },
-            None,
-        )
-        .unwrap();
+    let run = model.run(Tolerances { rtol: 1e-9, atol: 1e-12 }, None).unwrap();
     let sum = run.summary;
-    let peak = run
-        .samples
-        .iter()
-        .map(|s| s.omega_deg_s)
-        .fold(f64::MIN, f64::max);
+    let peak = run.samples.iter().map(|s| s.omega_deg_s).fold(f64::MIN, f64::max);
     assert!(peak <= sum.omega_max_deg_s + 1e-9 && peak > sum.omega_max_deg_s - 1.0);
     let first = run.samples.iter().find(|s| s.phi_deg >= 134.0).unwrap();
     let t_reach = sum.t_reach_s.unwrap();
@@ -160,40 +110,19 @@ fn invalid_scenarios_are_rejected_before_integrating() {
     let mut s = ArmScenario::default();
     s.arm.inertia = 0.0;
     let err = s.model(ModelVariant::Haeufle2014).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "invalid parameter I = 0: must be finite and > 0"
-    );
+    assert_eq!(err.to_string(), "invalid parameter I = 0: must be finite and > 0");
     let mut s = ArmScenario::default();
     s.arm.q_flex = 1.5;
     assert_eq!(
         s.model(ModelVariant::Previous).unwrap_err().to_string(),
         "invalid parameter q_flex = 1.5: must be in [0.001, 1]"
     );
-    let model = ArmScenario::default()
-        .model(ModelVariant::Haeufle2014)
-        .unwrap();
-    let err = model
-        .run(Tolerances::default(), Some(&[0.5, 0.2]))
-        .unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "invalid input t_eval = 0.2: must be in [0.5, 1]"
-    );
-    let err = model
-        .run(
-            Tolerances {
-                rtol: -1.0,
-                atol: 1e-9,
-            },
-            None,
-        )
-        .unwrap_err();
+    let model = ArmScenario::default().model(ModelVariant::Haeufle2014).unwrap();
+    let err = model.run(Tolerances::default(), Some(&[0.5, 0.2])).unwrap_err();
+    assert_eq!(err.to_string(), "invalid input t_eval = 0.2: must be in [0.5, 1]");
+    let err = model.run(Tolerances { rtol: -1.0, atol: 1e-9 }, None).unwrap_err();
     assert!(
-        matches!(
-            err,
-            ArmError::Setup(HillError::InvalidParameter { name: "rtol", .. })
-        ),
+        matches!(err, ArmError::Setup(HillError::InvalidParameter { name: "rtol", .. })),
         "{err:?}"
     );
 }
@@ -203,31 +132,18 @@ fn a_muscle_failure_mid_run_reports_its_time() {
     // A flexor path that shortens through zero as the elbow flexes: l_CE ≥ l_MTC eventually.
     let mut s = ArmScenario::default();
     s.arm.flex_lmtc = [0.45, -0.2, 0.0];
-    let err = s
-        .model(ModelVariant::Haeufle2014)
-        .unwrap()
-        .run(Tolerances::default(), None)
-        .unwrap_err();
-    let ArmError::Model { t, error } = err else {
-        panic!("{err:?}")
-    };
+    let err =
+        s.model(ModelVariant::Haeufle2014).unwrap().run(Tolerances::default(), None).unwrap_err();
+    let ArmError::Model { t, error } = err else { panic!("{err:?}") };
     assert!(t > 0.0 && t < 1.0);
     assert!(matches!(error, HillError::InvalidInput { .. }));
-    assert!(
-        err.to_string().starts_with("muscle model failed at t = "),
-        "{err}"
-    );
+    assert!(err.to_string().starts_with("muscle model failed at t = "), "{err}");
 }
 
 #[test]
 fn rhs_checks_the_state_length() {
-    let model = ArmScenario::default()
-        .model(ModelVariant::Haeufle2014)
-        .unwrap();
+    let model = ArmScenario::default().model(ModelVariant::Haeufle2014).unwrap();
     let mut dy = [0.0; 3];
     let err = model.rhs(0.0, &[0.0; 3], &mut dy).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "invalid input state length = 3: must be in [4, 4]"
-    );
+    assert_eq!(err.to_string(), "invalid input state length = 3: must be in [4, 4]");
 }

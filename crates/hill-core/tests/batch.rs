@@ -57,9 +57,7 @@ impl Columns {
             self.f_ce[i],
             self.f_sde[i],
         ];
-        let want = [
-            o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde,
-        ];
+        let want = [o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
         for (g, w) in got.iter().zip(want) {
             assert_eq!(g.to_bits(), w.to_bits(), "state {i}");
         }
@@ -84,12 +82,7 @@ fn states(n: usize, p: &MuscleParams) -> [Vec<f64>; 4] {
 }
 
 fn inputs(c: &[Vec<f64>; 4]) -> Inputs<'_> {
-    Inputs {
-        l_ce: &c[0],
-        l_mtc: &c[1],
-        dot_l_mtc: &c[2],
-        q: &c[3],
-    }
+    Inputs { l_ce: &c[0], l_mtc: &c[1], dot_l_mtc: &c[2], q: &c[3] }
 }
 
 #[test]
@@ -130,26 +123,12 @@ fn per_muscle_batch_uses_each_states_own_muscle() {
     )
     .unwrap();
     for i in 0..1000 {
-        let input = MtcInput {
-            l_ce: cols[0][i],
-            l_mtc: cols[1][i],
-            dot_l_mtc: cols[2][i],
-            q: cols[3][i],
-        };
-        out.assert_matches(
-            i,
-            &table[which[i] as usize],
-            ModelVariant::Haeufle2014,
-            &input,
-        );
+        let input =
+            MtcInput { l_ce: cols[0][i], l_mtc: cols[1][i], dot_l_mtc: cols[2][i], q: cols[3][i] };
+        out.assert_matches(i, &table[which[i] as usize], ModelVariant::Haeufle2014, &input);
     }
     let bad = vec![0u32, 2];
-    let two = [
-        vec![0.09, 0.09],
-        vec![0.27, 0.27],
-        vec![0.0, 0.0],
-        vec![0.5, 0.5],
-    ];
+    let two = [vec![0.09, 0.09], vec![0.27, 0.27], vec![0.0, 0.0], vec![0.5, 0.5]];
     let mut out = Columns::new(2);
     let err = batch::evaluate_each(
         &table,
@@ -159,10 +138,7 @@ fn per_muscle_batch_uses_each_states_own_muscle() {
         &mut out.outputs(),
     )
     .unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "state 1: invalid input muscle index = 2: must be finite and < 2"
-    );
+    assert_eq!(err.to_string(), "state 1: invalid input muscle index = 2: must be finite and < 2");
 }
 
 #[test]
@@ -172,52 +148,21 @@ fn batch_reports_the_first_bad_state_and_length_mismatches() {
     cols[3][42] = f64::NAN;
     cols[3][77] = 2.0;
     let mut out = Columns::new(100);
-    let err = batch::evaluate(
-        &m,
-        ModelVariant::Haeufle2014,
-        &inputs(&cols),
-        &mut out.outputs(),
-    )
-    .unwrap_err();
+    let err = batch::evaluate(&m, ModelVariant::Haeufle2014, &inputs(&cols), &mut out.outputs())
+        .unwrap_err();
     assert!(matches!(
         err,
-        BatchError::State {
-            index: 42,
-            error: HillError::InvalidInput { name: "q", .. }
-        }
+        BatchError::State { index: 42, error: HillError::InvalidInput { name: "q", .. } }
     ));
-    assert_eq!(
-        err.to_string(),
-        "state 42: invalid input q = NaN: must be in [0.001, 1]"
-    );
+    assert_eq!(err.to_string(), "state 42: invalid input q = NaN: must be in [0.001, 1]");
     cols[1].pop();
-    let err = batch::evaluate(
-        &m,
-        ModelVariant::Haeufle2014,
-        &inputs(&cols),
-        &mut out.outputs(),
-    )
-    .unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "column l_MTC has 99 entries, expected 100 (as l_CE)"
-    );
+    let err = batch::evaluate(&m, ModelVariant::Haeufle2014, &inputs(&cols), &mut out.outputs())
+        .unwrap_err();
+    assert_eq!(err.to_string(), "column l_MTC has 99 entries, expected 100 (as l_CE)");
     let cols = states(99, m.params());
-    let err = batch::evaluate(
-        &m,
-        ModelVariant::Haeufle2014,
-        &inputs(&cols),
-        &mut out.outputs(),
-    )
-    .unwrap_err();
-    assert_eq!(
-        err,
-        BatchError::LengthMismatch {
-            name: "dot_l_CE",
-            len: 100,
-            expected: 99
-        }
-    );
+    let err = batch::evaluate(&m, ModelVariant::Haeufle2014, &inputs(&cols), &mut out.outputs())
+        .unwrap_err();
+    assert_eq!(err, BatchError::LengthMismatch { name: "dot_l_CE", len: 100, expected: 99 });
 }
 
 #[cfg(feature = "parallel")]
@@ -226,13 +171,7 @@ fn parallel_batch_equals_serial_and_reports_the_lowest_bad_index() {
     let m = MuscleParams::flexor_2014().validate().unwrap();
     let mut cols = states(50_000, m.params());
     let mut serial = Columns::new(50_000);
-    batch::evaluate(
-        &m,
-        ModelVariant::Haeufle2014,
-        &inputs(&cols),
-        &mut serial.outputs(),
-    )
-    .unwrap();
+    batch::evaluate(&m, ModelVariant::Haeufle2014, &inputs(&cols), &mut serial.outputs()).unwrap();
     for threads in [1, 2, 3] {
         let mut par = Columns::new(50_000);
         batch::evaluate_parallel(
@@ -251,18 +190,10 @@ fn parallel_batch_equals_serial_and_reports_the_lowest_bad_index() {
     cols[0][40_000] = -1.0;
     cols[0][30_000] = f64::INFINITY;
     let mut par = Columns::new(50_000);
-    let err = batch::evaluate_parallel(
-        &m,
-        ModelVariant::Haeufle2014,
-        &inputs(&cols),
-        par.outputs(),
-        2,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(err, BatchError::State { index: 30_000, .. }),
-        "{err:?}"
-    );
+    let err =
+        batch::evaluate_parallel(&m, ModelVariant::Haeufle2014, &inputs(&cols), par.outputs(), 2)
+            .unwrap_err();
+    assert!(matches!(err, BatchError::State { index: 30_000, .. }), "{err:?}");
 }
 
 #[cfg(feature = "parallel")]

@@ -107,16 +107,9 @@ fn fixed_steps_converge_with_order_five_on_exponential_decay() {
         .iter()
         .map(|&n| {
             let h = 2.0 / f64::from(n);
-            let sol = solve(
-                Decay(1.0),
-                0.0,
-                V1::new(1.0),
-                2.0,
-                &fixed_step(h),
-                &mut (),
-                no_observer,
-            )
-            .unwrap();
+            let sol =
+                solve(Decay(1.0), 0.0, V1::new(1.0), 2.0, &fixed_step(h), &mut (), no_observer)
+                    .unwrap();
             assert_eq!(sol.stats.accepted, u64::from(n));
             assert_eq!(sol.stats.rejected, 0);
             (h, (sol.y[0] - (-2.0f64).exp()).abs())
@@ -162,16 +155,8 @@ fn global_error_decreases_with_tolerance() {
     for k in 3..=11 {
         let rtol = 10f64.powi(-k);
         let options = Options::new(rtol, rtol * 1e-2);
-        let sol = solve(
-            Oscillator,
-            0.0,
-            V2::new(1.0, 0.0),
-            t_end,
-            &options,
-            &mut (),
-            no_observer,
-        )
-        .unwrap();
+        let sol = solve(Oscillator, 0.0, V2::new(1.0, 0.0), t_end, &options, &mut (), no_observer)
+            .unwrap();
         errors.push((rtol, (sol.y - cos_sin(t_end)).norm(), sol.stats.nfev));
     }
     println!("(rtol, global error, nfev) = {errors:?}");
@@ -194,45 +179,12 @@ fn per_component_tolerance_is_honoured() {
         atol: Tolerance::per_component(V2::new(1e-12, 1e-12)),
         ..Options::default()
     };
-    let loose_v = Options {
-        rtol: Tolerance::per_component(V2::new(1e-10, 1e-3)),
-        ..tight
-    };
-    let a = solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        5.0,
-        &tight,
-        &mut (),
-        no_observer,
-    )
-    .unwrap();
-    let b = solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        5.0,
-        &loose_v,
-        &mut (),
-        no_observer,
-    )
-    .unwrap();
+    let loose_v = Options { rtol: Tolerance::per_component(V2::new(1e-10, 1e-3)), ..tight };
+    let a = solve(Oscillator, 0.0, V2::new(1.0, 0.0), 5.0, &tight, &mut (), no_observer).unwrap();
+    let b = solve(Oscillator, 0.0, V2::new(1.0, 0.0), 5.0, &loose_v, &mut (), no_observer).unwrap();
     let scalar = Options::new(1e-10, 1e-12);
-    let c = solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        5.0,
-        &scalar,
-        &mut (),
-        no_observer,
-    )
-    .unwrap();
-    assert_eq!(
-        a.stats, c.stats,
-        "per-component equal to scalar must behave identically"
-    );
+    let c = solve(Oscillator, 0.0, V2::new(1.0, 0.0), 5.0, &scalar, &mut (), no_observer).unwrap();
+    assert_eq!(a.stats, c.stats, "per-component equal to scalar must behave identically");
     assert_eq!(a.y, c.y);
     assert!(b.stats.nfev <= a.stats.nfev);
     assert!((a.y - cos_sin(5.0)).norm() < 1e-9);
@@ -257,10 +209,7 @@ fn dense_output_local_error_is_fourth_order_or_better() {
     }
     let slope = log_log_slope(&points);
     println!("dense output: (h, max interior error) = {points:?}, slope {slope:.3}");
-    assert!(
-        slope > 4.5,
-        "slope {slope}: a 4th-order interpolant has local error O(h^5)"
-    );
+    assert!(slope > 4.5, "slope {slope}: a 4th-order interpolant has local error O(h^5)");
 }
 
 #[test]
@@ -306,16 +255,8 @@ fn observer_records_a_time_series_at_requested_times() {
             }
         }
     };
-    solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        7.0,
-        &Options::new(1e-11, 1e-13),
-        &mut (),
-        observer,
-    )
-    .unwrap();
+    solve(Oscillator, 0.0, V2::new(1.0, 0.0), 7.0, &Options::new(1e-11, 1e-13), &mut (), observer)
+        .unwrap();
     assert_eq!(next, t_eval.len());
     for (t, y) in t_eval.iter().zip(&out) {
         assert_abs_diff_eq!(y[0], t.cos(), epsilon = 1e-9);
@@ -328,43 +269,22 @@ fn observer_records_a_time_series_at_requested_times() {
 #[test]
 fn event_on_linear_ramp_located_exactly() {
     let mut half = Event::new(|_, _t, y: &V1| y[0] - 0.5).terminal();
-    let sol = solve(
-        Ramp,
-        0.0,
-        V1::new(0.0),
-        2.0,
-        &Options::default(),
-        &mut half,
-        no_observer,
-    )
-    .unwrap();
+    let sol =
+        solve(Ramp, 0.0, V1::new(0.0), 2.0, &Options::default(), &mut half, no_observer).unwrap();
     let hit = sol.event.expect("terminal event");
     assert_abs_diff_eq!(hit.t, 0.5, epsilon = 1e-12);
     assert_abs_diff_eq!(hit.y[0], 0.5, epsilon = 1e-12);
-    assert_eq!(
-        (hit.index, hit.direction, hit.terminal),
-        (0, Direction::Rising, true)
-    );
+    assert_eq!((hit.index, hit.direction, hit.terminal), (0, Direction::Rising, true));
     assert_eq!((sol.t, sol.y), (hit.t, hit.y));
 }
 
 #[test]
 fn event_on_exponential_decay_located_to_1e_10() {
     // e^{−t} = 1/4 at t = ln 4.
-    let mut quarter = Event::new(|_: &Decay, _t, y: &V1| y[0] - 0.25)
-        .falling()
-        .terminal();
+    let mut quarter = Event::new(|_: &Decay, _t, y: &V1| y[0] - 0.25).falling().terminal();
     let options = Options::new(1e-12, 1e-14);
-    let sol = solve(
-        Decay(1.0),
-        0.0,
-        V1::new(1.0),
-        5.0,
-        &options,
-        &mut quarter,
-        no_observer,
-    )
-    .unwrap();
+    let sol =
+        solve(Decay(1.0), 0.0, V1::new(1.0), 5.0, &options, &mut quarter, no_observer).unwrap();
     let hit = sol.event.unwrap();
     assert_abs_diff_eq!(hit.t, 4f64.ln(), epsilon = 1e-10);
     assert_eq!(hit.direction, Direction::Falling);
@@ -374,10 +294,9 @@ fn event_on_exponential_decay_located_to_1e_10() {
 fn oscillator_zero_crossings_respect_direction_filter() {
     // x = cos t: falling zeros at π/2 + 2kπ, rising zeros at 3π/2 + 2kπ.
     let options = Options::new(1e-12, 1e-14);
-    for (direction, first) in [
-        (Direction::Falling, FRAC_PI_2),
-        (Direction::Rising, 3.0 * FRAC_PI_2),
-    ] {
+    for (direction, first) in
+        [(Direction::Falling, FRAC_PI_2), (Direction::Rising, 3.0 * FRAC_PI_2)]
+    {
         let mut ev = [Event::new(|_, _t, y: &V2| y[0]).with_direction(direction)];
         let mut hits = Vec::new();
         let obs = |o: Observation<'_, 2>| {
@@ -385,16 +304,7 @@ fn oscillator_zero_crossings_respect_direction_filter() {
                 hits.push(*h);
             }
         };
-        let sol = solve(
-            Oscillator,
-            0.0,
-            V2::new(1.0, 0.0),
-            20.0,
-            &options,
-            &mut ev,
-            obs,
-        )
-        .unwrap();
+        let sol = solve(Oscillator, 0.0, V2::new(1.0, 0.0), 20.0, &options, &mut ev, obs).unwrap();
         assert_eq!(sol.t, 20.0);
         assert!(sol.event.is_none());
         assert_eq!(hits.len(), 3, "{hits:?}");
@@ -408,16 +318,7 @@ fn oscillator_zero_crossings_respect_direction_filter() {
     let mut either = Event::new(|_, _t, y: &V2| y[0]);
     let mut count = 0;
     let obs = |o: Observation<'_, 2>| count += usize::from(matches!(o, Observation::Event(_)));
-    solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        20.0,
-        &options,
-        &mut either,
-        obs,
-    )
-    .unwrap();
+    solve(Oscillator, 0.0, V2::new(1.0, 0.0), 20.0, &options, &mut either, obs).unwrap();
     assert_eq!(count, 6);
 }
 
@@ -426,20 +327,14 @@ fn terminal_event_stops_and_integration_can_resume() {
     let options = Options::new(1e-12, 1e-14);
     let mut zero = Event::new(|_, _t, y: &V2| y[0]).terminal();
     let mut st = Stepper::new(Oscillator, 0.0, V2::new(1.0, 0.0), &options).unwrap();
-    let hit = st
-        .advance_to_with(10.0, &mut zero, no_observer)
-        .unwrap()
-        .unwrap();
+    let hit = st.advance_to_with(10.0, &mut zero, no_observer).unwrap().unwrap();
     assert_abs_diff_eq!(hit.t, FRAC_PI_2, epsilon = 1e-10);
     assert_eq!(st.t(), hit.t);
     assert_eq!(*st.y(), hit.y);
     assert_eq!(st.last_step().t_end(), hit.t);
     assert_abs_diff_eq!(st.y()[1], -1.0, epsilon = 1e-10);
     // Resuming does not report the same crossing again; the next one is at 3π/2.
-    let hit = st
-        .advance_to_with(10.0, &mut zero, no_observer)
-        .unwrap()
-        .unwrap();
+    let hit = st.advance_to_with(10.0, &mut zero, no_observer).unwrap().unwrap();
     assert_abs_diff_eq!(hit.t, 3.0 * FRAC_PI_2, epsilon = 1e-10);
     assert_eq!(hit.direction, Direction::Rising);
     st.advance_to(10.0).unwrap();
@@ -476,11 +371,7 @@ fn events_calling_the_rhs_find_a_velocity_maximum() {
         obs,
     )
     .unwrap();
-    assert_eq!(
-        hits.iter().map(|h| h.index).collect::<Vec<_>>(),
-        [1, 0, 2],
-        "{hits:?}"
-    );
+    assert_eq!(hits.iter().map(|h| h.index).collect::<Vec<_>>(), [1, 0, 2], "{hits:?}");
     assert_abs_diff_eq!(hits[0].t, 5.0 * PI / 6.0, epsilon = 1e-10);
     assert_abs_diff_eq!(hits[1].t, 3.0 * FRAC_PI_2, epsilon = 1e-10);
     assert_abs_diff_eq!(hits[1].y[1], 1.0, epsilon = 1e-10);
@@ -532,10 +423,7 @@ fn events_after_a_terminal_event_in_the_same_step_are_not_reported() {
 
 /// Read `tests/scipy_reference/<name>.csv` as rows `(t, y0, y1)`.
 fn scipy_reference(name: &str) -> Vec<(f64, V2)> {
-    let path = format!(
-        "{}/../../tests/scipy_reference/{name}.csv",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = format!("{}/../../tests/scipy_reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
@@ -570,10 +458,7 @@ fn check_against_scipy<S: System<2, Error = Infallible>>(system: S, name: &str, 
             );
         }
     }
-    println!(
-        "{name}: max |rust − scipy| = {worst:.2e}, stats {:?}",
-        st.stats()
-    );
+    println!("{name}: max |rust − scipy| = {worst:.2e}, stats {:?}", st.stats());
 }
 
 #[test]
@@ -599,16 +484,8 @@ fn dense_output_agrees_with_scipy_rk45() {
             }
         }
     };
-    solve(
-        VanDerPol,
-        0.0,
-        V2::new(2.0, 0.0),
-        20.0,
-        &Options::new(1e-10, 1e-12),
-        &mut (),
-        obs,
-    )
-    .unwrap();
+    solve(VanDerPol, 0.0, V2::new(2.0, 0.0), 20.0, &Options::new(1e-10, 1e-12), &mut (), obs)
+        .unwrap();
     assert_eq!(next, reference.len());
     println!("van der Pol dense output: max |rust − scipy| = {worst:.2e}");
     assert!(worst < 50.0 * 1e-10 * 3.0, "{worst}"); // 50 rtol (1 + |y|), |y| ≤ 2.1
@@ -630,25 +507,15 @@ impl System<1> for BlowUp {
 
 #[test]
 fn step_size_underflow_near_a_singularity() {
-    let err = solve(
-        BlowUp,
-        0.0,
-        V1::new(1.0),
-        2.0,
-        &Options::new(1e-8, 1e-8),
-        &mut (),
-        no_observer,
-    )
-    .unwrap_err();
-    let SolveError::StepSizeUnderflow { t, h } = err else {
-        panic!("{err:?}")
-    };
+    let err =
+        solve(BlowUp, 0.0, V1::new(1.0), 2.0, &Options::new(1e-8, 1e-8), &mut (), no_observer)
+            .unwrap_err();
+    let SolveError::StepSizeUnderflow { t, h } = err else { panic!("{err:?}") };
     assert!((0.99..1.01).contains(&t), "t = {t}"); // numerical blow-up time ≈ 1
     assert!(h < 16.0 * f64::EPSILON * t.abs() || t + h == t);
     assert_eq!(err.t(), Some(t));
     assert!(
-        err.to_string()
-            .starts_with(&format!("step size underflow at t = {t}: h = {h}")),
+        err.to_string().starts_with(&format!("step size underflow at t = {t}: h = {h}")),
         "{err}"
     );
 }
@@ -656,24 +523,11 @@ fn step_size_underflow_near_a_singularity() {
 #[test]
 fn step_budget_exhausted() {
     let options = Options::new(1e-10, 1e-12).with_max_steps(5);
-    let err = solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        100.0,
-        &options,
-        &mut (),
-        no_observer,
-    )
-    .unwrap_err();
-    let SolveError::StepBudgetExhausted { t, max_steps: 5 } = err else {
-        panic!("{err:?}")
-    };
+    let err = solve(Oscillator, 0.0, V2::new(1.0, 0.0), 100.0, &options, &mut (), no_observer)
+        .unwrap_err();
+    let SolveError::StepBudgetExhausted { t, max_steps: 5 } = err else { panic!("{err:?}") };
     assert!(t > 0.0 && t < 100.0);
-    assert_eq!(
-        err.to_string(),
-        format!("step budget of 5 attempts exhausted at t = {t}")
-    );
+    assert_eq!(err.to_string(), format!("step budget of 5 attempts exhausted at t = {t}"));
     // The budget counts per call: a stepper can continue with a fresh budget.
     let mut st = Stepper::new(Oscillator, 0.0, V2::new(1.0, 0.0), &options).unwrap();
     for _ in 0..20 {
@@ -717,72 +571,28 @@ impl System<1> for Faulty {
 
 #[test]
 fn non_finite_derivative_reports_time_and_component() {
-    let sys = Faulty {
-        t_bad: 0.5,
-        nan: true,
-    };
-    let err = solve(
-        sys,
-        0.0,
-        V1::new(0.0),
-        1.0,
-        &Options::default(),
-        &mut (),
-        no_observer,
-    )
-    .unwrap_err();
-    let SolveError::NonFiniteDerivative { t, component: 0 } = err else {
-        panic!("{err:?}")
-    };
+    let sys = Faulty { t_bad: 0.5, nan: true };
+    let err =
+        solve(sys, 0.0, V1::new(0.0), 1.0, &Options::default(), &mut (), no_observer).unwrap_err();
+    let SolveError::NonFiniteDerivative { t, component: 0 } = err else { panic!("{err:?}") };
     assert!(t > 0.5 && t <= 1.0, "t = {t}");
-    assert_eq!(
-        err.to_string(),
-        format!("non-finite derivative component dy[0] at t = {t}")
-    );
+    assert_eq!(err.to_string(), format!("non-finite derivative component dy[0] at t = {t}"));
 }
 
 #[test]
 fn non_finite_state_is_rejected() {
-    let err = Stepper::new(
-        Oscillator,
-        0.0,
-        V2::new(1.0, f64::INFINITY),
-        &Options::default(),
-    )
-    .unwrap_err();
-    assert_eq!(
-        err,
-        SolveError::NonFiniteState {
-            t: 0.0,
-            component: 1
-        }
-    );
+    let err = Stepper::new(Oscillator, 0.0, V2::new(1.0, f64::INFINITY), &Options::default())
+        .unwrap_err();
+    assert_eq!(err, SolveError::NonFiniteState { t: 0.0, component: 1 });
     assert_eq!(err.to_string(), "non-finite state component y[1] at t = 0");
 }
 
 #[test]
 fn system_error_is_wrapped_with_its_time() {
-    let sys = Faulty {
-        t_bad: 0.25,
-        nan: false,
-    };
-    let err = solve(
-        sys,
-        0.0,
-        V1::new(0.0),
-        1.0,
-        &Options::default(),
-        &mut (),
-        no_observer,
-    )
-    .unwrap_err();
-    let SolveError::System {
-        t,
-        error: Overheated(90.0),
-    } = err
-    else {
-        panic!("{err:?}")
-    };
+    let sys = Faulty { t_bad: 0.25, nan: false };
+    let err =
+        solve(sys, 0.0, V1::new(0.0), 1.0, &Options::default(), &mut (), no_observer).unwrap_err();
+    let SolveError::System { t, error: Overheated(90.0) } = err else { panic!("{err:?}") };
     assert!(t > 0.25 && t <= 1.0, "t = {t}");
     assert_eq!(
         err.to_string(),
@@ -795,23 +605,10 @@ fn system_error_is_wrapped_with_its_time() {
 #[test]
 fn non_finite_event_value_is_an_error() {
     let mut bad = Event::new(|_, t, _y: &V1| if t < 0.3 { 1.0 } else { f64::NAN });
-    let err = solve(
-        Ramp,
-        0.0,
-        V1::new(0.0),
-        1.0,
-        &Options::default(),
-        &mut bad,
-        no_observer,
-    )
-    .unwrap_err();
-    let SolveError::NonFiniteEvent { t, index: 0 } = err else {
-        panic!("{err:?}")
-    };
-    assert_eq!(
-        err.to_string(),
-        format!("non-finite value of event function 0 at t = {t}")
-    );
+    let err = solve(Ramp, 0.0, V1::new(0.0), 1.0, &Options::default(), &mut bad, no_observer)
+        .unwrap_err();
+    let SolveError::NonFiniteEvent { t, index: 0 } = err else { panic!("{err:?}") };
+    assert_eq!(err.to_string(), format!("non-finite value of event function 0 at t = {t}"));
 }
 
 #[test]
@@ -819,17 +616,11 @@ fn invalid_options_are_rejected_with_messages() {
     let base = Options::<2>::default();
     let cases: [(Options<2>, &str); 8] = [
         (
-            Options {
-                rtol: Tolerance::scalar(-1e-6),
-                ..base
-            },
+            Options { rtol: Tolerance::scalar(-1e-6), ..base },
             "invalid integrator option rtol = -0.000001: must be finite and >= 0",
         ),
         (
-            Options {
-                atol: Tolerance::scalar(f64::NAN),
-                ..base
-            },
+            Options { atol: Tolerance::scalar(f64::NAN), ..base },
             "invalid integrator option atol = NaN: must be finite and >= 0",
         ),
         (
@@ -844,10 +635,7 @@ fn invalid_options_are_rejected_with_messages() {
             },
             "invalid integrator option rtol + atol = 0: must be finite and > 0",
         ),
-        (
-            base.with_max_step(0.0),
-            "invalid integrator option max_step = 0: must be finite and > 0",
-        ),
+        (base.with_max_step(0.0), "invalid integrator option max_step = 0: must be finite and > 0"),
         (
             base.with_max_step(f64::INFINITY),
             "invalid integrator option max_step = inf: must be finite and > 0",
@@ -876,18 +664,9 @@ fn invalid_times_are_rejected_with_messages() {
     assert_eq!(err.to_string(), "invalid time t0 = NaN: must be finite");
     let mut st = Stepper::new(Oscillator, 1.0, V2::new(1.0, 0.0), &Options::default()).unwrap();
     let err = st.advance_to(0.5).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "invalid time t_target = 0.5: must be finite and >= 1"
-    );
+    assert_eq!(err.to_string(), "invalid time t_target = 0.5: must be finite and >= 1");
     let err = st.advance_to(f64::INFINITY).unwrap_err();
-    assert!(matches!(
-        err,
-        SolveError::InvalidTime {
-            name: "t_target",
-            ..
-        }
-    ));
+    assert!(matches!(err, SolveError::InvalidTime { name: "t_target", .. }));
     st.advance_to(1.0).unwrap();
     assert_eq!(st.stats().accepted, 0);
 }
@@ -905,53 +684,28 @@ fn advance_to_lands_on_targets_and_matches_one_solve() {
         assert_eq!(st.last_step().t_end(), t);
         assert_eq!(st.dense(t), Some(*st.y()));
     }
-    let one = solve(
-        VanDerPol,
-        0.0,
-        V2::new(2.0, 0.0),
-        7.25,
-        &options,
-        &mut (),
-        no_observer,
-    )
-    .unwrap();
+    let one =
+        solve(VanDerPol, 0.0, V2::new(2.0, 0.0), 7.25, &options, &mut (), no_observer).unwrap();
     let diff = (st.y() - one.y).amax();
-    println!(
-        "advance_to vs solve: |Δy| = {diff:.2e}; stats {:?} vs {:?}",
-        st.stats(),
-        one.stats
-    );
+    println!("advance_to vs solve: |Δy| = {diff:.2e}; stats {:?} vs {:?}", st.stats(), one.stats);
     assert!(diff < 1e-8, "{diff}");
 }
 
 #[test]
 fn step_size_proposal_survives_a_clipped_step() {
-    let mut st = Stepper::new(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        &Options::new(1e-8, 1e-10),
-    )
-    .unwrap();
+    let mut st =
+        Stepper::new(Oscillator, 0.0, V2::new(1.0, 0.0), &Options::new(1e-8, 1e-10)).unwrap();
     st.advance_to(1.0).unwrap();
     let h = st.h();
     st.advance_to(1.0 + 1e-6).unwrap();
-    assert_eq!(
-        st.last_step().t_end() - st.last_step().t_start(),
-        st.t() - 1.0
-    );
+    assert_eq!(st.last_step().t_end() - st.last_step().t_start(), st.t() - 1.0);
     assert!(st.h() >= h, "proposal {} shrank below {h}", st.h());
 }
 
 #[test]
 fn step_takes_one_accepted_step_and_reports_its_interval() {
-    let mut st = Stepper::new(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        &Options::new(1e-8, 1e-10),
-    )
-    .unwrap();
+    let mut st =
+        Stepper::new(Oscillator, 0.0, V2::new(1.0, 0.0), &Options::new(1e-8, 1e-10)).unwrap();
     assert_eq!(st.last_step().t_end(), 0.0);
     assert_eq!(st.dense(0.0), Some(V2::new(1.0, 0.0)));
     let h = st.h();
@@ -1002,16 +756,9 @@ fn closure_systems_work_through_fn_system_and_references() {
         dy[0] = -y[0];
         Ok::<(), Infallible>(())
     });
-    let sol = solve(
-        &sys,
-        0.0,
-        V1::new(1.0),
-        1.0,
-        &Options::new(1e-10, 1e-12),
-        &mut (),
-        no_observer,
-    )
-    .unwrap();
+    let sol =
+        solve(&sys, 0.0, V1::new(1.0), 1.0, &Options::new(1e-10, 1e-12), &mut (), no_observer)
+            .unwrap();
     assert_abs_diff_eq!(sol.y[0], (-1.0f64).exp(), epsilon = 1e-9);
 }
 
@@ -1036,16 +783,7 @@ fn statistics_follow_the_documented_accounting() {
     let options = Options::new(1e-8, 1e-10).with_first_step(5.0);
     let mut steps = 0;
     let obs = |o: Observation<'_, 2>| steps += u64::from(matches!(o, Observation::Step(_)));
-    let sol = solve(
-        VanDerPol,
-        0.0,
-        V2::new(2.0, 0.0),
-        20.0,
-        &options,
-        &mut (),
-        obs,
-    )
-    .unwrap();
+    let sol = solve(VanDerPol, 0.0, V2::new(2.0, 0.0), 20.0, &options, &mut (), obs).unwrap();
     let s = sol.stats;
     println!("stats with first_step = 5: {s:?}");
     assert!(s.rejected >= 1);
@@ -1053,12 +791,8 @@ fn statistics_follow_the_documented_accounting() {
     assert_eq!(steps, s.accepted);
     // A terminal event adds one evaluation only when integration continues past it.
     let mut st = Stepper::new(Oscillator, 0.0, V2::new(1.0, 0.0), &Options::default()).unwrap();
-    st.advance_to_with(
-        10.0,
-        &mut Event::new(|_, _t, y: &V2| y[0]).terminal(),
-        no_observer,
-    )
-    .unwrap();
+    st.advance_to_with(10.0, &mut Event::new(|_, _t, y: &V2| y[0]).terminal(), no_observer)
+        .unwrap();
     st.advance_to(10.0).unwrap();
     let s = st.stats();
     assert_eq!(s.nfev, 2 + 6 * (s.accepted + s.rejected) + 1);
@@ -1073,16 +807,7 @@ fn max_step_bounds_every_step() {
             widest = widest.max(d.t_end() - d.t_start());
         }
     };
-    let sol = solve(
-        Oscillator,
-        0.0,
-        V2::new(1.0, 0.0),
-        10.0,
-        &options,
-        &mut (),
-        obs,
-    )
-    .unwrap();
+    let sol = solve(Oscillator, 0.0, V2::new(1.0, 0.0), 10.0, &options, &mut (), obs).unwrap();
     assert!(widest <= 0.1 * 1.01, "{widest}");
     assert!(sol.stats.accepted >= 100);
 }
@@ -1123,20 +848,15 @@ fn dense_derivative_matches_the_rhs_at_step_ends_and_differentiates_eval() {
         |obs| {
             let Observation::Step(step) = obs else { return };
             steps += 1;
-            for (t, y) in [
-                (step.t_start(), step.y_start()),
-                (step.t_end(), step.y_end()),
-            ] {
+            for (t, y) in [(step.t_start(), step.y_start()), (step.t_end(), step.y_end())] {
                 let (got, want) = (step.derivative(t), f(y));
                 assert!(
                     (got - want).norm() <= 1e-9 * (1.0 + want.norm()),
                     "t = {t}: {got} vs {want}"
                 );
             }
-            let (t, h) = (
-                0.5 * (step.t_start() + step.t_end()),
-                1e-6 * (step.t_end() - step.t_start()),
-            );
+            let (t, h) =
+                (0.5 * (step.t_start() + step.t_end()), 1e-6 * (step.t_end() - step.t_start()));
             let fd = (step.eval(t + h) - step.eval(t - h)) / (2.0 * h);
             assert!((step.derivative(t) - fd).norm() <= 1e-6 * (1.0 + fd.norm()));
         },
@@ -1177,35 +897,16 @@ impl System<1> for Bounded {
 #[test]
 fn a_stage_outside_the_domain_rejects_the_step_and_retries_shorter() {
     let opts = Options::new(1e-6, 1e-9).with_first_step(0.5);
-    let sol = solve(
-        Stiffish,
-        0.0,
-        V1::new(1.0),
-        1.0,
-        &opts,
-        &mut (),
-        no_observer,
-    )
-    .unwrap();
+    let sol = solve(Stiffish, 0.0, V1::new(1.0), 1.0, &opts, &mut (), no_observer).unwrap();
     assert!((sol.y[0] - (-50.0f64).exp()).abs() < 1e-9);
     assert!(sol.stats.rejected >= 1, "{:?}", sol.stats);
 }
 
 #[test]
 fn a_trajectory_that_leaves_the_domain_reports_the_systems_error_at_the_boundary() {
-    let err = solve(
-        Bounded,
-        0.0,
-        V1::new(0.0),
-        2.0,
-        &Options::default(),
-        &mut (),
-        no_observer,
-    )
-    .unwrap_err();
-    let SolveError::System { t, error } = err else {
-        panic!("{err:?}")
-    };
+    let err = solve(Bounded, 0.0, V1::new(0.0), 2.0, &Options::default(), &mut (), no_observer)
+        .unwrap_err();
+    let SolveError::System { t, error } = err else { panic!("{err:?}") };
     assert_eq!(error, "left the domain");
     assert!((1.4..=1.5 + 1e-9).contains(&t), "t = {t}");
 }

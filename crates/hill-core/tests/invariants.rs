@@ -17,14 +17,8 @@ fn muscles() -> [Muscle; 2] {
 /// A state in the physiological domain: `l_CE ∈ [0.6, 1.4] l_CE,opt`, tendon from slack to
 /// the linear region, `|l̇_MTC| ≤ 1.5 m/s`, `q` log-uniform in `[q_0, 1]`.
 fn state() -> impl Strategy<Value = (usize, MtcInput)> {
-    (
-        0usize..2,
-        0.6..1.4f64,
-        0.99..1.08f64,
-        -1.5..1.5f64,
-        -3.0..0.0f64,
-    )
-        .prop_map(|(k, l_rel, see_rel, v, log_q)| {
+    (0usize..2, 0.6..1.4f64, 0.99..1.08f64, -1.5..1.5f64, -3.0..0.0f64).prop_map(
+        |(k, l_rel, see_rel, v, log_q)| {
             let p = muscles()[k];
             let p = p.params();
             let l_ce = l_rel * p.l_ce_opt;
@@ -37,14 +31,12 @@ fn state() -> impl Strategy<Value = (usize, MtcInput)> {
                     q: 10f64.powf(log_q),
                 },
             )
-        })
+        },
+    )
 }
 
 fn variant() -> impl Strategy<Value = ModelVariant> {
-    prop_oneof![
-        Just(ModelVariant::Haeufle2014),
-        Just(ModelVariant::Previous)
-    ]
+    prop_oneof![Just(ModelVariant::Haeufle2014), Just(ModelVariant::Previous)]
 }
 
 proptest! {
@@ -190,24 +182,11 @@ fn vanishing_c2_is_flagged_and_still_balances_forces() {
     assert!(bracket(lo) < 0.0 && bracket(hi) > 0.0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if bracket(mid) < 0.0 {
-            lo = mid
-        } else {
-            hi = mid
-        }
+        if bracket(mid) < 0.0 { lo = mid } else { hi = mid }
     }
-    let input = MtcInput {
-        l_ce: lo,
-        l_mtc: lo + 1.03 * p.l_see0,
-        dot_l_mtc: -0.2,
-        q,
-    };
+    let input = MtcInput { l_ce: lo, l_mtc: lo + 1.03 * p.l_see0, dot_l_mtc: -0.2, q };
     let out = m.evaluate(ModelVariant::Haeufle2014, &input).unwrap();
-    assert!(
-        out.flags.contains(Flags::C2_NEAR_ZERO),
-        "flags {}",
-        out.flags
-    );
+    assert!(out.flags.contains(Flags::C2_NEAR_ZERO), "flags {}", out.flags);
     assert!(out.dot_l_ce.is_finite());
     let residual = out.f_ce + out.f_pee - out.f_see - out.f_sde;
     assert!(residual.abs() < 1e-9 * out.f_see, "residual {residual}");

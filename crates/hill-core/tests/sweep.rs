@@ -10,8 +10,7 @@ fn grid() -> Vec<ArmScenario> {
         let mut s = ArmScenario::default();
         s.set("q_flex", 0.3 + 0.05 * i as f64).unwrap();
         s.set("I", 0.04 + 0.002 * i as f64).unwrap();
-        s.set("extensor.DeltaF_SEE0", 500.0 + 10.0 * i as f64)
-            .unwrap();
+        s.set("extensor.DeltaF_SEE0", 500.0 + 10.0 * i as f64).unwrap();
         runs.push(s);
     }
     runs[5].set("q_ext", 3.0).unwrap(); // invalid in one row only
@@ -44,12 +43,7 @@ fn parallel_sweep_is_identical_for_1_and_2_threads() {
     let serial = sweep::sweep(&runs, ModelVariant::Previous, Tolerances::default());
     for threads in [1, 2] {
         assert_eq!(
-            sweep::sweep_parallel(
-                &runs,
-                ModelVariant::Previous,
-                Tolerances::default(),
-                threads
-            ),
+            sweep::sweep_parallel(&runs, ModelVariant::Previous, Tolerances::default(), threads),
             serial
         );
     }
@@ -66,10 +60,7 @@ fn unknown_names_are_rejected_and_every_listed_name_is_settable() {
     }
     assert_eq!(s.flexor.f_max, 0.5);
     assert_eq!(s.arm.ext_lmtc[2], 0.5);
-    assert!(matches!(
-        s.model(ModelVariant::Haeufle2014),
-        Err(HillError::InvalidParameter { .. })
-    ));
+    assert!(matches!(s.model(ModelVariant::Haeufle2014), Err(HillError::InvalidParameter { .. })));
 }
 
 #[test]

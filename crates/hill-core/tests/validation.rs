@@ -7,9 +7,7 @@ fn param_error(name: &str, value: f64) -> String {
     *p.get_mut(name).unwrap() = value;
     let err = p.validate().unwrap_err();
     match err {
-        HillError::InvalidParameter {
-            name: n, value: v, ..
-        } => {
+        HillError::InvalidParameter { name: n, value: v, .. } => {
             assert_eq!(n, name);
             assert!(v.to_bits() == value.to_bits() || (v.is_nan() && value.is_nan()));
         }
@@ -29,10 +27,7 @@ fn every_parameter_rejects_non_finite_values() {
     for name in MuscleParams::NAMES {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let msg = param_error(name, bad);
-            assert!(
-                msg.starts_with(&format!("invalid parameter {name} = {bad}: ")),
-                "{msg}"
-            );
+            assert!(msg.starts_with(&format!("invalid parameter {name} = {bad}: ")), "{msg}");
         }
     }
 }
@@ -66,22 +61,15 @@ fn physically_impossible_parameters_are_rejected_with_their_range() {
     ];
     for &(name, value, range) in cases {
         let msg = param_error(name, value);
-        assert!(
-            msg.starts_with(&format!("invalid parameter {name} = {value}: {range}")),
-            "{msg}"
-        );
+        assert!(msg.starts_with(&format!("invalid parameter {name} = {value}: {range}")), "{msg}");
     }
 }
 
 #[test]
 fn boundary_values_are_accepted() {
-    for (name, value) in [
-        ("R_SE", 0.0),
-        ("R_SE", 1.0),
-        ("F_PEE", 0.0),
-        ("q_0", 1.0),
-        ("F_eccentric", 1.0001),
-    ] {
+    for (name, value) in
+        [("R_SE", 0.0), ("R_SE", 1.0), ("F_PEE", 0.0), ("q_0", 1.0), ("F_eccentric", 1.0001)]
+    {
         let mut p = MuscleParams::flexor_2014();
         *p.get_mut(name).unwrap() = value;
         assert!(p.validate().is_ok(), "{name} = {value}");
@@ -108,54 +96,19 @@ fn input_error(input: MtcInput) -> String {
 
 #[test]
 fn invalid_inputs_are_rejected_by_name() {
-    let ok = MtcInput {
-        l_ce: 0.09,
-        l_mtc: 0.27,
-        dot_l_mtc: 0.0,
-        q: 0.5,
-    };
+    let ok = MtcInput { l_ce: 0.09, l_mtc: 0.27, dot_l_mtc: 0.0, q: 0.5 };
     let cases = [
+        (MtcInput { l_ce: f64::NAN, ..ok }, "invalid input l_CE = NaN: must be finite and > 0"),
+        (MtcInput { l_ce: 0.0, ..ok }, "invalid input l_CE = 0: must be finite and > 0"),
+        (MtcInput { l_mtc: -0.27, ..ok }, "invalid input l_MTC = -0.27: must be finite and > 0"),
         (
-            MtcInput {
-                l_ce: f64::NAN,
-                ..ok
-            },
-            "invalid input l_CE = NaN: must be finite and > 0",
-        ),
-        (
-            MtcInput { l_ce: 0.0, ..ok },
-            "invalid input l_CE = 0: must be finite and > 0",
-        ),
-        (
-            MtcInput { l_mtc: -0.27, ..ok },
-            "invalid input l_MTC = -0.27: must be finite and > 0",
-        ),
-        (
-            MtcInput {
-                l_mtc: f64::INFINITY,
-                ..ok
-            },
+            MtcInput { l_mtc: f64::INFINITY, ..ok },
             "invalid input l_MTC = inf: must be finite and > 0",
         ),
-        (
-            MtcInput {
-                dot_l_mtc: f64::NAN,
-                ..ok
-            },
-            "invalid input dot_l_MTC = NaN: must be finite",
-        ),
-        (
-            MtcInput { q: 0.0, ..ok },
-            "invalid input q = 0: must be in [0.001, 1]",
-        ),
-        (
-            MtcInput { q: 1.0000001, ..ok },
-            "invalid input q = 1.0000001: must be in [0.001, 1]",
-        ),
-        (
-            MtcInput { q: f64::NAN, ..ok },
-            "invalid input q = NaN: must be in [0.001, 1]",
-        ),
+        (MtcInput { dot_l_mtc: f64::NAN, ..ok }, "invalid input dot_l_MTC = NaN: must be finite"),
+        (MtcInput { q: 0.0, ..ok }, "invalid input q = 0: must be in [0.001, 1]"),
+        (MtcInput { q: 1.0000001, ..ok }, "invalid input q = 1.0000001: must be in [0.001, 1]"),
+        (MtcInput { q: f64::NAN, ..ok }, "invalid input q = NaN: must be in [0.001, 1]"),
         (
             MtcInput { l_ce: 0.27, ..ok },
             "invalid input l_CE = 0.27: must be finite and < l_MTC = 0.27",
@@ -172,22 +125,11 @@ fn invalid_inputs_are_rejected_by_name() {
 
 #[test]
 fn q_0_is_configurable() {
-    let p = MuscleParams {
-        q_0: 0.01,
-        ..MuscleParams::flexor_2014()
-    };
+    let p = MuscleParams { q_0: 0.01, ..MuscleParams::flexor_2014() };
     let m = p.validate().unwrap();
-    let input = MtcInput {
-        l_ce: 0.09,
-        l_mtc: 0.27,
-        dot_l_mtc: 0.0,
-        q: 0.005,
-    };
+    let input = MtcInput { l_ce: 0.09, l_mtc: 0.27, dot_l_mtc: 0.0, q: 0.005 };
     let err = m.evaluate(ModelVariant::Previous, &input).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "invalid input q = 0.005: must be in [0.01, 1]"
-    );
+    assert_eq!(err.to_string(), "invalid input q = 0.005: must be in [0.01, 1]");
     let m0 = MuscleParams { q_0: 0.0001, ..p }.validate().unwrap();
     assert!(m0.evaluate(ModelVariant::Previous, &input).is_ok());
 }
@@ -196,24 +138,11 @@ fn q_0_is_configurable() {
 fn slack_tendon_has_no_equilibrium_and_says_so() {
     let m = MuscleParams::flexor_2014().validate().unwrap();
     let err = m.equilibrium_l_ce(0.17, 0.5).unwrap_err();
-    let HillError::NoEquilibrium {
-        l_mtc,
-        q,
-        lo,
-        hi,
-        f_lo,
-        f_hi,
-    } = err
-    else {
-        panic!("{err:?}")
-    };
+    let HillError::NoEquilibrium { l_mtc, q, lo, hi, f_lo, f_hi } = err else { panic!("{err:?}") };
     assert_eq!((l_mtc, q, lo, hi), (0.17, 0.5, 0.0, 0.17));
     assert!(f_lo > 0.0 && f_hi > 0.0);
     let msg = err.to_string();
-    assert!(
-        msg.starts_with("no static equilibrium for l_MTC = 0.17 m, q = 0.5:"),
-        "{msg}"
-    );
+    assert!(msg.starts_with("no static equilibrium for l_MTC = 0.17 m, q = 0.5:"), "{msg}");
     assert!(msg.contains("l_SEE0"), "{msg}");
 }
 
@@ -232,10 +161,7 @@ fn equilibrium_rejects_invalid_inputs() {
 
 #[test]
 fn try_from_params_validates() {
-    let bad = MuscleParams {
-        r_se: 2.0,
-        ..MuscleParams::flexor_2014()
-    };
+    let bad = MuscleParams { r_se: 2.0, ..MuscleParams::flexor_2014() };
     assert!(hill_core::Muscle::try_from(bad).is_err());
 }
 
@@ -251,11 +177,7 @@ fn a_pole_of_the_previous_models_hyperbola_is_an_error_not_infinity() {
     };
     match m.evaluate(ModelVariant::Previous, &input) {
         Err(e @ HillError::NonFiniteOutput { .. }) => {
-            assert!(
-                e.to_string()
-                    .contains("is not finite at l_CE = 0.6734977348611358 m"),
-                "{e}"
-            )
+            assert!(e.to_string().contains("is not finite at l_CE = 0.6734977348611358 m"), "{e}")
         }
         Ok(out) => {
             // Either the pole is hit (error above) or every output is finite.
@@ -265,12 +187,7 @@ fn a_pole_of_the_previous_models_hyperbola_is_an_error_not_infinity() {
         }
         Err(other) => panic!("{other:?}"),
     }
-    let absurd = MtcInput {
-        l_ce: 0.09,
-        l_mtc: 4.4e300,
-        dot_l_mtc: 0.0,
-        q: 0.5,
-    };
+    let absurd = MtcInput { l_ce: 0.09, l_mtc: 4.4e300, dot_l_mtc: 0.0, q: 0.5 };
     let err = m.evaluate(ModelVariant::Haeufle2014, &absurd).unwrap_err();
     assert!(matches!(err, HillError::NonFiniteOutput { .. }), "{err:?}");
 }

@@ -114,21 +114,10 @@ impl fmt::Display for ParamsFileError {
             E::Read { path, source } => {
                 write!(f, "cannot read parameter file {}: {source}", path.display())
             }
-            E::Syntax {
-                line,
-                column,
-                message,
-            } => {
-                write!(
-                    f,
-                    "TOML syntax error at line {line}, column {column}: {message}"
-                )
+            E::Syntax { line, column, message } => {
+                write!(f, "TOML syntax error at line {line}, column {column}: {message}")
             }
-            E::UnknownSection {
-                section,
-                line,
-                suggestion,
-            } => {
+            E::UnknownSection { section, line, suggestion } => {
                 write!(f, "line {line}: unknown section [{section}]")?;
                 suggest(f, *suggestion, "[", "]")?;
                 if suggestion.is_none() {
@@ -140,12 +129,7 @@ impl fmt::Display for ParamsFileError {
                 f,
                 "line {line}: key `{key}` outside a section; put it under [flexor], [extensor] or [arm]"
             ),
-            E::UnknownKey {
-                section,
-                key,
-                line,
-                suggestion,
-            } => {
+            E::UnknownKey { section, key, line, suggestion } => {
                 write!(f, "line {line}: unknown key `{key}` in [{section}]")?;
                 suggest(f, *suggestion, "`", "`")?;
                 if suggestion.is_none() {
@@ -154,32 +138,16 @@ impl fmt::Display for ParamsFileError {
                 }
                 Ok(())
             }
-            E::WrongType {
-                section,
-                key,
-                line,
-                expected,
-                found,
-            } => {
-                let at = if section.is_empty() {
-                    String::new()
-                } else {
-                    format!(" in [{section}]")
-                };
-                write!(
-                    f,
-                    "line {line}: `{key}`{at} must be {expected}, found {found}"
-                )
+            E::WrongType { section, key, line, expected, found } => {
+                let at =
+                    if section.is_empty() { String::new() } else { format!(" in [{section}]") };
+                write!(f, "line {line}: `{key}`{at} must be {expected}, found {found}")
             }
             E::UnknownActivation { name, line } => write!(
                 f,
                 "line {line}: unknown activation `{name}` in [arm]; expected \"none\", \"first-order\" or \"hatze\""
             ),
-            E::Invalid {
-                section,
-                line,
-                error,
-            } => {
+            E::Invalid { section, line, error } => {
                 if let Some(line) = line {
                     write!(f, "line {line}: ")?;
                 }

@@ -7,44 +7,20 @@ pub const SECTIONS: [&str; 3] = ["flexor", "extensor", "arm"];
 pub const MUSCLE_KEYS: [(&str, &str); 20] = [
     ("F_max", "F_max (N): maximum isometric force"),
     ("l_CEopt", "l_CE,opt (m): optimal CE length"),
-    (
-        "DeltaW_limb_des",
-        "ΔW_des (1): width of the descending limb",
-    ),
+    ("DeltaW_limb_des", "ΔW_des (1): width of the descending limb"),
     ("DeltaW_limb_asc", "ΔW_asc (1): width of the ascending limb"),
-    (
-        "v_CElimb_des",
-        "ν_CE,des (1): exponent of the descending limb",
-    ),
-    (
-        "v_CElimb_asc",
-        "ν_CE,asc (1): exponent of the ascending limb",
-    ),
+    ("v_CElimb_des", "ν_CE,des (1): exponent of the descending limb"),
+    ("v_CElimb_asc", "ν_CE,asc (1): exponent of the ascending limb"),
     ("A_rel0", "A_rel,0 (1): Hill parameter A / F_max"),
     ("B_rel0", "B_rel,0 (1/s): Hill parameter B / l_CE,opt"),
-    (
-        "S_eccentric",
-        "S_e (1): eccentric/concentric slope ratio at 0",
-    ),
-    (
-        "F_eccentric",
-        "F_e (1): eccentric force asymptote / q F_isom F_max",
-    ),
+    ("S_eccentric", "S_e (1): eccentric/concentric slope ratio at 0"),
+    ("F_eccentric", "F_e (1): eccentric force asymptote / q F_isom F_max"),
     ("L_PEE0", "L_PEE,0 (1): PEE rest length / l_CE,opt"),
     ("v_PEE", "ν_PEE (1): PEE exponent"),
-    (
-        "F_PEE",
-        "F_PEE (1): PEE force at (1 + ΔW_des) l_CE,opt / F_max",
-    ),
+    ("F_PEE", "F_PEE (1): PEE force at (1 + ΔW_des) l_CE,opt / F_max"),
     ("l_SEE0", "l_SEE,0 (m): SEE rest length"),
-    (
-        "DeltaU_SEEnll",
-        "ΔU_SEE,nll (1): SEE strain at the non-linear/linear transition",
-    ),
-    (
-        "DeltaU_SEEl",
-        "ΔU_SEE,l (1): SEE strain of the linear part per ΔF_SEE,0",
-    ),
+    ("DeltaU_SEEnll", "ΔU_SEE,nll (1): SEE strain at the non-linear/linear transition"),
+    ("DeltaU_SEEl", "ΔU_SEE,l (1): SEE strain of the linear part per ΔF_SEE,0"),
     ("DeltaF_SEE0", "ΔF_SEE,0 (N): SEE force at the transition"),
     ("D_SE", "D_SE (1): SDE damping factor of d_SE,max"),
     ("R_SE", "R_SE (1): SDE damping at zero force / d_SE,max"),
@@ -57,33 +33,15 @@ pub const MUSCLE_KEYS: [(&str, &str); 20] = [
 /// every other key is a number.
 pub const ARM_KEYS: [(&str, &str); 17] = [
     ("I", "I (kg·m²): forearm and hand inertia about the elbow"),
-    (
-        "q_flex",
-        "q_flex (1): flexor activity (stimulation u with dynamics)",
-    ),
-    (
-        "q_ext",
-        "q_ext (1): extensor activity (stimulation u with dynamics)",
-    ),
+    ("q_flex", "q_flex (1): flexor activity (stimulation u with dynamics)"),
+    ("q_ext", "q_ext (1): extensor activity (stimulation u with dynamics)"),
     ("phi0_deg", "φ(0) (°): initial elbow angle"),
     ("phi_des_deg", "φ_des (°): target elbow angle"),
-    (
-        "reach_tol_deg",
-        "(°): target reached at φ ≥ φ_des − reach_tol_deg",
-    ),
+    ("reach_tol_deg", "(°): target reached at φ ≥ φ_des − reach_tol_deg"),
     ("t_end", "T (s): simulated time"),
-    (
-        "flex_lmtc",
-        "(m): flexor l_MTC = c0 + c1 φ + c2 φ², φ in rad",
-    ),
-    (
-        "ext_lmtc",
-        "(m): extensor l_MTC = c0 + c1 φ + c2 φ², φ in rad",
-    ),
-    (
-        "activation",
-        "activation dynamics: \"none\", \"first-order\" or \"hatze\"",
-    ),
+    ("flex_lmtc", "(m): flexor l_MTC = c0 + c1 φ + c2 φ², φ in rad"),
+    ("ext_lmtc", "(m): extensor l_MTC = c0 + c1 φ + c2 φ², φ in rad"),
+    ("activation", "activation dynamics: \"none\", \"first-order\" or \"hatze\""),
     ("tau_act", "τ (s): first-order activation time constant"),
     ("hatze_m", "m (1/s): Hatze rate constant"),
     ("hatze_c", "c (mol/l): Hatze constant"),
@@ -95,11 +53,7 @@ pub const ARM_KEYS: [(&str, &str); 17] = [
 
 /// Return the valid keys of `section` (one of [`SECTIONS`]).
 pub(crate) fn keys_of(section: &str) -> impl Iterator<Item = &'static str> {
-    let table: &'static [(&str, &str)] = if section == "arm" {
-        &ARM_KEYS
-    } else {
-        &MUSCLE_KEYS
-    };
+    let table: &'static [(&str, &str)] = if section == "arm" { &ARM_KEYS } else { &MUSCLE_KEYS };
     table.iter().map(|(k, _)| *k)
 }
 
@@ -128,9 +82,7 @@ pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
         let mut diag = row[0];
         row[0] = i + 1;
         for (j, &cb) in b.iter().enumerate() {
-            let next = (diag + usize::from(ca != cb))
-                .min(row[j] + 1)
-                .min(row[j + 1] + 1);
+            let next = (diag + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
             diag = row[j + 1];
             row[j + 1] = next;
         }
@@ -151,10 +103,8 @@ mod tests {
 
     #[test]
     fn arm_keys_cover_the_core_names() {
-        let mut core: Vec<&str> = ArmParams::NAMES
-            .iter()
-            .map(|n| n.split('[').next().unwrap_or(n))
-            .collect();
+        let mut core: Vec<&str> =
+            ArmParams::NAMES.iter().map(|n| n.split('[').next().unwrap_or(n)).collect();
         core.dedup();
         let mut ours: Vec<&str> = keys_of("arm").collect();
         core.sort_unstable();

@@ -29,10 +29,7 @@ use crate::keys::{SECTIONS, closest, keys_of};
 /// ```
 pub fn parse_params(text: &str, base: &ArmScenario) -> Result<ArmScenario, E> {
     let doc = DeTable::parse(text).map_err(|e| syntax(text, &e))?;
-    let mut reader = Reader {
-        text,
-        set: Vec::new(),
-    };
+    let mut reader = Reader { text, set: Vec::new() };
     let mut s = *base;
     for (key, value) in in_file_order(doc.get_ref()) {
         let (name, line) = (key.get_ref().as_ref(), reader.line(key));
@@ -43,10 +40,7 @@ pub fn parse_params(text: &str, base: &ArmScenario) -> Result<ArmScenario, E> {
                     line,
                     suggestion: closest(name, SECTIONS),
                 },
-                _ => E::KeyOutsideSection {
-                    key: name.to_owned(),
-                    line,
-                },
+                _ => E::KeyOutsideSection { key: name.to_owned(), line },
             });
         };
         let DeValue::Table(table) = value.get_ref() else {
@@ -69,20 +63,13 @@ pub fn parse_params(text: &str, base: &ArmScenario) -> Result<ArmScenario, E> {
 /// [`parse_params`], wrapped in [`E::InFile`] with the path.
 pub fn load_params(path: impl AsRef<Path>) -> Result<ArmScenario, E> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| E::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_params(&text, &ArmScenario::default()).map_err(|e| E::InFile {
-        path: path.to_path_buf(),
-        error: Box::new(e),
-    })
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| E::Read { path: path.to_path_buf(), source })?;
+    parse_params(&text, &ArmScenario::default())
+        .map_err(|e| E::InFile { path: path.to_path_buf(), error: Box::new(e) })
 }
 
-type Entry<'a, 'i> = (
-    &'a Spanned<std::borrow::Cow<'i, str>>,
-    &'a Spanned<DeValue<'i>>,
-);
+type Entry<'a, 'i> = (&'a Spanned<std::borrow::Cow<'i, str>>, &'a Spanned<DeValue<'i>>);
 
 /// Return the entries of `table` in the order they appear in the file.
 fn in_file_order<'a, 'i>(table: &'a DeTable<'i>) -> Vec<Entry<'a, 'i>> {
@@ -93,11 +80,7 @@ fn in_file_order<'a, 'i>(table: &'a DeTable<'i>) -> Vec<Entry<'a, 'i>> {
 
 fn syntax(text: &str, e: &toml::de::Error) -> E {
     let (line, column) = line_column(text, e.span().map_or(0, |s| s.start));
-    E::Syntax {
-        line,
-        column,
-        message: e.message().trim().to_owned(),
-    }
+    E::Syntax { line, column, message: e.message().trim().to_owned() }
 }
 
 /// Return the 1-based line and column (in chars) of byte offset `at`.
@@ -113,11 +96,7 @@ fn describe(v: &DeValue<'_>) -> String {
         DeValue::Array(a) => format!("an array of {} items", a.len()),
         other => {
             let t = other.type_str();
-            let article = if t.starts_with(['a', 'e', 'i', 'o', 'u']) {
-                "an"
-            } else {
-                "a"
-            };
+            let article = if t.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
             format!("{article} {t}")
         }
     }
@@ -130,13 +109,7 @@ fn wrong_type(
     expected: &'static str,
     v: &Spanned<DeValue<'_>>,
 ) -> E {
-    E::WrongType {
-        section,
-        key: key.to_owned(),
-        line,
-        expected,
-        found: describe(v.get_ref()),
-    }
+    E::WrongType { section, key: key.to_owned(), line, expected, found: describe(v.get_ref()) }
 }
 
 /// Parsing state: the text (for line numbers) and which keys the file set, where.
@@ -163,9 +136,9 @@ impl Reader<'_> {
         let x = match v.get_ref() {
             DeValue::Float(x) => x.as_str().parse().ok(),
             DeValue::Integer(i) if i.radix() == 10 => i.as_str().parse().ok(),
-            DeValue::Integer(i) => i64::from_str_radix(i.as_str(), i.radix())
-                .ok()
-                .map(|i| i as f64),
+            DeValue::Integer(i) => {
+                i64::from_str_radix(i.as_str(), i.radix()).ok().map(|i| i as f64)
+            }
             _ => None,
         };
         x.ok_or_else(|| wrong_type(section, key, self.line(v), "a number", v))
@@ -180,9 +153,7 @@ impl Reader<'_> {
         for (key, value) in in_file_order(table) {
             let (name, line) = (key.get_ref().as_ref(), self.line(key));
             let x = self.number(section, name, value);
-            let slot = p
-                .get_mut(name)
-                .ok_or_else(|| self.unknown(section, name, line))?;
+            let slot = p.get_mut(name).ok_or_else(|| self.unknown(section, name, line))?;
             *slot = x?;
             self.set.push((section, name.to_owned(), line));
         }
@@ -199,8 +170,7 @@ impl Reader<'_> {
                 _ if name.contains('[') => return Err(self.unknown("arm", name, line)),
                 _ => {
                     let x = self.number("arm", name, value);
-                    *arm.get_mut(name)
-                        .ok_or_else(|| self.unknown("arm", name, line))? = x?;
+                    *arm.get_mut(name).ok_or_else(|| self.unknown("arm", name, line))? = x?;
                 }
             }
             self.set.push(("arm", name.to_owned(), line));
@@ -229,10 +199,8 @@ impl Reader<'_> {
             let expected = "a string (\"none\", \"first-order\" or \"hatze\")";
             return Err(wrong_type("arm", "activation", line, expected, v));
         };
-        ActivationModel::from_name(name).ok_or_else(|| E::UnknownActivation {
-            name: name.to_string(),
-            line,
-        })
+        ActivationModel::from_name(name)
+            .ok_or_else(|| E::UnknownActivation { name: name.to_string(), line })
     }
 
     /// Validate with the core: each muscle, then the arm (`ArmScenario::model`).
@@ -240,9 +208,7 @@ impl Reader<'_> {
         for (section, p) in [("flexor", &s.flexor), ("extensor", &s.extensor)] {
             p.validate().map_err(|e| self.invalid(section, e))?;
         }
-        s.model(ModelVariant::default())
-            .map(|_| ())
-            .map_err(|e| self.invalid("arm", e))
+        s.model(ModelVariant::default()).map(|_| ()).map_err(|e| self.invalid("arm", e))
     }
 
     fn invalid(&self, section: &'static str, error: HillError) -> E {
@@ -256,10 +222,6 @@ impl Reader<'_> {
             .rev()
             .find(|(s, k, _)| *s == section && Some(k.as_str()) == name)
             .map(|(_, _, line)| *line);
-        E::Invalid {
-            section,
-            line,
-            error,
-        }
+        E::Invalid { section, line, error }
     }
 }

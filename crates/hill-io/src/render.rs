@@ -78,11 +78,8 @@ pub(crate) fn number(x: f64) -> String {
         return if x > 0.0 { "inf" } else { "-inf" }.into();
     }
     let abs = x.abs();
-    let mut s = if abs != 0.0 && !(1e-5..1e16).contains(&abs) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    };
+    let mut s =
+        if abs != 0.0 && !(1e-5..1e16).contains(&abs) { format!("{x:e}") } else { format!("{x}") };
     if !s.contains(['.', 'e']) {
         s.push_str(".0");
     }
@@ -95,17 +92,7 @@ mod tests {
 
     #[test]
     fn numbers_round_trip_and_stay_floats() {
-        for x in [
-            1420.0,
-            0.092,
-            -0.00396,
-            1.373e-4,
-            5.27e4,
-            1e-300,
-            1e300,
-            -0.0,
-            0.1 + 0.2,
-        ] {
+        for x in [1420.0, 0.092, -0.00396, 1.373e-4, 5.27e4, 1e-300, 1e300, -0.0, 0.1 + 0.2] {
             let s = number(x);
             assert!(s.contains(['.', 'e']), "{s}");
             assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");

@@ -52,17 +52,11 @@ fn render_has_every_key_with_a_comment() {
         assert_eq!(text.matches(section).count(), 1, "{section}");
     }
     for (key, _) in MUSCLE_KEYS {
-        let n = text
-            .lines()
-            .filter(|l| l.starts_with(&format!("{key} = ")))
-            .count();
+        let n = text.lines().filter(|l| l.starts_with(&format!("{key} = "))).count();
         assert_eq!(n, 2, "{key}");
     }
     for (key, _) in ARM_KEYS {
-        assert!(
-            text.lines().any(|l| l.starts_with(&format!("{key} = "))),
-            "{key}"
-        );
+        assert!(text.lines().any(|l| l.starts_with(&format!("{key} = "))), "{key}");
     }
     for line in text.lines().filter(|l| l.contains(" = ")) {
         assert!(line.contains(" # "), "no comment: {line}");
@@ -103,40 +97,17 @@ fn activation_names_parse() {
 fn syntax_error_names_its_line() {
     let err = parse("[flexor]\nF_max = 1420\nl_CEopt = = 3\n").unwrap_err();
     assert!(matches!(err, E::Syntax { line: 3, .. }), "{err:?}");
-    assert!(
-        err.to_string()
-            .starts_with("TOML syntax error at line 3, column "),
-        "{err}"
-    );
+    assert!(err.to_string().starts_with("TOML syntax error at line 3, column "), "{err}");
 }
 
 #[test]
 fn unknown_key_suggests_the_closest_valid_key() {
     let err = parse("[flexor]\nF_mx = 1500\n").unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "line 2: unknown key `F_mx` in [flexor]; did you mean `F_max`?"
-    );
+    assert_eq!(err.to_string(), "line 2: unknown key `F_mx` in [flexor]; did you mean `F_max`?");
     let err = parse("[arm]\nphi_0_deg = 1\n").unwrap_err();
-    assert!(matches!(
-        err,
-        E::UnknownKey {
-            section: "arm",
-            suggestion: Some("phi0_deg"),
-            ..
-        }
-    ));
+    assert!(matches!(err, E::UnknownKey { section: "arm", suggestion: Some("phi0_deg"), .. }));
     let err = parse("[arm]\n\"flex_lmtc[0]\" = 1\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            E::UnknownKey {
-                suggestion: Some("flex_lmtc"),
-                ..
-            }
-        ),
-        "{err:?}"
-    );
+    assert!(matches!(err, E::UnknownKey { suggestion: Some("flex_lmtc"), .. }), "{err:?}");
 }
 
 #[test]
@@ -153,39 +124,18 @@ fn unknown_key_far_from_all_lists_the_valid_keys() {
 #[test]
 fn unknown_section_and_stray_key() {
     let err = parse("[flexr]\nF_max = 1\n").unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "line 1: unknown section [flexr]; did you mean [flexor]?"
-    );
+    assert_eq!(err.to_string(), "line 1: unknown section [flexr]; did you mean [flexor]?");
     let err = parse("F_max = 1\n").unwrap_err();
-    assert!(
-        matches!(err, E::KeyOutsideSection { line: 1, .. }),
-        "{err:?}"
-    );
+    assert!(matches!(err, E::KeyOutsideSection { line: 1, .. }), "{err:?}");
     let err = parse("flexor = 3\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            E::WrongType {
-                expected: "a table",
-                ..
-            }
-        ),
-        "{err:?}"
-    );
-    assert_eq!(
-        err.to_string(),
-        "line 1: `flexor` must be a table, found an integer"
-    );
+    assert!(matches!(err, E::WrongType { expected: "a table", .. }), "{err:?}");
+    assert_eq!(err.to_string(), "line 1: `flexor` must be a table, found an integer");
 }
 
 #[test]
 fn wrong_types_are_named() {
     let err = parse("[flexor]\nF_max = \"big\"\n").unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "line 2: `F_max` in [flexor] must be a number, found a string"
-    );
+    assert_eq!(err.to_string(), "line 2: `F_max` in [flexor] must be a number, found a string");
     let err = parse("[arm]\nflex_lmtc = [0.3, 0.1]\n").unwrap_err();
     assert_eq!(
         err.to_string(),
@@ -196,44 +146,22 @@ fn wrong_types_are_named() {
     let err = parse("[arm]\nactivation = 1\n").unwrap_err();
     assert!(matches!(err, E::WrongType { .. }), "{err:?}");
     let err = parse("[arm]\nactivation = \"fast\"\n").unwrap_err();
-    assert!(
-        matches!(err, E::UnknownActivation { line: 2, .. }),
-        "{err:?}"
-    );
+    assert!(matches!(err, E::UnknownActivation { line: 2, .. }), "{err:?}");
 }
 
 #[test]
 fn invalid_values_carry_the_cores_message() {
     let err = parse("[flexor]\n\nF_max = -1\n").unwrap_err();
-    let core = MuscleParams {
-        f_max: -1.0,
-        ..MuscleParams::flexor_2014()
-    }
-    .validate()
-    .unwrap_err();
+    let core = MuscleParams { f_max: -1.0, ..MuscleParams::flexor_2014() }.validate().unwrap_err();
     match &err {
-        E::Invalid {
-            section,
-            line,
-            error,
-        } => {
+        E::Invalid { section, line, error } => {
             assert_eq!((*section, *line, *error), ("flexor", Some(3), core));
         }
         other => panic!("{other:?}"),
     }
     assert!(err.to_string().ends_with(&core.to_string()), "{err}");
     let err = parse("[arm]\nq_flex = 2\n").unwrap_err();
-    assert!(
-        matches!(
-            err,
-            E::Invalid {
-                section: "arm",
-                line: Some(2),
-                ..
-            }
-        ),
-        "{err:?}"
-    );
+    assert!(matches!(err, E::Invalid { section: "arm", line: Some(2), .. }), "{err:?}");
     assert!(err.to_string().contains("q_flex = 2"), "{err}");
     let err = parse("[arm]\nactivation = \"first-order\"\ntau_act = 0\n").unwrap_err();
     assert!(err.to_string().contains("tau_act"), "{err}");
@@ -244,17 +172,7 @@ fn invalid_base_value_is_reported_without_a_line() {
     let mut bad = base();
     bad.extensor.r_se = 2.0;
     let err = parse_params("", &bad).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            E::Invalid {
-                section: "extensor",
-                line: None,
-                ..
-            }
-        ),
-        "{err:?}"
-    );
+    assert!(matches!(err, E::Invalid { section: "extensor", line: None, .. }), "{err:?}");
 }
 
 #[test]
@@ -269,17 +187,11 @@ fn load_reads_a_file_and_names_it_in_errors() {
     std::fs::write(&bad, "[flexor]\nF_mx = 1\n").unwrap();
     let err = load_params(&bad).unwrap_err();
     assert!(matches!(err.cause(), E::UnknownKey { .. }), "{err:?}");
-    assert!(
-        err.to_string()
-            .starts_with(&format!("{}: line 2: unknown key", bad.display()))
-    );
+    assert!(err.to_string().starts_with(&format!("{}: line 2: unknown key", bad.display())));
 
     let missing = dir.join("missing.toml");
     let err = load_params(&missing).unwrap_err();
     assert!(matches!(err, E::Read { .. }), "{err:?}");
-    assert!(
-        err.to_string().contains(&missing.display().to_string()),
-        "{err}"
-    );
+    assert!(err.to_string().contains(&missing.display().to_string()), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

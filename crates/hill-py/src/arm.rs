@@ -114,9 +114,7 @@ impl ArmModel {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let y = state(&y);
         let mut dy = vec![0.0; self.model.dim()];
-        self.model
-            .rhs(t, &y, &mut dy)
-            .map_err(|e| hill_error(format!("rhs at t = {t} s: {e}")))?;
+        self.model.rhs(t, &y, &mut dy).map_err(|e| hill_error(format!("rhs at t = {t} s: {e}")))?;
         Ok(PyArray1::from_vec(py, dy))
     }
 
@@ -172,9 +170,7 @@ impl ArmModel {
         let times: Option<Vec<f64>> = t_eval.map(|a| a.as_array().iter().copied().collect());
         let tol = Tolerances { rtol, atol };
         let model = self.model;
-        let run = py
-            .detach(|| model.run(tol, times.as_deref()))
-            .map_err(|e| arm_error(py, &e))?;
+        let run = py.detach(|| model.run(tol, times.as_deref())).map_err(|e| arm_error(py, &e))?;
         run_dict(py, &run, model.dim())
     }
 }
@@ -229,9 +225,8 @@ fn run_dict<'py>(py: Python<'py>, run: &Run, dim: usize) -> PyResult<Bound<'py, 
     let n = samples.len();
     let d = PyDict::new(py);
     d.set_item("t", column(py, samples, |s| s.t))?;
-    let y = Array2::from_shape_fn((dim, n), |(i, j)| {
-        samples[j].y.get(i).copied().unwrap_or(f64::NAN)
-    });
+    let y =
+        Array2::from_shape_fn((dim, n), |(i, j)| samples[j].y.get(i).copied().unwrap_or(f64::NAN));
     let y: Bound<'py, PyArray2<f64>> = y.into_pyarray(py);
     d.set_item("y", y)?;
     d.set_item("phi", column(py, samples, |s| s.y[0]))?;
@@ -245,10 +240,7 @@ fn run_dict<'py>(py: Python<'py>, run: &Run, dim: usize) -> PyResult<Bound<'py, 
         }
         let br: Vec<u8> = samples.iter().map(|s| branch(&s.muscles[k])).collect();
         d.set_item(format!("{prefix}_branch"), PyArray1::from_vec(py, br))?;
-        let fl: Vec<u8> = samples
-            .iter()
-            .map(|s| s.muscles[k].mtc.flags.bits())
-            .collect();
+        let fl: Vec<u8> = samples.iter().map(|s| s.muscles[k].mtc.flags.bits()).collect();
         d.set_item(format!("{prefix}_flags"), PyArray1::from_vec(py, fl))?;
     }
     let s = &run.summary;

@@ -17,16 +17,13 @@ use crate::params::Params;
 /// Parse a model name (`haeufle2014`, `previous`).
 pub fn variant(name: &str) -> PyResult<ModelVariant> {
     ModelVariant::from_name(name).ok_or_else(|| {
-        hill_error(format!(
-            "unknown model '{name}': expected 'haeufle2014' or 'previous'"
-        ))
+        hill_error(format!("unknown model '{name}': expected 'haeufle2014' or 'previous'"))
     })
 }
 
 /// Borrow a 1-D array as a contiguous slice.
 fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
-    a.as_slice()
-        .map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))
+    a.as_slice().map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))
 }
 
 /// Check `threads` (None → serial).
@@ -47,11 +44,7 @@ struct Columns {
 
 impl Columns {
     fn new(n: usize) -> Self {
-        Columns {
-            f: std::array::from_fn(|_| vec![0.0; n]),
-            branch: vec![0; n],
-            flags: vec![0; n],
-        }
+        Columns { f: std::array::from_fn(|_| vec![0.0; n]), branch: vec![0; n], flags: vec![0; n] }
     }
 
     fn outputs(&mut self) -> Outputs<'_> {
@@ -120,13 +113,10 @@ pub fn evaluate_flat<'py>(
     let n = inputs.checked_len().map_err(hill_error)?;
     let m: Muscle = *params.muscle();
     let mut cols = Columns::new(n);
-    py.detach(|| run(&m, variant, &inputs, &mut cols, threads))
-        .map_err(|e| batch_error(py, e))?;
+    py.detach(|| run(&m, variant, &inputs, &mut cols, threads)).map_err(|e| batch_error(py, e))?;
     let Columns { f, branch, flags } = cols;
-    let mut items: Vec<Bound<'py, PyAny>> = f
-        .into_iter()
-        .map(|c| PyArray1::from_vec(py, c).into_any())
-        .collect();
+    let mut items: Vec<Bound<'py, PyAny>> =
+        f.into_iter().map(|c| PyArray1::from_vec(py, c).into_any()).collect();
     items.push(PyArray1::from_vec(py, branch).into_any());
     items.push(PyArray1::from_vec(py, flags).into_any());
     PyTuple::new(py, items)

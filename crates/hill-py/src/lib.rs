@@ -25,10 +25,7 @@ fn flag_names(bits: u8) -> Vec<&'static str> {
 fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("HillError", py.get_type::<errors::HillError>())?;
-    m.add(
-        "IntegrationError",
-        py.get_type::<errors::IntegrationError>(),
-    )?;
+    m.add("IntegrationError", py.get_type::<errors::IntegrationError>())?;
     m.add_class::<params::Params>()?;
     m.add_class::<scenario::ArmScenario>()?;
     m.add_class::<arm::ArmModel>()?;

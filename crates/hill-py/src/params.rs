@@ -26,9 +26,7 @@ pub struct Params {
 impl Params {
     /// Validate `p` into a `Params`.
     pub fn new_checked(p: MuscleParams) -> PyResult<Self> {
-        Ok(Params {
-            muscle: p.validate().map_err(hill_error)?,
-        })
+        Ok(Params { muscle: p.validate().map_err(hill_error)? })
     }
 
     /// Return the validated muscle.
@@ -56,11 +54,7 @@ impl Params {
         };
         let flex = diff(MuscleParams::flexor_2014());
         let ext = diff(MuscleParams::extensor_2014());
-        if ext.len() < flex.len() {
-            ("extensor_2014", ext)
-        } else {
-            ("flexor_2014", flex)
-        }
+        if ext.len() < flex.len() { ("extensor_2014", ext) } else { ("flexor_2014", flex) }
     }
 }
 
@@ -90,15 +84,10 @@ pub fn apply_muscle_changes(
 /// Extract a real number for parameter `name`, with a `TypeError` naming it otherwise.
 pub fn extract_number(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
     if value.is_instance_of::<pyo3::types::PyBool>() {
-        return Err(PyTypeError::new_err(format!(
-            "{name} must be a real number, got bool"
-        )));
+        return Err(PyTypeError::new_err(format!("{name} must be a real number, got bool")));
     }
     value.extract::<f64>().map_err(|_| {
-        let ty = value
-            .get_type()
-            .name()
-            .map_or_else(|_| "?".to_owned(), |n| n.to_string());
+        let ty = value.get_type().name().map_or_else(|_| "?".to_owned(), |n| n.to_string());
         PyTypeError::new_err(format!("{name} must be a real number, got {ty}"))
     })
 }
@@ -114,19 +103,13 @@ pub fn unknown_keyword(py: Python<'_>, what: &str, name: &str, valid: &[&str]) -
         Some(c) => format!("; did you mean '{c}'?"),
         None => format!("; valid names: {}", valid.join(", ")),
     };
-    PyTypeError::new_err(format!(
-        "{what} got an unexpected keyword argument '{name}'{hint}"
-    ))
+    PyTypeError::new_err(format!("{what} got an unexpected keyword argument '{name}'{hint}"))
 }
 
 /// Format `x` the way Python's `repr(float)` does for round-trip values.
 pub fn py_float(x: f64) -> String {
     let s = format!("{x:?}");
-    if s.contains('e') && !s.contains("e-") {
-        s.replace('e', "e+")
-    } else {
-        s
-    }
+    if s.contains('e') && !s.contains("e-") { s.replace('e', "e+") } else { s }
 }
 
 #[pymethods]
@@ -218,10 +201,8 @@ impl Params {
         if diff.is_empty() {
             return format!("Params.{preset}()");
         }
-        let changes: Vec<String> = diff
-            .iter()
-            .map(|(n, v)| format!("{n}={}", py_float(*v)))
-            .collect();
+        let changes: Vec<String> =
+            diff.iter().map(|(n, v)| format!("{n}={}", py_float(*v))).collect();
         format!("Params.{preset}().replace({})", changes.join(", "))
     }
 
@@ -353,8 +334,8 @@ fn muscle_section(muscle: &str) -> PyResult<bool> {
     match muscle {
         "flexor" => Ok(true),
         "extensor" => Ok(false),
-        other => Err(hill_error(format!(
-            "unknown muscle '{other}': expected 'flexor' or 'extensor'"
-        ))),
+        other => {
+            Err(hill_error(format!("unknown muscle '{other}': expected 'flexor' or 'extensor'")))
+        }
     }
 }

@@ -104,11 +104,7 @@ pub fn apply_changes(
             "ext_lmtc" => s.arm.ext_lmtc = coefficients("ext_lmtc", &value)?,
             "activation" => s.arm.activation = activation(&value)?,
             _ => {
-                let slot = if name.contains('[') {
-                    None
-                } else {
-                    s.arm.get_mut(&name)
-                };
+                let slot = if name.contains('[') { None } else { s.arm.get_mut(&name) };
                 let Some(slot) = slot else {
                     return Err(unknown_keyword(py, what, &name, &KEYS));
                 };
@@ -159,10 +155,8 @@ fn coefficients(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
     if value.is_instance_of::<PyString>() {
         return Err(err());
     }
-    let items: Vec<Bound<'_, PyAny>> = value
-        .try_iter()
-        .map_err(|_| err())?
-        .collect::<PyResult<_>>()?;
+    let items: Vec<Bound<'_, PyAny>> =
+        value.try_iter().map_err(|_| err())?.collect::<PyResult<_>>()?;
     if items.is_empty() || items.len() > 3 {
         return Err(hill_error(format!(
             "{name} has {} coefficients: expected 1 to 3 (c0 + c1 phi + c2 phi^2)",
@@ -178,9 +172,8 @@ fn coefficients(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
 
 /// Parse an activation name.
 pub fn activation(value: &Bound<'_, PyAny>) -> PyResult<ActivationModel> {
-    let name: String = value
-        .extract()
-        .map_err(|_| PyTypeError::new_err("activation must be a str"))?;
+    let name: String =
+        value.extract().map_err(|_| PyTypeError::new_err("activation must be a str"))?;
     ActivationModel::from_name(&name).ok_or_else(|| {
         hill_error(format!(
             "unknown activation '{name}': expected 'none', 'first-order' or 'hatze'"
@@ -246,16 +239,8 @@ impl ArmScenario {
     /// Return {"flexor": {...}, "extensor": {...}, "arm": {...}}, the parameter file's layout.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        d.set_item(
-            "flexor",
-            self.flexor()?.into_pyobject(py)?.call_method0("to_dict")?,
-        )?;
-        d.set_item(
-            "extensor",
-            self.extensor()?
-                .into_pyobject(py)?
-                .call_method0("to_dict")?,
-        )?;
+        d.set_item("flexor", self.flexor()?.into_pyobject(py)?.call_method0("to_dict")?)?;
+        d.set_item("extensor", self.extensor()?.into_pyobject(py)?.call_method0("to_dict")?)?;
         d.set_item("arm", self.arm_dict(py)?)?;
         Ok(d)
     }
@@ -382,16 +367,12 @@ impl ArmScenario {
         let (a, b) = (&self.s.arm, &default.arm);
         for name in SCALARS {
             if a.get(name) != b.get(name) {
-                parts.push(format!(
-                    "{name}={}",
-                    py_float(a.get(name).unwrap_or(f64::NAN))
-                ));
+                parts.push(format!("{name}={}", py_float(a.get(name).unwrap_or(f64::NAN))));
             }
         }
-        for (name, c, d) in [
-            ("flex_lmtc", a.flex_lmtc, b.flex_lmtc),
-            ("ext_lmtc", a.ext_lmtc, b.ext_lmtc),
-        ] {
+        for (name, c, d) in
+            [("flex_lmtc", a.flex_lmtc, b.flex_lmtc), ("ext_lmtc", a.ext_lmtc, b.ext_lmtc)]
+        {
             if c != d {
                 let c: Vec<String> = c.iter().map(|x| py_float(*x)).collect();
                 parts.push(format!("{name}=({})", c.join(", ")));

@@ -33,9 +33,7 @@ fn scenarios(
             let valid: Vec<String> = ArmScenario::names().map(|v| v.to_string()).collect();
             let hint = hill_io::closest(name, valid.iter().map(String::as_str))
                 .map_or(String::new(), |c| format!("; did you mean '{c}'?"));
-            return Err(hill_error(format!(
-                "unknown sweep parameter '{name}'{hint}"
-            )));
+            return Err(hill_error(format!("unknown sweep parameter '{name}'{hint}")));
         }
     }
     Ok((0..n)
@@ -69,10 +67,8 @@ pub fn sweep_arm_flat<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let v = variant(model)?;
     let base = resolve(py, params)?;
-    let cols: Vec<Vec<f64>> = columns
-        .iter()
-        .map(|c| c.as_array().iter().copied().collect())
-        .collect();
+    let cols: Vec<Vec<f64>> =
+        columns.iter().map(|c| c.as_array().iter().copied().collect()).collect();
     let slices: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
     let runs = scenarios(&base, &names, &slices)?;
     let tol = Tolerances { rtol, atol };
@@ -87,44 +83,23 @@ fn summary_columns<'py>(
     rows: &[Result<hill_core::Summary, hill_core::arm::ArmError>],
 ) -> PyResult<Bound<'py, PyDict>> {
     let float = |f: &dyn Fn(&hill_core::Summary) -> f64| -> Vec<f64> {
-        rows.iter()
-            .map(|r| r.as_ref().map_or(f64::NAN, f))
-            .collect()
+        rows.iter().map(|r| r.as_ref().map_or(f64::NAN, f)).collect()
     };
     let int = |f: &dyn Fn(&hill_core::Summary) -> u64| -> Vec<i64> {
-        rows.iter()
-            .map(|r| r.as_ref().map_or(-1, |s| f(s) as i64))
-            .collect()
+        rows.iter().map(|r| r.as_ref().map_or(-1, |s| f(s) as i64)).collect()
     };
     let d = PyDict::new(py);
     d.set_item("model", vec![model; rows.len()])?;
-    d.set_item(
-        "t_reach_s",
-        float(&|s| s.t_reach_s.unwrap_or(f64::NAN)).into_pyarray(py),
-    )?;
-    d.set_item(
-        "omega_max_deg_s",
-        float(&|s| s.omega_max_deg_s).into_pyarray(py),
-    )?;
-    d.set_item(
-        "t_omega_max_s",
-        float(&|s| s.t_omega_max_s).into_pyarray(py),
-    )?;
+    d.set_item("t_reach_s", float(&|s| s.t_reach_s.unwrap_or(f64::NAN)).into_pyarray(py))?;
+    d.set_item("omega_max_deg_s", float(&|s| s.omega_max_deg_s).into_pyarray(py))?;
+    d.set_item("t_omega_max_s", float(&|s| s.t_omega_max_s).into_pyarray(py))?;
     d.set_item("phi_max_deg", float(&|s| s.phi_max_deg).into_pyarray(py))?;
     d.set_item("phi_end_deg", float(&|s| s.phi_end_deg).into_pyarray(py))?;
     d.set_item("rhs_evals", int(&|s| s.rhs_evals).into_pyarray(py))?;
-    d.set_item(
-        "steps_accepted",
-        int(&|s| s.steps_accepted).into_pyarray(py),
-    )?;
-    d.set_item(
-        "steps_rejected",
-        int(&|s| s.steps_rejected).into_pyarray(py),
-    )?;
-    let errors: Vec<String> = rows
-        .iter()
-        .map(|r| r.as_ref().err().map_or(String::new(), |e| e.to_string()))
-        .collect();
+    d.set_item("steps_accepted", int(&|s| s.steps_accepted).into_pyarray(py))?;
+    d.set_item("steps_rejected", int(&|s| s.steps_rejected).into_pyarray(py))?;
+    let errors: Vec<String> =
+        rows.iter().map(|r| r.as_ref().err().map_or(String::new(), |e| e.to_string())).collect();
     d.set_item("error", errors)?;
     Ok(d)
 }
