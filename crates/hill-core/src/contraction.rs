@@ -180,17 +180,6 @@ pub struct Quadratic {
     pub c2_scale: f64,
 }
 
-/// One root of Eq. 16 with the corner cases met while computing it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Root {
-    /// `l̇_CE` (m/s).
-    value: f64,
-    /// Discriminant-clamp and `C_2`-near-zero flags of this pass.
-    flags: Flags,
-    /// The discriminant `C_1² − 4 C_2 C_0`.
-    disc: f64,
-}
-
 /// The velocity-independent terms of Eq. 17–18, shared by the concentric and eccentric passes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ForceBalance {
@@ -258,27 +247,45 @@ impl Quadratic {
         }
     }
 
-    /// Solve for the root `(−C_1 + sign √(C_1² − 4 C_2 C_0)) / (2 C_2)` (Eq. 19), `sign = ±1`.
+    /// Return the root `(−C_1 + sign √(C_1² − 4 C_2 C_0)) / (2 C_2)` (Eq. 19), `sign = ±1`.
     ///
     /// A negative discriminant yields 0 and `clamp_flag` (the authors' convention).
     /// The root is evaluated in the cancellation-free form (`2 C_0 / (−C_1 − sign √D)`
     /// where `−C_1` and `sign √D` have opposite signs), which equals the textbook form
-    /// to round-off and stays finite when `C_2 → 0`. Branch-free (both forms are
-    /// computed and one is selected), so batches of mixed states run without
-    /// mispredictions; the caller checks [`Root::value`] and [`Root::disc`] for finiteness.
-    #[inline]
-    fn solve(&self, sign: f64, clamp_flag: Flags) -> Root {
+    /// to round-off and stays finite when `C_2 → 0`.
+    ///
+    /// # Errors
+    /// [`HillError::SingularContraction`] when the root is unbounded (division by a zero `C_2`
+    /// or a zero denominator); [`HillError::NonFiniteOutput`] when the discriminant overflows.
+    fn root(
+        &self,
+        sign: f64,
+        clamp_flag: Flags,
+        flags: &mut Flags,
+        input: &MtcInput,
+    ) -> Result<f64, HillError> {
         let disc = self.c1 * self.c1 - 4.0 * self.c2 * self.c0;
-        let clamped = disc < 0.0;
-        let s = sign * math::sqrt(math::select(clamped, 0.0, disc));
-        let stable = 2.0 * self.c0 / (-self.c1 - s);
-        let plain = (-self.c1 + s) / (2.0 * self.c2);
-        let value = math::select(clamped, 0.0, math::select((-self.c1) * s < 0.0, stable, plain));
-        let near_zero = math::abs(self.c2) <= C2_RELATIVE_FLOOR * self.c2_scale;
-        let flags = Flags::from_bits_truncate(
-            (near_zero as u8 * Flags::C2_NEAR_ZERO.bits()) | (clamped as u8 * clamp_flag.bits()),
-        );
-        Root { value, flags, disc }
+        if math::abs(self.c2) <= C2_RELATIVE_FLOOR * self.c2_scale {
+            *flags |= Flags::C2_NEAR_ZERO;
+        }
+        if !disc.is_finite() {
+            return Err(non_finite(input, [("C_1^2 - 4 C_2 C_0", disc); 3]));
+        }
+        if disc < 0.0 {
+            *flags |= clamp_flag;
+            return Ok(0.0);
+        }
+        let s = sign * math::sqrt(disc);
+        let root = if (-self.c1) * s < 0.0 {
+            2.0 * self.c0 / (-self.c1 - s)
+        } else {
+            (-self.c1 + s) / (2.0 * self.c2)
+        };
+        if root.is_finite() {
+            Ok(root)
+        } else {
+            Err(HillError::SingularContraction { l_ce: input.l_ce, l_mtc: input.l_mtc })
+        }
     }
 }
 
@@ -358,28 +365,20 @@ impl Muscle {
             q,
             input.dot_l_mtc,
         );
-        // Both passes are computed and one is selected (branch-free, see `Quadratic::solve`).
+        let mut flags = Flags::NONE;
         let conc = force_velocity::concentric(self, l_ce, fb.f_isom, q);
-        let ecc = force_velocity::eccentric(self, conc, fb.f_isom, q);
-        let rc =
-            Quadratic::new(self, conc, &fb).solve(-1.0, Flags::CONCENTRIC_DISCRIMINANT_CLAMPED);
-        let re = Quadratic::new(self, ecc, &fb).solve(1.0, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED);
-        let eccentric = variant == ModelVariant::Haeufle2014 && rc.value > 0.0;
-        let (hill, root, branch) =
-            if eccentric { (ecc, re, Branch::Eccentric) } else { (conc, rc, Branch::Concentric) };
-        let flags = rc.flags
-            | Flags::from_bits_truncate(
-                eccentric as u8
-                    * (re.flags.bits()
-                        | ((re.value < 0.0) as u8 * Flags::ECCENTRIC_ROOT_NEGATIVE.bits())),
-            );
-        if !(rc.disc.is_finite() && root.disc.is_finite()) {
-            let disc = if rc.disc.is_finite() { root.disc } else { rc.disc };
-            return Err(non_finite(input, [("C_1^2 - 4 C_2 C_0", disc); 3]));
-        }
-        let dot_l_ce = root.value;
-        if !dot_l_ce.is_finite() {
-            return Err(HillError::SingularContraction { l_ce, l_mtc: input.l_mtc });
+        let (mut hill, mut branch) = (conc, Branch::Concentric);
+        let quad = Quadratic::new(self, conc, &fb);
+        let mut dot_l_ce =
+            quad.root(-1.0, Flags::CONCENTRIC_DISCRIMINANT_CLAMPED, &mut flags, input)?;
+        if variant == ModelVariant::Haeufle2014 && dot_l_ce > 0.0 {
+            hill = force_velocity::eccentric(self, conc, fb.f_isom, q);
+            branch = Branch::Eccentric;
+            let quad = Quadratic::new(self, hill, &fb);
+            dot_l_ce = quad.root(1.0, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED, &mut flags, input)?;
+            if dot_l_ce < 0.0 {
+                flags |= Flags::ECCENTRIC_ROOT_NEGATIVE;
+            }
         }
         let f_ce = force_velocity::force(self, hill, fb.f_isom, q, dot_l_ce);
         let f_sde = serial_damping::force(self, f_ce, fb.f_pee, input.dot_l_mtc, dot_l_ce);
@@ -405,6 +404,8 @@ impl Muscle {
 mod tests {
     use super::*;
 
+    const INPUT: MtcInput = MtcInput { l_ce: 0.09, l_mtc: 0.27, dot_l_mtc: 0.0, q: 0.5 };
+
     fn quad(c2: f64, c1: f64, c0: f64) -> Quadratic {
         Quadratic { c2, c1, c0, c2_scale: 1.0 }
     }
@@ -412,35 +413,45 @@ mod tests {
     #[test]
     fn negative_discriminant_gives_zero_and_the_branch_flag() {
         // x² + x + 1 has no real root.
-        let r = quad(1.0, 1.0, 1.0).solve(1.0, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED);
-        assert_eq!(r.value, 0.0);
-        assert_eq!(r.flags, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED);
+        let mut flags = Flags::NONE;
+        let r = quad(1.0, 1.0, 1.0).root(
+            1.0,
+            Flags::ECCENTRIC_DISCRIMINANT_CLAMPED,
+            &mut flags,
+            &INPUT,
+        );
+        assert_eq!(r, Ok(0.0));
+        assert_eq!(flags, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED);
     }
 
     #[test]
     fn roots_match_the_textbook_formula() {
         // (x − 2)(x + 3) = x² + x − 6: "−" root −3, "+" root 2.
+        let mut flags = Flags::NONE;
         let q = quad(1.0, 1.0, -6.0);
-        assert_eq!(q.solve(-1.0, Flags::NONE).value, -3.0);
-        assert_eq!(q.solve(1.0, Flags::NONE).value, 2.0);
+        assert_eq!(q.root(-1.0, Flags::NONE, &mut flags, &INPUT), Ok(-3.0));
+        assert_eq!(q.root(1.0, Flags::NONE, &mut flags, &INPUT), Ok(2.0));
         // −(x − 2)(x + 3): the signs of Eq. 19 pick the roots the other way round.
         let q = quad(-1.0, -1.0, 6.0);
-        assert_eq!(q.solve(-1.0, Flags::NONE).value, 2.0);
-        assert_eq!(q.solve(1.0, Flags::NONE).value, -3.0);
-        assert!(q.solve(1.0, Flags::NONE).flags.is_empty());
+        assert_eq!(q.root(-1.0, Flags::NONE, &mut flags, &INPUT), Ok(2.0));
+        assert_eq!(q.root(1.0, Flags::NONE, &mut flags, &INPUT), Ok(-3.0));
+        assert!(flags.is_empty());
     }
 
     #[test]
     fn vanishing_c2_gives_the_linear_root_and_a_flag() {
         // 0·x² − 2x + 4 = 0 → x = 2 (the finite root of Eq. 19's "−" branch, C_1 < 0).
-        let r = quad(0.0, -2.0, 4.0).solve(-1.0, Flags::NONE);
-        assert_eq!(r.value, 2.0);
-        assert_eq!(r.flags, Flags::C2_NEAR_ZERO);
+        let mut flags = Flags::NONE;
+        let r = quad(0.0, -2.0, 4.0).root(-1.0, Flags::NONE, &mut flags, &INPUT);
+        assert_eq!(r, Ok(2.0));
+        assert_eq!(flags, Flags::C2_NEAR_ZERO);
     }
 
     #[test]
-    fn the_root_escaping_to_infinity_is_not_finite() {
-        // C_2 = 0 with the "+" root: evaluate turns this into SingularContraction.
-        assert!(!quad(0.0, -2.0, 4.0).solve(1.0, Flags::NONE).value.is_finite());
+    fn unbounded_root_is_an_error() {
+        // C_2 = 0 with the root that escapes to infinity.
+        let mut flags = Flags::NONE;
+        let r = quad(0.0, -2.0, 4.0).root(1.0, Flags::NONE, &mut flags, &INPUT);
+        assert_eq!(r, Err(HillError::SingularContraction { l_ce: 0.09, l_mtc: 0.27 }));
     }
 }

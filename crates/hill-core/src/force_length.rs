@@ -21,10 +21,11 @@ use crate::params::Muscle;
 #[inline]
 pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
     let p = m.params();
-    let stretch = math::abs(l_ce / p.l_ce_opt - 1.0);
-    // Both limbs are computed and one selected: branch-free for mixed batches.
-    let descending = m.pow_ce_des(stretch / p.delta_w_des);
-    let ascending = m.pow_ce_asc(stretch / p.delta_w_asc);
-    let power = math::select(l_ce >= p.l_ce_opt, descending, ascending);
+    let stretch = l_ce / p.l_ce_opt - 1.0;
+    let power = if l_ce >= p.l_ce_opt {
+        m.pow_ce_des(math::abs(stretch / p.delta_w_des))
+    } else {
+        m.pow_ce_asc(math::abs(stretch / p.delta_w_asc))
+    };
     math::exp(-power)
 }

@@ -20,7 +20,7 @@ pub struct HillParameters {
 #[inline]
 pub fn concentric(m: &Muscle, l_ce: f64, f_isom: f64, q: f64) -> HillParameters {
     let p = m.params();
-    let l_a = crate::math::select(l_ce < p.l_ce_opt, 1.0, f_isom);
+    let l_a = if l_ce < p.l_ce_opt { 1.0 } else { f_isom };
     HillParameters {
         a_rel: p.a_rel0 * l_a * (1.0 + 3.0 * q) / 4.0,
         b_rel: p.b_rel0 * (3.0 + 4.0 * q) / 7.0,

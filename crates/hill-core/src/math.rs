@@ -66,13 +66,3 @@ pub(crate) fn min(x: f64, y: f64) -> f64 {
 pub(crate) fn max(x: f64, y: f64) -> f64 {
     x.max(y)
 }
-
-/// Return `a` if `c`, else `b`, without a branch (a bitwise blend of the two values).
-///
-/// Used where the condition is unpredictable across a batch of states; the result
-/// is bit-identical to `if c { a } else { b }`.
-#[inline(always)]
-pub(crate) fn select(c: bool, a: f64, b: f64) -> f64 {
-    let mask = (c as u64).wrapping_neg();
-    f64::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
-}

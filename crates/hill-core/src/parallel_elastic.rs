@@ -11,7 +11,6 @@ use crate::params::Muscle;
 /// `l_CE` in m.
 #[inline]
 pub fn force(m: &Muscle, l_ce: f64) -> f64 {
-    // max(·, 0) instead of a branch: 0^ν_PEE = 0 below the rest length.
-    let stretch = (l_ce - m.l_pee0()).max(0.0);
-    m.k_pee() * m.pow_pee(stretch)
+    let stretch = l_ce - m.l_pee0();
+    if stretch < 0.0 { 0.0 } else { m.k_pee() * m.pow_pee(stretch) }
 }

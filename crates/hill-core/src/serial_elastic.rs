@@ -1,6 +1,5 @@
 //! Serial elastic element, SEE: tendon and aponeurosis (Eq. 14).
 
-use crate::math;
 use crate::params::Muscle;
 
 /// Return the SEE force `F_SEE(l_SEE)` (N), Eq. 14.
@@ -14,9 +13,12 @@ use crate::params::Muscle;
 /// of the derived constants.
 #[inline]
 pub fn force(m: &Muscle, l_see: f64) -> f64 {
-    // Both regions are computed and one selected (branch-free); max(·, 0) makes the
-    // power law 0 for a slack tendon.
-    let toe = m.k_see_nl() * m.pow_see((l_see - m.params().l_see0).max(0.0));
-    let linear = m.params().delta_f_see0 + m.k_see_l() * (l_see - m.l_see_nll());
-    math::select(l_see < m.l_see_nll(), toe, linear)
+    let l_see0 = m.params().l_see0;
+    if l_see <= l_see0 {
+        0.0
+    } else if l_see < m.l_see_nll() {
+        m.k_see_nl() * m.pow_see(l_see - l_see0)
+    } else {
+        m.params().delta_f_see0 + m.k_see_l() * (l_see - m.l_see_nll())
+    }
 }
