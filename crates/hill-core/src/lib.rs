@@ -61,3 +61,8 @@ pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};
 pub use contraction::{Branch, Flags, ForceBalance, ModelVariant, MtcInput, MtcOutput, Quadratic};
 pub use error::{Allowed, HillError};
 pub use params::{Muscle, MuscleParams};
+
+/// The README's Rust example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
