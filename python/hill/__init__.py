@@ -45,6 +45,7 @@ from ._hill import (
     FLAG_ECCENTRIC_ROOT_NEGATIVE,
     MODELS,
     PAPER,
+    SUMMARY_KEYS,
     ArmModel,
     ArmScenario,
     HillError,
@@ -64,6 +65,7 @@ __all__ = [
     "FLAG_ECCENTRIC_ROOT_NEGATIVE",
     "MODELS",
     "PAPER",
+    "SUMMARY_KEYS",
     "ArmModel",
     "ArmResult",
     "ArmScenario",
@@ -408,17 +410,6 @@ def simulate_arm(
     return ArmResult(arm._run(rtol, atol, times))
 
 
-SUMMARY_KEYS = (
-    "model",
-    "t_reach_s",
-    "omega_max_deg_s",
-    "t_omega_max_s",
-    "phi_max_deg",
-    "phi_end_deg",
-    "rhs_evals",
-    "steps_accepted",
-    "steps_rejected",
-)
 
 
 def _sweep_columns(runs: Mapping[str, ArrayLike] | Sequence[Mapping[str, float]]) -> dict[str, FloatArray]:

@@ -26,6 +26,7 @@ __all__ = [
     "BRANCH_ECCENTRIC",
     "MODELS",
     "PAPER",
+    "SUMMARY_KEYS",
     "ACTIVATIONS",
     "__version__",
 ]
@@ -39,6 +40,8 @@ FLAG_ECCENTRIC_ROOT_NEGATIVE: int
 BRANCH_CONCENTRIC: int
 BRANCH_ECCENTRIC: int
 MODELS: tuple[str, ...]
+SUMMARY_KEYS: tuple[str, ...]
+"""The keys of simulate_arm(...).summary and of sweep_arm's metric columns, in order."""
 PAPER: dict[str, tuple[float, float]]
 """The paper's section-3 figures per model: (t_reach in s, omega_max in deg/s)."""
 ACTIVATIONS: tuple[str, ...]

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::io::Write;
 
-use hill_core::arm::{ArmError, MuscleSample, PAPER, Run, Sample, SampleTimes, Summary};
+use hill_core::arm::{ArmError, Metric, MuscleSample, PAPER, Run, Sample, SampleTimes, Summary};
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
 
 use crate::args::{ArmArgs, ArmFormat};
@@ -125,15 +125,10 @@ fn sample_cells(s: &Sample) -> Vec<Cell> {
 fn check_finite(r: &Run) -> Result<(), CliError> {
     let s = &r.summary;
     let model = s.model.name();
-    let fields = [
-        ("t_reach_s", s.t_reach_s.unwrap_or(0.0)),
-        ("omega_max_deg_s", s.omega_max_deg_s),
-        ("t_omega_max_s", s.t_omega_max_s),
-        ("phi_max_deg", s.phi_max_deg),
-        ("phi_end_deg", s.phi_end_deg),
-    ];
-    for (name, x) in fields {
-        finite(|| format!("{model}: {name}"), x)?;
+    for (name, metric) in s.metrics() {
+        if let Metric::Real(x) = metric {
+            finite(|| format!("{model}: {name}"), x)?;
+        }
     }
     for sample in &r.samples {
         for (name, cell) in series_columns().iter().zip(sample_cells(sample)) {
@@ -263,18 +258,8 @@ fn json(runs: &[Run], series: bool) -> Json {
 }
 
 fn summary_json(s: &Summary) -> Vec<(String, Json)> {
-    let fields = [
-        ("model", Json::Str(s.model.name().into())),
-        ("t_reach_s", s.t_reach_s.map_or(Json::Null, Json::Num)),
-        ("omega_max_deg_s", Json::Num(s.omega_max_deg_s)),
-        ("t_omega_max_s", Json::Num(s.t_omega_max_s)),
-        ("phi_max_deg", Json::Num(s.phi_max_deg)),
-        ("phi_end_deg", Json::Num(s.phi_end_deg)),
-        ("rhs_evals", Json::Int(s.rhs_evals)),
-        ("steps_accepted", Json::Int(s.steps_accepted)),
-        ("steps_rejected", Json::Int(s.steps_rejected)),
-    ];
-    fields.into_iter().map(|(k, v)| (k.to_owned(), v)).collect()
+    let metrics = s.metrics().map(|(k, m)| (k.to_owned(), Json::metric(m)));
+    std::iter::once(("model".to_owned(), Json::Str(s.model.name().into()))).chain(metrics).collect()
 }
 
 fn series_json(samples: &[Sample]) -> Json {

@@ -35,6 +35,15 @@ pub enum Json {
 }
 
 impl Json {
+    /// Convert a summary metric (`null` when missing).
+    pub fn metric(m: hill_core::arm::Metric) -> Json {
+        match m {
+            hill_core::arm::Metric::Real(x) => Json::Num(x),
+            hill_core::arm::Metric::Missing => Json::Null,
+            hill_core::arm::Metric::Count(n) => Json::Int(n),
+        }
+    }
+
     /// Build an array of numbers.
     pub fn nums(xs: impl IntoIterator<Item = f64>) -> Json {
         Json::Arr(xs.into_iter().map(Json::Num).collect())

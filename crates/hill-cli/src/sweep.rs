@@ -11,7 +11,7 @@ use std::num::NonZeroUsize;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use hill_core::arm::{ArmError, Summary};
+use hill_core::arm::{ArmError, Metric, Summary};
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use toml::Spanned;
@@ -20,20 +20,6 @@ use toml::de::{DeTable, DeValue};
 use crate::args::{DataFormat, SweepArgs};
 use crate::error::CliError;
 use crate::output::{Json, emit, num};
-
-/// The output columns after the parameter columns.
-const METRICS: [&str; 10] = [
-    "model",
-    "t_reach_s",
-    "omega_max_deg_s",
-    "t_omega_max_s",
-    "phi_max_deg",
-    "phi_end_deg",
-    "rhs_evals",
-    "steps_accepted",
-    "steps_rejected",
-    "error",
-];
 
 /// Most runs one sweep may have.
 const MAX_RUNS: usize = 10_000_000;
@@ -111,17 +97,11 @@ type Outcome = Result<Summary, String>;
 /// Return the summary if every metric is finite, otherwise the message.
 fn outcome(result: Result<Summary, ArmError>) -> Outcome {
     let s = result.map_err(|e| e.to_string())?;
-    let fields = [
-        ("t_reach_s", s.t_reach_s.unwrap_or(0.0)),
-        ("omega_max_deg_s", s.omega_max_deg_s),
-        ("t_omega_max_s", s.t_omega_max_s),
-        ("phi_max_deg", s.phi_max_deg),
-        ("phi_end_deg", s.phi_end_deg),
-    ];
-    match fields.iter().find(|(_, x)| !x.is_finite()) {
-        Some((name, x)) => Err(format!("{name} is {x}")),
-        None => Ok(s),
-    }
+    let non_finite = s.metrics().into_iter().find_map(|(name, m)| match m {
+        Metric::Real(x) if !x.is_finite() => Some(format!("{name} is {x}")),
+        _ => None,
+    });
+    non_finite.map_or(Ok(s), Err)
 }
 
 /// The parameter sets of a sweep.
@@ -404,8 +384,17 @@ fn csv_field(field: &str) -> String {
     }
 }
 
+/// Return a metric as a CSV cell (empty when missing).
+fn metric_cell(m: Metric) -> String {
+    match m {
+        Metric::Real(x) => num(x),
+        Metric::Missing => String::new(),
+        Metric::Count(n) => n.to_string(),
+    }
+}
+
 fn csv(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> String {
-    let mut s = format!("{},{}\n", grid.names.join(","), METRICS.join(","));
+    let mut s = format!("{},model,{},error\n", grid.names.join(","), Summary::KEYS.join(","));
     for (i, o) in outcomes.iter().enumerate() {
         for x in grid.values(i) {
             s.push_str(&num(x));
@@ -414,18 +403,11 @@ fn csv(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> String {
         s.push_str(variant.name());
         match o {
             Ok(m) => {
-                let _ = writeln!(
-                    s,
-                    ",{},{},{},{},{},{},{},{},",
-                    m.t_reach_s.map_or(String::new(), num),
-                    num(m.omega_max_deg_s),
-                    num(m.t_omega_max_s),
-                    num(m.phi_max_deg),
-                    num(m.phi_end_deg),
-                    m.rhs_evals,
-                    m.steps_accepted,
-                    m.steps_rejected
-                );
+                for (_, metric) in m.metrics() {
+                    s.push(',');
+                    s.push_str(&metric_cell(metric));
+                }
+                s.push_str(",\n");
             }
             Err(e) => {
                 let _ = writeln!(s, ",,,,,,,,,{}", csv_field(e));
@@ -441,20 +423,10 @@ fn json(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> Json {
         let mut fields: Vec<(String, Json)> = params.collect();
         fields.push(("model".into(), Json::Str(variant.name().into())));
         let metrics = match o {
-            Ok(m) => [
-                m.t_reach_s.map_or(Json::Null, Json::Num),
-                Json::Num(m.omega_max_deg_s),
-                Json::Num(m.t_omega_max_s),
-                Json::Num(m.phi_max_deg),
-                Json::Num(m.phi_end_deg),
-                Json::Int(m.rhs_evals),
-                Json::Int(m.steps_accepted),
-                Json::Int(m.steps_rejected),
-            ],
+            Ok(m) => m.metrics().map(|(_, v)| Json::metric(v)),
             Err(_) => std::array::from_fn(|_| Json::Null),
         };
-        let names = METRICS[1..METRICS.len() - 1].iter();
-        fields.extend(names.map(|n| (*n).to_owned()).zip(metrics));
+        fields.extend(Summary::KEYS.map(str::to_owned).into_iter().zip(metrics));
         let error = o.as_ref().err().map_or(Json::Null, |e| Json::Str(e.clone()));
         fields.push(("error".into(), error));
         Json::Obj(fields)

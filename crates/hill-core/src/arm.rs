@@ -451,6 +451,53 @@ pub struct Summary {
     pub steps_rejected: u64,
 }
 
+/// The value of one [`Summary`] metric.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Metric {
+    /// A real number (s, °, °/s).
+    Real(f64),
+    /// No value (`t_reach_s` when the target is never reached).
+    Missing,
+    /// A count (rhs calls, steps).
+    Count(u64),
+}
+
+impl Summary {
+    /// Names of the metrics, in [`Summary::metrics`] order: with `model` first, the keys of
+    /// the CLI's JSON run object and of Python's `simulate_arm(...).summary`.
+    pub const KEYS: [&'static str; 8] = [
+        "t_reach_s",
+        "omega_max_deg_s",
+        "t_omega_max_s",
+        "phi_max_deg",
+        "phi_end_deg",
+        "rhs_evals",
+        "steps_accepted",
+        "steps_rejected",
+    ];
+
+    /// Return whether metric `index` (into [`Summary::KEYS`]) is a [`Metric::Count`]
+    /// (the work counters) rather than a real number.
+    pub const fn is_count(index: usize) -> bool {
+        index >= 5
+    }
+
+    /// Return every metric with its name, in [`Summary::KEYS`] order.
+    pub fn metrics(&self) -> [(&'static str, Metric); 8] {
+        let values = [
+            self.t_reach_s.map_or(Metric::Missing, Metric::Real),
+            Metric::Real(self.omega_max_deg_s),
+            Metric::Real(self.t_omega_max_s),
+            Metric::Real(self.phi_max_deg),
+            Metric::Real(self.phi_end_deg),
+            Metric::Count(self.rhs_evals),
+            Metric::Count(self.steps_accepted),
+            Metric::Count(self.steps_rejected),
+        ];
+        core::array::from_fn(|i| (Self::KEYS[i], values[i]))
+    }
+}
+
 /// The paper's figures for the side-by-side table (section 3): `(model, t_reach (s), ω_max (°/s))`.
 pub const PAPER: [(ModelVariant, f64, f64); 2] =
     [(ModelVariant::Haeufle2014, 0.29, 868.0), (ModelVariant::Previous, 0.5, 572.0)];

@@ -147,3 +147,21 @@ fn rhs_checks_the_state_length() {
     let err = model.rhs(0.0, &[0.0; 3], &mut dy).unwrap_err();
     assert_eq!(err.to_string(), "invalid input state length = 3: must be in [4, 4]");
 }
+
+#[test]
+fn summary_metrics_are_named_and_ordered_like_the_fields() {
+    let s = run(ModelVariant::Haeufle2014, Tolerances::default());
+    let m = s.metrics();
+    assert_eq!(m.map(|(k, _)| k), Summary::KEYS);
+    use hill_core::arm::Metric;
+    assert_eq!(m[0].1, Metric::Real(s.t_reach_s.unwrap()));
+    assert_eq!(m[1].1, Metric::Real(s.omega_max_deg_s));
+    assert_eq!(m[4].1, Metric::Real(s.phi_end_deg));
+    assert_eq!(m[5].1, Metric::Count(s.rhs_evals));
+    assert_eq!(m[7].1, Metric::Count(s.steps_rejected));
+    for (i, (_, metric)) in m.iter().enumerate() {
+        assert_eq!(Summary::is_count(i), matches!(metric, Metric::Count(_)));
+    }
+    let never = Summary { t_reach_s: None, ..s };
+    assert_eq!(never.metrics()[0].1, Metric::Missing);
+}

@@ -1,6 +1,6 @@
 //! `hill.ArmModel`: the arm's equations of motion, and the simulation behind `simulate_arm`.
 
-use hill_core::arm::{MuscleSample, Run, Sample};
+use hill_core::arm::{Metric, MuscleSample, Run, Sample};
 use hill_core::contraction::Branch;
 use hill_core::{ArmModel as CoreModel, ArmScenario as CoreScenario, Tolerances};
 use numpy::ndarray::Array2;
@@ -246,14 +246,13 @@ fn run_dict<'py>(py: Python<'py>, run: &Run, dim: usize) -> PyResult<Bound<'py, 
     let s = &run.summary;
     let summary = PyDict::new(py);
     summary.set_item("model", s.model.name())?;
-    summary.set_item("t_reach_s", s.t_reach_s)?;
-    summary.set_item("omega_max_deg_s", s.omega_max_deg_s)?;
-    summary.set_item("t_omega_max_s", s.t_omega_max_s)?;
-    summary.set_item("phi_max_deg", s.phi_max_deg)?;
-    summary.set_item("phi_end_deg", s.phi_end_deg)?;
-    summary.set_item("rhs_evals", s.rhs_evals)?;
-    summary.set_item("steps_accepted", s.steps_accepted)?;
-    summary.set_item("steps_rejected", s.steps_rejected)?;
+    for (key, metric) in s.metrics() {
+        match metric {
+            Metric::Real(x) => summary.set_item(key, x)?,
+            Metric::Missing => summary.set_item(key, py.None())?,
+            Metric::Count(n) => summary.set_item(key, n)?,
+        }
+    }
     d.set_item("summary", summary)?;
     Ok(d)
 }

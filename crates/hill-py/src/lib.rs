@@ -50,6 +50,8 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
         paper.set_item(v.name(), (t_reach, omega_max))?;
     }
     m.add("PAPER", paper)?;
+    let keys: Vec<&str> = std::iter::once("model").chain(hill_core::Summary::KEYS).collect();
+    m.add("SUMMARY_KEYS", pyo3::types::PyTuple::new(py, keys)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! `hill._hill.sweep_arm_flat`: many arm runs in parallel, one summary row per run.
 
+use hill_core::arm::Metric;
 use hill_core::{ArmScenario, Tolerances, sweep};
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -82,22 +83,30 @@ fn summary_columns<'py>(
     model: &str,
     rows: &[Result<hill_core::Summary, hill_core::arm::ArmError>],
 ) -> PyResult<Bound<'py, PyDict>> {
-    let float = |f: &dyn Fn(&hill_core::Summary) -> f64| -> Vec<f64> {
-        rows.iter().map(|r| r.as_ref().map_or(f64::NAN, f)).collect()
-    };
-    let int = |f: &dyn Fn(&hill_core::Summary) -> u64| -> Vec<i64> {
-        rows.iter().map(|r| r.as_ref().map_or(-1, |s| f(s) as i64)).collect()
-    };
     let d = PyDict::new(py);
     d.set_item("model", vec![model; rows.len()])?;
-    d.set_item("t_reach_s", float(&|s| s.t_reach_s.unwrap_or(f64::NAN)).into_pyarray(py))?;
-    d.set_item("omega_max_deg_s", float(&|s| s.omega_max_deg_s).into_pyarray(py))?;
-    d.set_item("t_omega_max_s", float(&|s| s.t_omega_max_s).into_pyarray(py))?;
-    d.set_item("phi_max_deg", float(&|s| s.phi_max_deg).into_pyarray(py))?;
-    d.set_item("phi_end_deg", float(&|s| s.phi_end_deg).into_pyarray(py))?;
-    d.set_item("rhs_evals", int(&|s| s.rhs_evals).into_pyarray(py))?;
-    d.set_item("steps_accepted", int(&|s| s.steps_accepted).into_pyarray(py))?;
-    d.set_item("steps_rejected", int(&|s| s.steps_rejected).into_pyarray(py))?;
+    for (k, key) in hill_core::Summary::KEYS.into_iter().enumerate() {
+        let metric = |r: &Result<hill_core::Summary, _>| r.as_ref().ok().map(|s| s.metrics()[k].1);
+        if !hill_core::Summary::is_count(k) {
+            let col: Vec<f64> = rows
+                .iter()
+                .map(|r| match metric(r) {
+                    Some(Metric::Real(x)) => x,
+                    _ => f64::NAN,
+                })
+                .collect();
+            d.set_item(key, col.into_pyarray(py))?;
+        } else {
+            let col: Vec<i64> = rows
+                .iter()
+                .map(|r| match metric(r) {
+                    Some(Metric::Count(n)) => n as i64,
+                    _ => -1,
+                })
+                .collect();
+            d.set_item(key, col.into_pyarray(py))?;
+        }
+    }
     let errors: Vec<String> =
         rows.iter().map(|r| r.as_ref().err().map_or(String::new(), |e| e.to_string())).collect();
     d.set_item("error", errors)?;
