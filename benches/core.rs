@@ -4,7 +4,7 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hill_core::arm::SampleTimes;
-use hill_core::batch::{self, Inputs, Outputs};
+use hill_core::batch::{self, Columns, Inputs, Outputs};
 use hill_core::{ArmScenario, ModelVariant, MtcInput, MuscleParams, Tolerances};
 use std::hint::black_box;
 
@@ -34,8 +34,7 @@ fn evaluate(c: &mut Criterion) {
 /// Structure-of-arrays columns for `n` states spread over both branches.
 struct Batch {
     input: [Vec<f64>; 4],
-    out: [Vec<f64>; 7],
-    bytes: [Vec<u8>; 2],
+    out: Columns,
 }
 
 impl Batch {
@@ -50,17 +49,12 @@ impl Batch {
             input[2].push(2.0 * x - 1.0);
             input[3].push(0.05 + 0.9 * x);
         }
-        Batch { input, out: std::array::from_fn(|_| vec![0.0; n]), bytes: [vec![0; n], vec![0; n]] }
+        Batch { input, out: Columns::new(n) }
     }
 
     fn split(&mut self) -> (Inputs<'_>, Outputs<'_>) {
         let [l_ce, l_mtc, dot_l_mtc, q] = &self.input;
-        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut self.out;
-        let [branch, flags] = &mut self.bytes;
-        (
-            Inputs { l_ce, l_mtc, dot_l_mtc, q },
-            Outputs { dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags },
-        )
+        (Inputs { l_ce, l_mtc, dot_l_mtc, q }, self.out.outputs())
     }
 }
 

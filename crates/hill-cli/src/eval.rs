@@ -5,7 +5,7 @@ use std::io::{Read, Write};
 use std::path::Path;
 
 use hill_core::batch;
-use hill_core::{Branch, Flags, ModelVariant, MtcInput, MtcOutput, Muscle};
+use hill_core::{ModelVariant, MtcInput, MtcOutput, Muscle};
 
 use crate::args::{DataFormat, EvalArgs};
 use crate::error::{CliError, finite};
@@ -166,20 +166,8 @@ fn evaluate_parallel(
     let (dot_l_mtc, q) = (column(|i| i.dot_l_mtc), column(|i| i.q));
     let which: Vec<u32> = rows.iter().map(|r| r.muscle as u32).collect();
     let inputs = batch::Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
-    let mut cols = [(); 7].map(|()| vec![0.0; n]);
-    let (mut branch, mut flags) = (vec![0u8; n], vec![0u8; n]);
-    let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut cols;
-    let outputs = batch::Outputs {
-        dot_l_ce,
-        f_mtc,
-        f_see,
-        f_pee,
-        f_isom,
-        f_ce,
-        f_sde,
-        branch: &mut branch,
-        flags: &mut flags,
-    };
+    let mut cols = batch::Columns::new(n);
+    let outputs = cols.outputs();
     let result = batch::evaluate_each_parallel(muscles, &which, variant, &inputs, outputs, threads);
     let (done, failed) = match result {
         Ok(()) => (n, None),
@@ -188,20 +176,7 @@ fn evaluate_parallel(
         }
         Err(e) => return Err(CliError::Usage(e.to_string())),
     };
-    let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &cols;
-    let outputs = (0..done)
-        .map(|i| MtcOutput {
-            dot_l_ce: dot_l_ce[i],
-            f_mtc: f_mtc[i],
-            f_see: f_see[i],
-            f_pee: f_pee[i],
-            f_isom: f_isom[i],
-            f_ce: f_ce[i],
-            f_sde: f_sde[i],
-            branch: if branch[i] == 1 { Branch::Eccentric } else { Branch::Concentric },
-            flags: Flags::from_bits_truncate(flags[i]),
-        })
-        .collect();
+    let outputs = (0..done).map(|i| cols.row(i)).collect();
     Ok((outputs, failed))
 }
 

@@ -42,6 +42,70 @@ pub struct Outputs<'a> {
     pub flags: &'a mut [u8],
 }
 
+/// Owned output columns for `n` states (needs the `alloc` feature): the buffers a
+/// front end hands out as arrays after [`evaluate`] filled them through [`Self::outputs`].
+#[cfg(feature = "alloc")]
+#[derive(Debug, Clone, PartialEq)]
+pub struct Columns {
+    /// `l̇_CE`, `F_MTC`, `F_SEE`, `F_PEE`, `F_isom`, `F_CE`, `F_SDE`, in [`Outputs`] order.
+    pub real: [alloc::vec::Vec<f64>; 7],
+    /// Branch per state (0 concentric, 1 eccentric).
+    pub branch: alloc::vec::Vec<u8>,
+    /// [`crate::Flags`] bits per state.
+    pub flags: alloc::vec::Vec<u8>,
+}
+
+#[cfg(feature = "alloc")]
+impl Columns {
+    /// Names of the real columns, in [`Columns::real`] order.
+    pub const REAL_NAMES: [&'static str; 7] =
+        ["dot_l_CE", "F_MTC", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE"];
+
+    /// Allocate zeroed columns for `n` states.
+    pub fn new(n: usize) -> Self {
+        Columns {
+            real: core::array::from_fn(|_| alloc::vec![0.0; n]),
+            branch: alloc::vec![0; n],
+            flags: alloc::vec![0; n],
+        }
+    }
+
+    /// Return state `i` as the [`MtcOutput`] the scalar call gives.
+    ///
+    /// # Panics
+    /// If `i` is out of range.
+    pub fn row(&self, i: usize) -> MtcOutput {
+        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &self.real;
+        MtcOutput {
+            dot_l_ce: dot_l_ce[i],
+            f_mtc: f_mtc[i],
+            f_see: f_see[i],
+            f_pee: f_pee[i],
+            f_isom: f_isom[i],
+            f_ce: f_ce[i],
+            f_sde: f_sde[i],
+            branch: if self.branch[i] == 1 { Branch::Eccentric } else { Branch::Concentric },
+            flags: crate::Flags::from_bits_truncate(self.flags[i]),
+        }
+    }
+
+    /// Borrow the columns as the [`Outputs`] of a batch call.
+    pub fn outputs(&mut self) -> Outputs<'_> {
+        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut self.real;
+        Outputs {
+            dot_l_ce,
+            f_mtc,
+            f_see,
+            f_pee,
+            f_isom,
+            f_ce,
+            f_sde,
+            branch: &mut self.branch,
+            flags: &mut self.flags,
+        }
+    }
+}
+
 /// A batch failed at `index` (the lowest failing index).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]

@@ -1,69 +1,22 @@
 //! The batch API equals the scalar path exactly.
 #![allow(clippy::needless_range_loop)] // columns are indexed in parallel
 
-use hill_core::batch::{self, BatchError, Inputs, Outputs};
+use hill_core::batch::{self, BatchError, Columns, Inputs};
 use hill_core::{Branch, HillError, ModelVariant, MtcInput, Muscle, MuscleParams};
 
-struct Columns {
-    dot_l_ce: Vec<f64>,
-    f_mtc: Vec<f64>,
-    f_see: Vec<f64>,
-    f_pee: Vec<f64>,
-    f_isom: Vec<f64>,
-    f_ce: Vec<f64>,
-    f_sde: Vec<f64>,
-    branch: Vec<u8>,
-    flags: Vec<u8>,
-}
-
-impl Columns {
-    fn new(n: usize) -> Self {
-        let z = vec![0.0; n];
-        Columns {
-            dot_l_ce: z.clone(),
-            f_mtc: z.clone(),
-            f_see: z.clone(),
-            f_pee: z.clone(),
-            f_isom: z.clone(),
-            f_ce: z.clone(),
-            f_sde: z,
-            branch: vec![0; n],
-            flags: vec![0; n],
-        }
+/// The test's view of the batch columns: compare state `i` with the scalar call bit for bit.
+fn assert_matches(c: &Columns, i: usize, m: &Muscle, v: ModelVariant, input: &MtcInput) {
+    let o = m.evaluate(v, input).unwrap();
+    let row = c.row(i);
+    let got = [row.dot_l_ce, row.f_mtc, row.f_see, row.f_pee, row.f_isom, row.f_ce, row.f_sde];
+    let want = [o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
+    for (g, w) in got.iter().zip(want) {
+        assert_eq!(g.to_bits(), w.to_bits(), "state {i}");
     }
-
-    fn outputs(&mut self) -> Outputs<'_> {
-        Outputs {
-            dot_l_ce: &mut self.dot_l_ce,
-            f_mtc: &mut self.f_mtc,
-            f_see: &mut self.f_see,
-            f_pee: &mut self.f_pee,
-            f_isom: &mut self.f_isom,
-            f_ce: &mut self.f_ce,
-            f_sde: &mut self.f_sde,
-            branch: &mut self.branch,
-            flags: &mut self.flags,
-        }
-    }
-
-    fn assert_matches(&self, i: usize, m: &Muscle, v: ModelVariant, input: &MtcInput) {
-        let o = m.evaluate(v, input).unwrap();
-        let got = [
-            self.dot_l_ce[i],
-            self.f_mtc[i],
-            self.f_see[i],
-            self.f_pee[i],
-            self.f_isom[i],
-            self.f_ce[i],
-            self.f_sde[i],
-        ];
-        let want = [o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
-        for (g, w) in got.iter().zip(want) {
-            assert_eq!(g.to_bits(), w.to_bits(), "state {i}");
-        }
-        assert_eq!(self.branch[i], (o.branch == Branch::Eccentric) as u8);
-        assert_eq!(self.flags[i], o.flags.bits());
-    }
+    assert_eq!(c.branch[i], (o.branch == Branch::Eccentric) as u8);
+    assert_eq!(c.flags[i], o.flags.bits());
+    assert_eq!(row.branch, o.branch);
+    assert_eq!(row.flags, o.flags);
 }
 
 /// A deterministic spread of states over the physiological domain (both branches).
@@ -99,7 +52,7 @@ fn batch_equals_scalar_calls_bit_for_bit() {
                 dot_l_mtc: cols[2][i],
                 q: cols[3][i],
             };
-            out.assert_matches(i, &m, v, &input);
+            assert_matches(&out, i, &m, v, &input);
         }
         assert!(out.branch.contains(&1) || v == ModelVariant::Previous);
     }
@@ -125,7 +78,7 @@ fn per_muscle_batch_uses_each_states_own_muscle() {
     for i in 0..1000 {
         let input =
             MtcInput { l_ce: cols[0][i], l_mtc: cols[1][i], dot_l_mtc: cols[2][i], q: cols[3][i] };
-        out.assert_matches(i, &table[which[i] as usize], ModelVariant::Haeufle2014, &input);
+        assert_matches(&out, i, &table[which[i] as usize], ModelVariant::Haeufle2014, &input);
     }
     let bad = vec![0u32, 2];
     let two = [vec![0.09, 0.09], vec![0.27, 0.27], vec![0.0, 0.0], vec![0.5, 0.5]];
@@ -182,8 +135,8 @@ fn parallel_batch_equals_serial_and_reports_the_lowest_bad_index() {
             threads,
         )
         .unwrap();
-        assert_eq!(par.f_mtc, serial.f_mtc);
-        assert_eq!(par.dot_l_ce, serial.dot_l_ce);
+        assert_eq!(par.real, serial.real);
+        assert_eq!(par.real[0], serial.real[0]);
         assert_eq!(par.flags, serial.flags);
         assert_eq!(par.branch, serial.branch);
     }
@@ -224,7 +177,7 @@ fn parallel_per_muscle_batch_equals_serial() {
         2,
     )
     .unwrap();
-    assert_eq!(par.f_mtc, serial.f_mtc);
-    assert_eq!(par.dot_l_ce, serial.dot_l_ce);
+    assert_eq!(par.real, serial.real);
+    assert_eq!(par.real[0], serial.real[0]);
     assert_eq!(par.flags, serial.flags);
 }

@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use hill_core::batch::{self, BatchError, Inputs, Outputs};
+use hill_core::batch::{self, BatchError, Columns, Inputs};
 use hill_core::{ModelVariant, Muscle};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -32,34 +32,6 @@ fn thread_count(threads: Option<i64>) -> PyResult<Option<usize>> {
         None => Ok(None),
         Some(n) if n >= 1 => Ok(usize::try_from(n).ok()),
         Some(n) => Err(hill_error(format!("invalid threads = {n}: must be >= 1"))),
-    }
-}
-
-/// Output columns of a batch of `n` states.
-struct Columns {
-    f: [Vec<f64>; 7],
-    branch: Vec<u8>,
-    flags: Vec<u8>,
-}
-
-impl Columns {
-    fn new(n: usize) -> Self {
-        Columns { f: std::array::from_fn(|_| vec![0.0; n]), branch: vec![0; n], flags: vec![0; n] }
-    }
-
-    fn outputs(&mut self) -> Outputs<'_> {
-        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut self.f;
-        Outputs {
-            dot_l_ce,
-            f_mtc,
-            f_see,
-            f_pee,
-            f_isom,
-            f_ce,
-            f_sde,
-            branch: &mut self.branch,
-            flags: &mut self.flags,
-        }
     }
 }
 
@@ -114,7 +86,7 @@ pub fn evaluate_flat<'py>(
     let m: Muscle = *params.muscle();
     let mut cols = Columns::new(n);
     py.detach(|| run(&m, variant, &inputs, &mut cols, threads)).map_err(|e| batch_error(py, e))?;
-    let Columns { f, branch, flags } = cols;
+    let Columns { real: f, branch, flags } = cols;
     let mut items: Vec<Bound<'py, PyAny>> =
         f.into_iter().map(|c| PyArray1::from_vec(py, c).into_any()).collect();
     items.push(PyArray1::from_vec(py, branch).into_any());
