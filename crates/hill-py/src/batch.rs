@@ -35,6 +35,21 @@ fn thread_count(threads: Option<i64>) -> PyResult<Option<usize>> {
     }
 }
 
+/// Borrow the four input arrays as batch columns.
+fn inputs<'a>(
+    l_ce: &'a PyReadonlyArray1<'_, f64>,
+    l_mtc: &'a PyReadonlyArray1<'_, f64>,
+    dot_l_mtc: &'a PyReadonlyArray1<'_, f64>,
+    q: &'a PyReadonlyArray1<'_, f64>,
+) -> PyResult<Inputs<'a>> {
+    Ok(Inputs {
+        l_ce: slice("l_ce", l_ce)?,
+        l_mtc: slice("l_mtc", l_mtc)?,
+        dot_l_mtc: slice("dot_l_mtc", dot_l_mtc)?,
+        q: slice("q", q)?,
+    })
+}
+
 /// Run the batch serially or on `threads` threads.
 fn run(
     m: &Muscle,
@@ -74,17 +89,10 @@ pub fn evaluate_flat<'py>(
     model: &str,
     threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let variant = variant(model)?;
-    let threads = thread_count(threads)?;
-    let inputs = Inputs {
-        l_ce: slice("l_ce", &l_ce)?,
-        l_mtc: slice("l_mtc", &l_mtc)?,
-        dot_l_mtc: slice("dot_l_mtc", &dot_l_mtc)?,
-        q: slice("q", &q)?,
-    };
-    let n = inputs.checked_len().map_err(hill_error)?;
+    let (variant, threads) = (variant(model)?, thread_count(threads)?);
+    let inputs = inputs(&l_ce, &l_mtc, &dot_l_mtc, &q)?;
     let m: Muscle = *params.muscle();
-    let mut cols = Columns::new(n);
+    let mut cols = Columns::new(inputs.checked_len().map_err(hill_error)?);
     py.detach(|| run(&m, variant, &inputs, &mut cols, threads)).map_err(|e| batch_error(py, e))?;
     let Columns { real: f, branch, flags } = cols;
     let mut items: Vec<Bound<'py, PyAny>> =
@@ -140,17 +148,10 @@ pub fn _bench_batch<'py>(
     threads: Option<i64>,
     repeat: usize,
 ) -> PyResult<Vec<f64>> {
-    let variant = variant(model)?;
-    let threads = thread_count(threads)?;
-    let inputs = Inputs {
-        l_ce: slice("l_ce", &l_ce)?,
-        l_mtc: slice("l_mtc", &l_mtc)?,
-        dot_l_mtc: slice("dot_l_mtc", &dot_l_mtc)?,
-        q: slice("q", &q)?,
-    };
-    let n = inputs.checked_len().map_err(hill_error)?;
+    let (variant, threads) = (variant(model)?, thread_count(threads)?);
+    let inputs = inputs(&l_ce, &l_mtc, &dot_l_mtc, &q)?;
     let m: Muscle = *params.muscle();
-    let mut cols = Columns::new(n);
+    let mut cols = Columns::new(inputs.checked_len().map_err(hill_error)?);
     py.detach(|| {
         (0..repeat)
             .map(|_| {
