@@ -252,21 +252,7 @@ def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArr
     return out.reshape(shape)
 
 
-_MUSCLE_SERIES = (
-    "q",
-    "l_mtc",
-    "lever_arm",
-    "l_ce",
-    "dot_l_ce",
-    "f_mtc",
-    "f_see",
-    "f_pee",
-    "f_isom",
-    "f_ce",
-    "f_sde",
-    "branch",
-    "flags",
-)
+_MUSCLE_SERIES = _hill.MUSCLE_SERIES
 
 
 class ArmResult:

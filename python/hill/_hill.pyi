@@ -27,6 +27,7 @@ __all__ = [
     "MODELS",
     "PAPER",
     "SUMMARY_KEYS",
+    "MUSCLE_SERIES",
     "ACTIVATIONS",
     "__version__",
 ]
@@ -40,6 +41,8 @@ FLAG_ECCENTRIC_ROOT_NEGATIVE: int
 BRANCH_CONCENTRIC: int
 BRANCH_ECCENTRIC: int
 MODELS: tuple[str, ...]
+MUSCLE_SERIES: tuple[str, ...]
+"""Per-muscle series of simulate_arm (prefixed flexor_ / extensor_), in order."""
 SUMMARY_KEYS: tuple[str, ...]
 """The keys of simulate_arm(...).summary and of sweep_arm's metric columns, in order."""
 PAPER: dict[str, tuple[float, float]]

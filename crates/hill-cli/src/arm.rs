@@ -11,10 +11,6 @@ use crate::error::{CliError, finite};
 use crate::output::{Json, emit, num};
 use crate::plot::{self, Line, Panel};
 
-/// Per-muscle series columns (JSON keys and CSV headers get a `flexor_`/`extensor_` prefix).
-const MUSCLE_COLUMNS: [&str; 8] =
-    ["l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q"];
-
 /// Most samples `--dt` may ask for per run.
 const MAX_GRID: f64 = 1e7;
 
@@ -89,11 +85,6 @@ fn simulate(
     Ok(Run { summary, samples: Vec::new() })
 }
 
-fn muscle_values(m: &MuscleSample) -> [f64; 8] {
-    let o = &m.mtc;
-    [m.l_ce, o.dot_l_ce, o.f_mtc, o.f_ce, o.f_see, o.f_pee, o.f_sde, m.q]
-}
-
 /// One cell of the time series: a number or a branch name.
 #[derive(Debug, Clone, Copy)]
 enum Cell {
@@ -102,11 +93,11 @@ enum Cell {
 }
 
 /// Return the series column names: `t, phi_deg, omega_deg_s`, then per muscle
-/// [`MUSCLE_COLUMNS`] and `branch`, prefixed `flexor_` / `extensor_`.
+/// [`MuscleSample::SERIES`] and `branch`, prefixed `flexor_` / `extensor_`.
 fn series_columns() -> Vec<String> {
     let mut names: Vec<String> = ["t", "phi_deg", "omega_deg_s"].map(String::from).to_vec();
     for prefix in ["flexor", "extensor"] {
-        let columns = MUSCLE_COLUMNS.iter().chain(&["branch"]);
+        let columns = MuscleSample::SERIES.iter().chain(&["branch"]);
         names.extend(columns.map(|c| format!("{prefix}_{c}")));
     }
     names
@@ -116,7 +107,7 @@ fn series_columns() -> Vec<String> {
 fn sample_cells(s: &Sample) -> Vec<Cell> {
     let mut cells: Vec<Cell> = [s.t, s.phi_deg, s.omega_deg_s].map(Cell::Num).to_vec();
     for m in &s.muscles {
-        cells.extend(muscle_values(m).map(Cell::Num));
+        cells.extend(m.values().map(Cell::Num));
         cells.push(Cell::Branch(m.mtc.branch.name()));
     }
     cells

@@ -193,7 +193,21 @@ fn arm_series_has_every_column_and_satisfies_the_force_balance() {
     let s = &v["runs"][0]["series"];
     let mut names = vec!["t".to_owned(), "phi_deg".into(), "omega_deg_s".into()];
     for m in ["flexor", "extensor"] {
-        for c in ["l_ce", "dot_l_ce", "f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "q", "branch"] {
+        // The series (l_ce … q, branch) plus the path (l_mtc, lever_arm) and F_isom.
+        for c in [
+            "q",
+            "l_mtc",
+            "lever_arm",
+            "l_ce",
+            "dot_l_ce",
+            "f_mtc",
+            "f_see",
+            "f_pee",
+            "f_isom",
+            "f_ce",
+            "f_sde",
+            "branch",
+        ] {
             names.push(format!("{m}_{c}"));
         }
     }
@@ -269,9 +283,13 @@ fn arm_series_csv_on_a_time_grid() {
     let csv = ok(&["arm", "--format", "csv", "--series", "--dt", "0.1"]);
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 2 * 11, "header + 11 samples per model");
-    assert!(lines[0].starts_with("model,t,phi_deg,omega_deg_s,flexor_l_ce,"), "{}", lines[0]);
+    assert!(
+        lines[0].starts_with("model,t,phi_deg,omega_deg_s,flexor_q,flexor_l_mtc,"),
+        "{}",
+        lines[0]
+    );
     let width = lines[0].split(',').count();
-    assert_eq!(width, 1 + 3 + 2 * 9);
+    assert_eq!(width, 1 + 3 + 2 * 12);
     assert!(lines[1..].iter().all(|l| l.split(',').count() == width));
     assert!(
         lines[1].starts_with("haeufle2014,0,45,0,") && lines[12].starts_with("previous,0,45,0,")

@@ -190,6 +190,42 @@ pub struct MuscleSample {
     pub mtc: MtcOutput,
 }
 
+impl MuscleSample {
+    /// Names of the real-valued series of one muscle, in [`MuscleSample::values`] order
+    /// (front ends prefix them `flexor_` / `extensor_`).
+    pub const SERIES: [&'static str; 11] = [
+        "q",
+        "l_mtc",
+        "lever_arm",
+        "l_ce",
+        "dot_l_ce",
+        "f_mtc",
+        "f_see",
+        "f_pee",
+        "f_isom",
+        "f_ce",
+        "f_sde",
+    ];
+
+    /// Return the real-valued quantities in [`MuscleSample::SERIES`] order.
+    pub fn values(&self) -> [f64; 11] {
+        let m = &self.mtc;
+        [
+            self.q,
+            self.l_mtc,
+            self.lever_arm,
+            self.l_ce,
+            m.dot_l_ce,
+            m.f_mtc,
+            m.f_see,
+            m.f_pee,
+            m.f_isom,
+            m.f_ce,
+            m.f_sde,
+        ]
+    }
+}
+
 /// The arm's equations of motion for one model variant, ready for an integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmModel {

@@ -131,7 +131,7 @@ impl ArmModel {
         let samples = self.model.muscle_samples(&y).map_err(hill_error)?;
         let d = PyDict::new(py);
         for (prefix, s) in ["flexor", "extensor"].into_iter().zip(samples) {
-            for (name, value) in SERIES.into_iter().zip(sample_values(&s)) {
+            for (name, value) in MuscleSample::SERIES.into_iter().zip(s.values()) {
                 d.set_item(format!("{prefix}_{name}"), value)?;
             }
             d.set_item(format!("{prefix}_branch"), branch(&s))?;
@@ -175,39 +175,6 @@ impl ArmModel {
     }
 }
 
-/// Names of the float series of one muscle, in `sample_values` order.
-const SERIES: [&str; 11] = [
-    "q",
-    "l_mtc",
-    "lever_arm",
-    "l_ce",
-    "dot_l_ce",
-    "f_mtc",
-    "f_see",
-    "f_pee",
-    "f_isom",
-    "f_ce",
-    "f_sde",
-];
-
-/// The float series of one muscle sample, in `SERIES` order.
-fn sample_values(s: &MuscleSample) -> [f64; 11] {
-    let m = &s.mtc;
-    [
-        s.q,
-        s.l_mtc,
-        s.lever_arm,
-        s.l_ce,
-        m.dot_l_ce,
-        m.f_mtc,
-        m.f_see,
-        m.f_pee,
-        m.f_isom,
-        m.f_ce,
-        m.f_sde,
-    ]
-}
-
 fn branch(s: &MuscleSample) -> u8 {
     u8::from(s.mtc.branch == Branch::Eccentric)
 }
@@ -234,8 +201,8 @@ fn run_dict<'py>(py: Python<'py>, run: &Run, dim: usize) -> PyResult<Bound<'py, 
     d.set_item("omega", column(py, samples, |s| s.y[1]))?;
     d.set_item("omega_deg_s", column(py, samples, |s| s.omega_deg_s))?;
     for (k, prefix) in ["flexor", "extensor"].into_iter().enumerate() {
-        for (idx, name) in SERIES.into_iter().enumerate() {
-            let col = column(py, samples, |s| sample_values(&s.muscles[k])[idx]);
+        for (idx, name) in MuscleSample::SERIES.into_iter().enumerate() {
+            let col = column(py, samples, |s| s.muscles[k].values()[idx]);
             d.set_item(format!("{prefix}_{name}"), col)?;
         }
         let br: Vec<u8> = samples.iter().map(|s| branch(&s.muscles[k])).collect();

@@ -52,6 +52,9 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PAPER", paper)?;
     let keys: Vec<&str> = std::iter::once("model").chain(hill_core::Summary::KEYS).collect();
     m.add("SUMMARY_KEYS", pyo3::types::PyTuple::new(py, keys)?)?;
+    let series: Vec<&str> =
+        hill_core::arm::MuscleSample::SERIES.into_iter().chain(["branch", "flags"]).collect();
+    m.add("MUSCLE_SERIES", pyo3::types::PyTuple::new(py, series)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
