@@ -40,6 +40,7 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let base = crate::load_scenario(args.params.as_deref())?;
     let variant: ModelVariant = args.model.into();
     let tol = Tolerances { rtol: args.rtol, atol: args.atol };
+    tol.validate()?;
     let threads = args.threads.map_or_else(
         || std::thread::available_parallelism().map_or(1, NonZeroUsize::get),
         |n| n as usize,

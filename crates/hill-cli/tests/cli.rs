@@ -1049,3 +1049,12 @@ fn eval_on_two_threads_matches_one_thread_on_every_golden_row() {
     assert_eq!(e1, e2);
     assert!(e2.starts_with(&format!("error: line {bad_line}: invalid input l_CE = 0.3")), "{e2}");
 }
+
+#[test]
+fn sweep_with_invalid_tolerances_exits_2_before_running() {
+    let dir = temp_dir("sweep-tol");
+    let grid = write(&dir, "grid.toml", "q_flex = [0.5, 0.6]\n");
+    let e = fails(&["sweep", "--grid", &grid, "--rtol", "-1"], None, 2);
+    assert!(e.contains("invalid parameter rtol = -1: must be finite and >= 0"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -440,6 +440,22 @@ impl Default for Tolerances {
     }
 }
 
+impl Tolerances {
+    /// Check the tolerances as the integrator will (finite, ≥ 0, not both zero).
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `rtol`, `atol` or `rtol + atol`.
+    pub fn validate(&self) -> Result<(), HillError> {
+        match Options::<1>::new(self.rtol, self.atol).validate::<HillError>() {
+            Ok(()) => Ok(()),
+            Err(SolveError::InvalidOption { name, value, allowed }) => {
+                Err(HillError::InvalidParameter { name, value, allowed })
+            }
+            Err(_) => Ok(()),
+        }
+    }
+}
+
 /// When the observer of [`ArmModel::simulate`] is called.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SampleTimes<'a> {

@@ -280,7 +280,10 @@ impl<const N: usize> Options<N> {
     }
 
     /// Check every option; `Ok` means [`Stepper::new`] accepts them.
-    fn validate<E>(&self) -> Result<(), SolveError<E>> {
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidOption`] naming the first bad option.
+    pub fn validate<E>(&self) -> Result<(), SolveError<E>> {
         let check = |name, value, allowed: Allowed| {
             if allowed.admits(value) {
                 Ok(())

@@ -165,3 +165,13 @@ fn summary_metrics_are_named_and_ordered_like_the_fields() {
     let never = Summary { t_reach_s: None, ..s };
     assert_eq!(never.metrics()[0].1, Metric::Missing);
 }
+
+#[test]
+fn tolerances_are_checked_as_the_integrator_checks_them() {
+    assert!(Tolerances::default().validate().is_ok());
+    let err = Tolerances { rtol: -1.0, atol: 1e-9 }.validate().unwrap_err();
+    assert_eq!(err.to_string(), "invalid parameter rtol = -1: must be finite and >= 0");
+    let err = Tolerances { rtol: 0.0, atol: 0.0 }.validate().unwrap_err();
+    assert!(err.to_string().starts_with("invalid parameter rtol + atol = 0"), "{err}");
+    assert!(Tolerances { rtol: f64::NAN, atol: 1e-9 }.validate().is_err());
+}
