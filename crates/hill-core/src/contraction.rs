@@ -207,7 +207,7 @@ impl ForceBalance {
     /// Collect the element forces at one state and precompute the shared terms.
     pub fn new(m: &Muscle, f_isom: f64, f_pee: f64, f_see: f64, q: f64, dot_l_mtc: f64) -> Self {
         let p = m.params();
-        let pee_rel = f_pee / p.f_max;
+        let pee_rel = f_pee * m.inv_f_max();
         let see_minus_pee = f_see - f_pee;
         ForceBalance {
             f_isom,

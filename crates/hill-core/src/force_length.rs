@@ -21,11 +21,12 @@ use crate::params::Muscle;
 #[inline]
 pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
     let p = m.params();
-    let stretch = l_ce / p.l_ce_opt - 1.0;
+    let stretch = l_ce * m.inv_l_ce_opt() - 1.0;
+    let (inv_des, inv_asc) = m.inv_widths();
     let power = if l_ce >= p.l_ce_opt {
-        m.pow_ce_des(math::abs(stretch / p.delta_w_des))
+        m.pow_ce_des(math::abs(stretch * inv_des))
     } else {
-        m.pow_ce_asc(math::abs(stretch / p.delta_w_asc))
+        m.pow_ce_asc(math::abs(stretch * inv_asc))
     };
     math::exp(-power)
 }

@@ -23,7 +23,7 @@ pub fn concentric(m: &Muscle, l_ce: f64, f_isom: f64, q: f64) -> HillParameters 
     let l_a = if l_ce < p.l_ce_opt { 1.0 } else { f_isom };
     HillParameters {
         a_rel: p.a_rel0 * l_a * (1.0 + 3.0 * q) / 4.0,
-        b_rel: p.b_rel0 * (3.0 + 4.0 * q) / 7.0,
+        b_rel: p.b_rel0 * (3.0 + 4.0 * q) * (1.0 / 7.0),
     }
 }
 
@@ -53,6 +53,7 @@ pub fn eccentric(m: &Muscle, concentric: HillParameters, f_isom: f64, q: f64) ->
 #[inline]
 pub fn force(m: &Muscle, hill: HillParameters, f_isom: f64, q: f64, dot_l_ce: f64) -> f64 {
     let p = m.params();
-    p.f_max
-        * ((q * f_isom + hill.a_rel) / (1.0 - dot_l_ce / (p.l_ce_opt * hill.b_rel)) - hill.a_rel)
+    // (q F_isom + A)/(1 − l̇/(l_opt B)) as one division: (q F_isom + A) l_opt B/(l_opt B − l̇).
+    let lb = p.l_ce_opt * hill.b_rel;
+    p.f_max * ((q * f_isom + hill.a_rel) * lb / (lb - dot_l_ce) - hill.a_rel)
 }

@@ -209,6 +209,11 @@ pub struct Muscle {
     pow_ce_asc: Power,
     pow_pee: Power,
     pow_see: Power,
+    /// `1/l_CE,opt`, `1/ΔW_des`, `1/ΔW_asc`, `1/F_max`: multiplications on the hot path.
+    inv_l_ce_opt: f64,
+    inv_delta_w_des: f64,
+    inv_delta_w_asc: f64,
+    inv_f_max: f64,
 }
 
 impl Muscle {
@@ -227,6 +232,10 @@ impl Muscle {
             pow_ce_asc: Power::new(p.nu_ce_asc),
             pow_pee: Power::new(p.nu_pee),
             pow_see: Power::new(nu_see),
+            inv_l_ce_opt: 1.0 / p.l_ce_opt,
+            inv_delta_w_des: 1.0 / p.delta_w_des,
+            inv_delta_w_asc: 1.0 / p.delta_w_asc,
+            inv_f_max: 1.0 / p.f_max,
             p,
         }
     }
@@ -273,6 +282,24 @@ impl Muscle {
 }
 
 impl Muscle {
+    /// `1/l_CE,opt` (1/m).
+    #[inline(always)]
+    pub(crate) fn inv_l_ce_opt(&self) -> f64 {
+        self.inv_l_ce_opt
+    }
+
+    /// `1/ΔW_des`, `1/ΔW_asc` (1).
+    #[inline(always)]
+    pub(crate) fn inv_widths(&self) -> (f64, f64) {
+        (self.inv_delta_w_des, self.inv_delta_w_asc)
+    }
+
+    /// `1/F_max` (1/N).
+    #[inline(always)]
+    pub(crate) fn inv_f_max(&self) -> f64 {
+        self.inv_f_max
+    }
+
     /// `x^ν_CE,des` (descending limb, Eq. 2).
     #[inline(always)]
     pub(crate) fn pow_ce_des(&self, x: f64) -> f64 {

@@ -11,5 +11,7 @@ use crate::params::Muscle;
 #[inline]
 pub fn force(m: &Muscle, f_ce: f64, f_pee: f64, dot_l_mtc: f64, dot_l_ce: f64) -> f64 {
     let p = m.params();
-    m.d_se_max() * ((1.0 - p.r_se) * (f_ce + f_pee) / p.f_max + p.r_se) * (dot_l_mtc - dot_l_ce)
+    m.d_se_max()
+        * ((1.0 - p.r_se) * (f_ce + f_pee) * m.inv_f_max() + p.r_se)
+        * (dot_l_mtc - dot_l_ce)
 }
