@@ -62,9 +62,32 @@ impl Default for ArmParams {
 }
 
 impl ArmParams {
-    /// Names of the scalar fields reachable by [`Self::get_mut`] (arm-scenario.md names;
-    /// polynomial coefficients as `flex_lmtc[0]` … `ext_lmtc[2]`).
-    pub const NAMES: [&'static str; 21] = [
+    /// The arm-scenario.md field names, in its order: as keys of the `[arm]` section of
+    /// a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are 3-element
+    /// polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
+    pub const KEYS: [&'static str; 17] = [
+        "I",
+        "q_flex",
+        "q_ext",
+        "phi0_deg",
+        "phi_des_deg",
+        "reach_tol_deg",
+        "t_end",
+        "flex_lmtc",
+        "ext_lmtc",
+        "activation",
+        "tau_act",
+        "hatze_m",
+        "hatze_c",
+        "hatze_eta",
+        "hatze_k",
+        "hatze_q0",
+        "hatze_nu",
+    ];
+
+    /// Names of the scalar fields reachable by [`Self::get_mut`]: the scalar [`Self::KEYS`]
+    /// and the polynomial coefficients `flex_lmtc[0]` … `ext_lmtc[2]`.
+    pub const NAMES: [&'static str; 20] = [
         "I",
         "q_flex",
         "q_ext",
@@ -85,10 +108,9 @@ impl ArmParams {
         "hatze_k",
         "hatze_q0",
         "hatze_nu",
-        "activation",
     ];
 
-    /// Return a mutable reference to the scalar field named `name` (not `activation`).
+    /// Return a mutable reference to the scalar field named `name` (one of [`Self::NAMES`]).
     pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
             "I" => &mut self.inertia,

@@ -32,8 +32,7 @@ impl ArmScenario {
 
     /// Iterate over every name [`ArmScenario::set`] accepts.
     pub fn names() -> impl Iterator<Item = SweepName> {
-        let arm =
-            crate::ArmParams::NAMES.into_iter().filter(|n| *n != "activation").map(SweepName::Arm);
+        let arm = crate::ArmParams::NAMES.into_iter().map(SweepName::Arm);
         let flexor = MuscleParams::NAMES.into_iter().map(SweepName::Flexor);
         let extensor = MuscleParams::NAMES.into_iter().map(SweepName::Extensor);
         arm.chain(flexor).chain(extensor)

@@ -102,14 +102,9 @@ mod tests {
     }
 
     #[test]
-    fn arm_keys_cover_the_core_names() {
-        let mut core: Vec<&str> =
-            ArmParams::NAMES.iter().map(|n| n.split('[').next().unwrap_or(n)).collect();
-        core.dedup();
-        let mut ours: Vec<&str> = keys_of("arm").collect();
-        core.sort_unstable();
-        ours.sort_unstable();
-        assert_eq!(ours, core);
+    fn arm_keys_are_the_core_keys_in_order() {
+        let keys: Vec<_> = ARM_KEYS.iter().map(|(k, _)| *k).collect();
+        assert_eq!(keys, ArmParams::KEYS);
     }
 
     #[test]

@@ -10,46 +10,11 @@ use pyo3::types::{PyDict, PyMapping, PyString, PyTuple};
 use crate::errors::{file_error, hill_error};
 use crate::params::{Params, apply_muscle_changes, extract_number, py_float, unknown_keyword};
 
-/// Keyword names accepted by `ArmScenario(...)`, `replace`, `ArmModel` and `simulate_arm`.
-pub const KEYS: [&str; 19] = [
-    "flexor",
-    "extensor",
-    "I",
-    "q_flex",
-    "q_ext",
-    "phi0_deg",
-    "phi_des_deg",
-    "reach_tol_deg",
-    "t_end",
-    "flex_lmtc",
-    "ext_lmtc",
-    "activation",
-    "tau_act",
-    "hatze_m",
-    "hatze_c",
-    "hatze_eta",
-    "hatze_k",
-    "hatze_q0",
-    "hatze_nu",
-];
-
-/// Names of the scalar arm fields, in `KEYS` order.
-const SCALARS: [&str; 14] = [
-    "I",
-    "q_flex",
-    "q_ext",
-    "phi0_deg",
-    "phi_des_deg",
-    "reach_tol_deg",
-    "t_end",
-    "tau_act",
-    "hatze_m",
-    "hatze_c",
-    "hatze_eta",
-    "hatze_k",
-    "hatze_q0",
-    "hatze_nu",
-];
+/// Keyword names accepted by `ArmScenario(...)`, `replace`, `ArmModel` and `simulate_arm`:
+/// the two muscles and the arm-scenario.md field names of the core.
+fn keys() -> Vec<&'static str> {
+    ["flexor", "extensor"].into_iter().chain(ArmParams::KEYS).collect()
+}
 
 /// The elbow-arm scenario: flexor and extensor parameters plus the arm's (arm-scenario.md).
 ///
@@ -106,7 +71,7 @@ pub fn apply_changes(
             _ => {
                 let slot = if name.contains('[') { None } else { s.arm.get_mut(&name) };
                 let Some(slot) = slot else {
-                    return Err(unknown_keyword(py, what, &name, &KEYS));
+                    return Err(unknown_keyword(py, what, &name, &keys()));
                 };
                 *slot = extract_number(&name, &value)?;
             }
@@ -349,7 +314,7 @@ impl ArmScenario {
     #[classattr]
     #[allow(non_snake_case)]
     fn KEYS<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        PyTuple::new(py, KEYS)
+        PyTuple::new(py, keys())
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
@@ -365,7 +330,7 @@ impl ArmScenario {
             }
         }
         let (a, b) = (&self.s.arm, &default.arm);
-        for name in SCALARS {
+        for name in ArmParams::KEYS.into_iter().filter(|k| a.get(k).is_some()) {
             if a.get(name) != b.get(name) {
                 parts.push(format!("{name}={}", py_float(a.get(name).unwrap_or(f64::NAN))));
             }
@@ -418,14 +383,13 @@ impl ArmScenario {
     fn arm_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let a = &self.s.arm;
         let d = PyDict::new(py);
-        for name in &SCALARS[..7] {
-            d.set_item(*name, a.get(name).unwrap_or(f64::NAN))?;
-        }
-        d.set_item("flex_lmtc", self.flex_lmtc())?;
-        d.set_item("ext_lmtc", self.ext_lmtc())?;
-        d.set_item("activation", a.activation.name())?;
-        for name in &SCALARS[7..] {
-            d.set_item(*name, a.get(name).unwrap_or(f64::NAN))?;
+        for name in ArmParams::KEYS {
+            match name {
+                "flex_lmtc" => d.set_item(name, self.flex_lmtc())?,
+                "ext_lmtc" => d.set_item(name, self.ext_lmtc())?,
+                "activation" => d.set_item(name, a.activation.name())?,
+                _ => d.set_item(name, a.get(name).unwrap_or(f64::NAN))?,
+            }
         }
         Ok(d)
     }
