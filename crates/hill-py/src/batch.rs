@@ -26,11 +26,11 @@ fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]
     a.as_slice().map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))
 }
 
-/// Check `threads` (None → serial).
-fn thread_count(threads: Option<i64>) -> PyResult<Option<usize>> {
+/// Check `threads` (None → 1, serial).
+fn thread_count(threads: Option<i64>) -> PyResult<usize> {
     match threads {
-        None => Ok(None),
-        Some(n) if n >= 1 => Ok(usize::try_from(n).ok()),
+        None => Ok(1),
+        Some(n) if n >= 1 => Ok(usize::try_from(n).unwrap_or(usize::MAX)),
         Some(n) => Err(hill_error(format!("invalid threads = {n}: must be >= 1"))),
     }
 }
@@ -50,18 +50,15 @@ fn inputs<'a>(
     })
 }
 
-/// Run the batch serially or on `threads` threads.
+/// Run the batch on `threads` threads (the core stays serial for 1 thread or small batches).
 fn run(
     m: &Muscle,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
     cols: &mut Columns,
-    threads: Option<usize>,
+    threads: usize,
 ) -> Result<(), BatchError> {
-    match threads {
-        Some(n) if n > 1 => batch::evaluate_parallel(m, variant, inputs, cols.outputs(), n),
-        _ => batch::evaluate(m, variant, inputs, &mut cols.outputs()),
-    }
+    batch::evaluate_parallel(m, variant, inputs, cols.outputs(), threads)
 }
 
 fn batch_error(py: Python<'_>, e: BatchError) -> PyErr {
