@@ -110,11 +110,7 @@ fn evaluate(
             }
         }
     }
-    let (outputs, failed) = if threads > 1 {
-        evaluate_parallel(&parsed, muscles, variant, threads)?
-    } else {
-        evaluate_serial(&parsed, muscles, variant)
-    };
+    let (outputs, failed) = evaluate_rows(&parsed, muscles, variant, threads)?;
     let mut rows = Vec::with_capacity(parsed.len());
     for (p, out) in parsed.into_iter().zip(outputs) {
         for (name, x) in OUTPUTS.iter().zip(numbers(&out)) {
@@ -137,24 +133,9 @@ fn evaluate(
 /// The muscle column's values, in `muscles` order.
 const MUSCLE_NAMES: [&str; 2] = ["flexor", "extensor"];
 
-/// Evaluate `rows` in turn; return the outputs before the first failing row and its error.
-fn evaluate_serial(
-    rows: &[Parsed],
-    muscles: &[Muscle; 2],
-    variant: ModelVariant,
-) -> (Vec<MtcOutput>, Option<CliError>) {
-    let mut outputs = Vec::with_capacity(rows.len());
-    for r in rows {
-        match muscles[r.muscle].evaluate(variant, &r.input) {
-            Ok(o) => outputs.push(o),
-            Err(e) => return (outputs, Some(csv_error(r.line, e.to_string()))),
-        }
-    }
-    (outputs, None)
-}
-
-/// [`evaluate_serial`] with [`batch::evaluate_each_parallel`]: the same outputs and error.
-fn evaluate_parallel(
+/// Evaluate `rows` with [`batch::evaluate_each_parallel`] (serial for one thread or a small
+/// batch); return the outputs before the first failing row and that row's error.
+fn evaluate_rows(
     rows: &[Parsed],
     muscles: &[Muscle; 2],
     variant: ModelVariant,
