@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use hill_core::HillError;
 use hill_core::arm::ArmError;
+use hill_core::dopri5::InvalidTolerance;
 use hill_io::ParamsFileError;
 
 /// Why a command failed.
@@ -109,6 +110,12 @@ impl From<ParamsFileError> for CliError {
 impl From<HillError> for CliError {
     fn from(e: HillError) -> Self {
         CliError::Model(e)
+    }
+}
+
+impl From<InvalidTolerance> for CliError {
+    fn from(e: InvalidTolerance) -> Self {
+        CliError::Model(e.into())
     }
 }
 

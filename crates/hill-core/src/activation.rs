@@ -1,7 +1,7 @@
 //! Activation dynamics: stimulation `u` → activity `q` (arm-scenario.md, "Optional activation dynamics").
 
 use crate::error::{Allowed, HillError};
-use crate::math;
+use crate::numeric::math;
 
 /// Which activation dynamics turns the stimulation into the activity `q`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

@@ -1,9 +1,10 @@
 //! Initial condition: `l_CE` from the static force balance (paper, section 2.6 step 1).
 
+use crate::elements::{force_length, parallel_elastic, serial_elastic};
 use crate::error::{Allowed, HillError};
+use crate::numeric::math;
+use crate::numeric::roots::{self, Bracket};
 use crate::params::Muscle;
-use crate::roots::{self, Bracket};
-use crate::{force_length, math, parallel_elastic, serial_elastic};
 
 /// Iteration cap of the bracketed solver; Brent's method needs far fewer here.
 pub const MAX_ITERATIONS: u32 = 200;

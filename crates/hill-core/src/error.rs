@@ -2,51 +2,7 @@
 
 use core::fmt;
 
-/// The values a quantity may take, as printed in error messages.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub enum Allowed {
-    /// Any finite number.
-    Finite,
-    /// Finite and strictly greater than the bound.
-    Above(f64),
-    /// Finite and at least the bound.
-    AtLeast(f64),
-    /// Finite and strictly below the bound.
-    Below(f64),
-    /// Finite and in the closed interval `[lo, hi]`.
-    Closed(f64, f64),
-    /// Finite and strictly below another quantity (its name and value).
-    BelowQuantity(&'static str, f64),
-}
-
-impl fmt::Display for Allowed {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            Allowed::Finite => write!(f, "must be finite"),
-            Allowed::Above(b) => write!(f, "must be finite and > {b}"),
-            Allowed::AtLeast(b) => write!(f, "must be finite and >= {b}"),
-            Allowed::Below(b) => write!(f, "must be finite and < {b}"),
-            Allowed::Closed(lo, hi) => write!(f, "must be in [{lo}, {hi}]"),
-            Allowed::BelowQuantity(name, v) => write!(f, "must be finite and < {name} = {v}"),
-        }
-    }
-}
-
-impl Allowed {
-    /// Return whether `value` lies in the allowed range (NaN and ±∞ never do).
-    pub fn admits(&self, value: f64) -> bool {
-        value.is_finite()
-            && match *self {
-                Allowed::Finite => true,
-                Allowed::Above(b) => value > b,
-                Allowed::AtLeast(b) => value >= b,
-                Allowed::Below(b) => value < b,
-                Allowed::Closed(lo, hi) => (lo..=hi).contains(&value),
-                Allowed::BelowQuantity(_, v) => value < v,
-            }
-    }
-}
+pub use hill_ode::Allowed;
 
 /// Everything that can go wrong in hill-core.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -180,3 +136,10 @@ impl fmt::Display for HillError {
 }
 
 impl core::error::Error for HillError {}
+
+impl From<hill_ode::InvalidTolerance> for HillError {
+    /// A bad tolerance is an [`HillError::InvalidParameter`] (`rtol`, `atol`, `rtol + atol`).
+    fn from(e: hill_ode::InvalidTolerance) -> Self {
+        HillError::InvalidParameter { name: e.name, value: e.value, allowed: e.allowed }
+    }
+}

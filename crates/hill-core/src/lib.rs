@@ -34,31 +34,30 @@ extern crate std;
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
-mod math;
-mod power;
-mod roots;
+mod numeric;
 
 pub mod activation;
 pub mod arm;
 pub mod batch;
 pub mod contraction;
-pub mod dopri5;
+pub mod elements;
 pub mod equilibrium;
 pub mod error;
-pub mod force_length;
-pub mod force_velocity;
 #[cfg(feature = "parallel")]
 mod parallel;
-pub mod parallel_elastic;
 pub mod params;
-pub mod serial_damping;
-pub mod serial_elastic;
 #[cfg(feature = "alloc")]
 pub mod sweep;
 
+/// The Dormand–Prince 5(4) integrator: the `hill-ode` crate, re-exported.
+pub use hill_ode as dopri5;
+
 pub use activation::ActivationModel;
 pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};
-pub use contraction::{Branch, Flags, ForceBalance, ModelVariant, MtcInput, MtcOutput, Quadratic};
+pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
+pub use elements::{
+    force_length, force_velocity, parallel_elastic, serial_damping, serial_elastic,
+};
 pub use error::{Allowed, HillError};
 pub use params::{Muscle, MuscleParams};
 

@@ -2,8 +2,8 @@
 //! validated [`Muscle`] with its derived constants.
 
 use crate::error::{Allowed, HillError};
-use crate::math;
-use crate::power::Power;
+use crate::numeric::math;
+use crate::numeric::power::Power;
 
 /// Primary parameters of one muscle–tendon complex (SI units).
 ///

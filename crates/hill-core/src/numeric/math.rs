@@ -54,15 +54,3 @@ pub(crate) fn abs(x: f64) -> f64 {
         libm::fabs(x)
     }
 }
-
-/// `min(x, y)`, ignoring a NaN operand (IEEE `minNum`; available in `core`).
-#[inline(always)]
-pub(crate) fn min(x: f64, y: f64) -> f64 {
-    x.min(y)
-}
-
-/// `max(x, y)`, ignoring a NaN operand (IEEE `maxNum`; available in `core`).
-#[inline(always)]
-pub(crate) fn max(x: f64, y: f64) -> f64 {
-    x.max(y)
-}

@@ -1,6 +1,6 @@
 //! CE force–length relation (Eq. 2).
 
-use crate::math;
+use crate::numeric::math;
 use crate::params::Muscle;
 
 /// Return the normalised isometric force `F_isom(l_CE)` (1), Eq. 2.

@@ -9,7 +9,7 @@ use core::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;
 
 use approx::assert_abs_diff_eq;
-use hill_core::dopri5::{
+use hill_ode::{
     Direction, Event, FnSystem, Observation, Options, SolveError, Stepper, System, Tolerance, solve,
 };
 use nalgebra::SVector;
@@ -826,7 +826,7 @@ proptest! {
 /// The dense output's derivative is Hermite at both step ends and differentiates `eval`.
 #[test]
 fn dense_derivative_matches_the_rhs_at_step_ends_and_differentiates_eval() {
-    use hill_core::dopri5::{FnSystem, Observation, Options, solve};
+    use hill_ode::{FnSystem, Observation, Options, solve};
     let rhs = |_t: f64, y: &SVector<f64, 2>, dy: &mut SVector<f64, 2>| {
         dy[0] = y[1];
         dy[1] = -y[0] + 0.3 * (1.0 - y[0] * y[0]) * y[1];

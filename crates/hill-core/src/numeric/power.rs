@@ -1,6 +1,6 @@
 //! `x^ν` for the exponents of the model, with cheap exact-form fast paths.
 
-use crate::math;
+use crate::numeric::math;
 
 /// An exponent `ν`, classified once so that the common values avoid `powf`.
 ///

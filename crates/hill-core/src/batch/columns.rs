@@ -1,10 +1,12 @@
-//! Batch evaluation over structure-of-arrays slices, without allocation.
+//! The columns of a batch: borrowed structure-of-arrays inputs ([`Inputs`]: `l_CE`,
+//! `l_MTC`, `l̇_MTC`, `q`) and outputs ([`Outputs`]: `l̇_CE`, the element forces, branch
+//! and flags), owned output columns ([`Columns`], with `alloc`), and [`BatchError`] naming
+//! the column or the state that failed.
 
 use core::fmt;
 
-use crate::contraction::{Branch, ModelVariant, MtcInput, MtcOutput};
+use crate::contraction::{Branch, MtcInput, MtcOutput};
 use crate::error::HillError;
-use crate::params::Muscle;
 
 /// Input columns of a batch: one entry per state, all of equal length.
 #[derive(Debug, Clone, Copy)]
@@ -43,7 +45,7 @@ pub struct Outputs<'a> {
 }
 
 /// Owned output columns for `n` states (needs the `alloc` feature): the buffers a
-/// front end hands out as arrays after [`evaluate`] filled them through [`Self::outputs`].
+/// front end hands out as arrays after [`evaluate`](super::evaluate) filled them through [`Self::outputs`].
 #[cfg(feature = "alloc")]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Columns {
@@ -160,7 +162,7 @@ impl Inputs<'_> {
 
     /// Split every column at `mid`.
     #[cfg(feature = "parallel")]
-    fn split_at(&self, mid: usize) -> (Self, Self) {
+    pub(super) fn split_at(&self, mid: usize) -> (Self, Self) {
         let (l_ce, l_ce2) = self.l_ce.split_at(mid);
         let (l_mtc, l_mtc2) = self.l_mtc.split_at(mid);
         let (dot_l_mtc, dot_l_mtc2) = self.dot_l_mtc.split_at(mid);
@@ -171,7 +173,7 @@ impl Inputs<'_> {
         )
     }
 
-    fn get(&self, i: usize) -> MtcInput {
+    pub(super) fn get(&self, i: usize) -> MtcInput {
         MtcInput {
             l_ce: self.l_ce[i],
             l_mtc: self.l_mtc[i],
@@ -182,7 +184,7 @@ impl Inputs<'_> {
 }
 
 impl Outputs<'_> {
-    fn check_len(&self, n: usize) -> Result<(), BatchError> {
+    pub(super) fn check_len(&self, n: usize) -> Result<(), BatchError> {
         let cols = [
             ("dot_l_CE", self.dot_l_ce.len()),
             ("F_MTC", self.f_mtc.len()),
@@ -200,7 +202,7 @@ impl Outputs<'_> {
         }
     }
 
-    fn set(&mut self, i: usize, o: &MtcOutput) {
+    pub(super) fn set(&mut self, i: usize, o: &MtcOutput) {
         self.dot_l_ce[i] = o.dot_l_ce;
         self.f_mtc[i] = o.f_mtc;
         self.f_see[i] = o.f_see;
@@ -214,7 +216,7 @@ impl Outputs<'_> {
 
     /// Split every column at `mid`.
     #[cfg(feature = "parallel")]
-    fn split_at(self, mid: usize) -> (Self, Self) {
+    pub(super) fn split_at(self, mid: usize) -> (Self, Self) {
         macro_rules! split {
             ($($f:ident),*) => {{
                 $(let $f = self.$f.split_at_mut(mid);)*
@@ -223,145 +225,4 @@ impl Outputs<'_> {
         }
         split!(dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags)
     }
-}
-
-/// Evaluate one muscle over many states; output `i` equals [`Muscle::evaluate`] of input `i`.
-///
-/// # Errors
-/// [`BatchError::LengthMismatch`], or [`BatchError::State`] for the lowest failing index
-/// (outputs before it are written, the rest are unspecified).
-pub fn evaluate(
-    m: &Muscle,
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: &mut Outputs<'_>,
-) -> Result<(), BatchError> {
-    evaluate_with(|_| m, variant, inputs, out, 0)
-}
-
-/// Evaluate many muscles: state `i` uses `table[which[i]]`.
-///
-/// # Errors
-/// As [`evaluate`]; an out-of-range `which[i]` is a [`BatchError::State`] naming `muscle index`.
-pub fn evaluate_each(
-    table: &[Muscle],
-    which: &[u32],
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: &mut Outputs<'_>,
-) -> Result<(), BatchError> {
-    check_table(table, which, inputs)?;
-    evaluate_with(|i| &table[which[i] as usize], variant, inputs, out, 0)
-}
-
-/// Check that `which` has one valid table index per input state; return the batch length.
-fn check_table(table: &[Muscle], which: &[u32], inputs: &Inputs<'_>) -> Result<usize, BatchError> {
-    let n = inputs.checked_len()?;
-    if which.len() != n {
-        return Err(BatchError::LengthMismatch { name: "muscle", len: which.len(), expected: n });
-    }
-    match which.iter().position(|&w| w as usize >= table.len()) {
-        Some(index) => {
-            let allowed = crate::Allowed::Below(table.len() as f64);
-            let error = HillError::InvalidInput {
-                name: "muscle index",
-                value: which[index] as f64,
-                allowed,
-            };
-            Err(BatchError::State { index, error })
-        }
-        None => Ok(n),
-    }
-}
-
-fn evaluate_with<'m>(
-    muscle: impl Fn(usize) -> &'m Muscle,
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: &mut Outputs<'_>,
-    offset: usize,
-) -> Result<(), BatchError> {
-    let n = inputs.checked_len()?;
-    out.check_len(n)?;
-    for i in 0..n {
-        let o = muscle(offset + i)
-            .evaluate(variant, &inputs.get(i))
-            .map_err(|error| BatchError::State { index: offset + i, error })?;
-        out.set(i, &o);
-    }
-    Ok(())
-}
-
-/// Smallest number of states one thread takes: below it, splitting costs more than it saves.
-#[cfg(feature = "parallel")]
-const MIN_CHUNK: usize = 4096;
-
-/// Evaluate one muscle over many states on `threads` threads (rayon), same results as [`evaluate`].
-///
-/// # Errors
-/// As [`evaluate`]; the reported index is the lowest failing one.
-#[cfg(feature = "parallel")]
-pub fn evaluate_parallel(
-    m: &Muscle,
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: Outputs<'_>,
-    threads: usize,
-) -> Result<(), BatchError> {
-    let n = inputs.checked_len()?;
-    out.check_len(n)?;
-    let chunk = n.div_ceil(threads.max(1) * 4).max(MIN_CHUNK);
-    if threads <= 1 || n <= chunk {
-        // Too small to split: no hand-off to the pool.
-        let mut out = out;
-        return evaluate_with(|_| m, variant, inputs, &mut out, 0);
-    }
-    crate::parallel::install(threads, || par_chunks(&|_| m, variant, inputs, out, 0, chunk))
-}
-
-/// [`evaluate_each`] on `threads` threads (rayon), same results.
-///
-/// # Errors
-/// As [`evaluate_each`]; the reported index is the lowest failing one.
-#[cfg(feature = "parallel")]
-pub fn evaluate_each_parallel(
-    table: &[Muscle],
-    which: &[u32],
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: Outputs<'_>,
-    threads: usize,
-) -> Result<(), BatchError> {
-    let n = check_table(table, which, inputs)?;
-    out.check_len(n)?;
-    let chunk = n.div_ceil(threads.max(1) * 4).max(MIN_CHUNK);
-    let muscle = |i: usize| &table[which[i] as usize];
-    if threads <= 1 || n <= chunk {
-        let mut out = out;
-        return evaluate_with(muscle, variant, inputs, &mut out, 0);
-    }
-    crate::parallel::install(threads, || par_chunks(&muscle, variant, inputs, out, 0, chunk))
-}
-
-#[cfg(feature = "parallel")]
-fn par_chunks<'m>(
-    muscle: &(dyn Fn(usize) -> &'m Muscle + Sync),
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    mut out: Outputs<'_>,
-    offset: usize,
-    chunk: usize,
-) -> Result<(), BatchError> {
-    let n = inputs.l_ce.len();
-    if n <= chunk {
-        return evaluate_with(muscle, variant, inputs, &mut out, offset);
-    }
-    let mid = n / 2;
-    let (lo_out, hi_out) = out.split_at(mid);
-    let (lo_in, hi_in) = inputs.split_at(mid);
-    let (lo, hi) = rayon::join(
-        || par_chunks(muscle, variant, &lo_in, lo_out, offset, chunk),
-        || par_chunks(muscle, variant, &hi_in, hi_out, offset + mid, chunk),
-    );
-    lo.and(hi)
 }

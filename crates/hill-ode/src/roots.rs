@@ -1,13 +1,16 @@
-//! Brent's bracketed root finder, shared by the equilibrium solve and event location.
+//! Brent's bracketed root finder (Brent 1973, as in `zeroin`): inverse quadratic and
+//! secant steps safeguarded by bisection. The integrator locates events with it; it is
+//! public as an advanced API so that crates built on this one (e.g. a static equilibrium
+//! solve) share the same root finder instead of a copy.
 
 use crate::math;
 
 /// A point `(x, f(x))`.
-pub(crate) type Point = (f64, f64);
+pub type Point = (f64, f64);
 
 /// How a root search ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Bracket {
+pub enum Bracket {
     /// The bracket shrank below its tolerance (or `f(root) = 0`).
     Converged {
         /// Best estimate.
@@ -28,7 +31,7 @@ pub(crate) enum Bracket {
 ///
 /// Stops when the bracket half-width is below `2 ε max(|x|, scale)` — a few ulps of the
 /// root, or of `scale` for roots near zero — or after `max_iter` evaluations.
-pub(crate) fn brent<E>(
+pub fn brent<E>(
     f: &mut impl FnMut(f64) -> Result<f64, E>,
     (mut a, mut fa): Point,
     (mut b, mut fb): Point,
@@ -71,6 +74,7 @@ pub(crate) fn brent<E>(
 }
 
 /// Brent's inverse quadratic / secant step, or bisection when it would not shrink enough.
+#[inline]
 fn interpolate(
     (a, fa): Point,
     (b, fb): Point,

@@ -1,0 +1,21 @@
+//! The elbow-arm scenario of the paper's section 3 (arm-scenario.md): one flexor and one
+//! extensor MTC drive a single-joint elbow, Eq. 20. `params` holds the scenario's numbers
+//! and names, `motion` the equations of motion, `driver` the integration with event
+//! location and sampling, `summary` what a run reports and how it fails. The solver
+//! tolerances are the integrator's [`Tolerances`] (re-exported from `hill_ode`).
+
+mod driver;
+mod motion;
+mod params;
+mod summary;
+
+pub use crate::dopri5::Tolerances;
+#[cfg(feature = "alloc")]
+pub use driver::Run;
+pub use driver::{Sample, SampleTimes};
+pub use motion::{ArmModel, MuscleSample};
+pub use params::{ArmParams, ArmScenario, state};
+pub use summary::{ArmError, Metric, PAPER, Summary};
+
+/// Degrees per radian.
+const DEG: f64 = 180.0 / core::f64::consts::PI;

@@ -1,0 +1,175 @@
+//! The arm scenario's configuration (arm-scenario.md "Field names"): the arm's numbers
+//! ([`ArmParams`]: inertia, stimulations, muscle paths, initial and target angle, end
+//! time, activation dynamics), the full [`ArmScenario`] with both muscles' parameters,
+//! and the index of each component of the state vector ([`state`]).
+
+use crate::activation::{ActivationModel, Hatze};
+use crate::params::MuscleParams;
+
+/// The scenario's numbers (arm-scenario.md "Field names"); every one a default that may be overridden.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmParams {
+    /// `I` (kg·m²): forearm and hand inertia about the elbow.
+    pub inertia: f64,
+    /// `q_flex` (1): flexor activity (stimulation `u` with activation dynamics on).
+    pub q_flex: f64,
+    /// `q_ext` (1): extensor activity (stimulation `u` with activation dynamics on).
+    pub q_ext: f64,
+    /// `phi0_deg` (°): initial elbow angle.
+    pub phi0_deg: f64,
+    /// `phi_des_deg` (°): desired elbow angle.
+    pub phi_des_deg: f64,
+    /// `reach_tol_deg` (°): the target counts as reached at `φ ≥ φ_des − tol`.
+    pub reach_tol_deg: f64,
+    /// `t_end` (s): simulated time.
+    pub t_end: f64,
+    /// `flex_lmtc` (m): flexor `l_MTC(φ)` polynomial coefficients in powers of φ (rad).
+    pub flex_lmtc: [f64; 3],
+    /// `ext_lmtc` (m): extensor `l_MTC(φ)` polynomial coefficients in powers of φ (rad).
+    pub ext_lmtc: [f64; 3],
+    /// `activation`: activation dynamics.
+    pub activation: ActivationModel,
+    /// `tau_act` (s): first-order activation time constant.
+    pub tau_act: f64,
+    /// Hatze constants `hatze_m`, `hatze_c`, `hatze_eta`, `hatze_k`, `hatze_q0`, `hatze_nu`.
+    pub hatze: Hatze,
+}
+
+impl Default for ArmParams {
+    fn default() -> Self {
+        ArmParams {
+            inertia: 0.05,
+            q_flex: 0.66,
+            q_ext: 0.12,
+            phi0_deg: 45.0,
+            phi_des_deg: 135.0,
+            reach_tol_deg: 1.0,
+            t_end: 1.0,
+            flex_lmtc: [0.286, -0.014, -0.00396],
+            ext_lmtc: [0.2260, 0.025, 0.0],
+            activation: ActivationModel::None,
+            tau_act: 0.01,
+            hatze: Hatze::KISTEMAKER_2006,
+        }
+    }
+}
+
+impl ArmParams {
+    /// The arm-scenario.md field names, in its order: as keys of the `[arm]` section of
+    /// a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are 3-element
+    /// polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
+    pub const KEYS: [&'static str; 17] = [
+        "I",
+        "q_flex",
+        "q_ext",
+        "phi0_deg",
+        "phi_des_deg",
+        "reach_tol_deg",
+        "t_end",
+        "flex_lmtc",
+        "ext_lmtc",
+        "activation",
+        "tau_act",
+        "hatze_m",
+        "hatze_c",
+        "hatze_eta",
+        "hatze_k",
+        "hatze_q0",
+        "hatze_nu",
+    ];
+
+    /// Names of the scalar fields reachable by [`Self::get_mut`]: the scalar [`Self::KEYS`]
+    /// and the polynomial coefficients `flex_lmtc[0]` … `ext_lmtc[2]`.
+    pub const NAMES: [&'static str; 20] = [
+        "I",
+        "q_flex",
+        "q_ext",
+        "phi0_deg",
+        "phi_des_deg",
+        "reach_tol_deg",
+        "t_end",
+        "flex_lmtc[0]",
+        "flex_lmtc[1]",
+        "flex_lmtc[2]",
+        "ext_lmtc[0]",
+        "ext_lmtc[1]",
+        "ext_lmtc[2]",
+        "tau_act",
+        "hatze_m",
+        "hatze_c",
+        "hatze_eta",
+        "hatze_k",
+        "hatze_q0",
+        "hatze_nu",
+    ];
+
+    /// Return a mutable reference to the scalar field named `name` (one of [`Self::NAMES`]).
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "I" => &mut self.inertia,
+            "q_flex" => &mut self.q_flex,
+            "q_ext" => &mut self.q_ext,
+            "phi0_deg" => &mut self.phi0_deg,
+            "phi_des_deg" => &mut self.phi_des_deg,
+            "reach_tol_deg" => &mut self.reach_tol_deg,
+            "t_end" => &mut self.t_end,
+            "flex_lmtc[0]" => &mut self.flex_lmtc[0],
+            "flex_lmtc[1]" => &mut self.flex_lmtc[1],
+            "flex_lmtc[2]" => &mut self.flex_lmtc[2],
+            "ext_lmtc[0]" => &mut self.ext_lmtc[0],
+            "ext_lmtc[1]" => &mut self.ext_lmtc[1],
+            "ext_lmtc[2]" => &mut self.ext_lmtc[2],
+            "tau_act" => &mut self.tau_act,
+            "hatze_m" => &mut self.hatze.m,
+            "hatze_c" => &mut self.hatze.c,
+            "hatze_eta" => &mut self.hatze.eta,
+            "hatze_k" => &mut self.hatze.k,
+            "hatze_q0" => &mut self.hatze.q0,
+            "hatze_nu" => &mut self.hatze.nu,
+            _ => return None,
+        })
+    }
+
+    /// Return the value of the scalar field named `name`.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let mut copy = *self;
+        copy.get_mut(name).map(|v| *v)
+    }
+}
+
+/// The full scenario: both muscles' parameters and the arm's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmScenario {
+    /// Flexor parameters (default [`MuscleParams::flexor_2014`]).
+    pub flexor: MuscleParams,
+    /// Extensor parameters (default [`MuscleParams::extensor_2014`]).
+    pub extensor: MuscleParams,
+    /// Arm, activity and activation parameters.
+    pub arm: ArmParams,
+}
+
+impl Default for ArmScenario {
+    fn default() -> Self {
+        ArmScenario {
+            flexor: MuscleParams::flexor_2014(),
+            extensor: MuscleParams::extensor_2014(),
+            arm: ArmParams::default(),
+        }
+    }
+}
+
+/// Index of each state component in `y = [φ, φ̇, l_CE,flex, l_CE,ext, (act_flex, act_ext)]`.
+pub mod state {
+    /// Elbow angle φ (rad).
+    pub const PHI: usize = 0;
+    /// Angular velocity φ̇ (rad/s).
+    pub const OMEGA: usize = 1;
+    /// Flexor CE length (m).
+    pub const L_CE_FLEX: usize = 2;
+    /// Extensor CE length (m).
+    pub const L_CE_EXT: usize = 3;
+    /// Flexor activation state (q or γ), present with activation dynamics.
+    pub const ACT_FLEX: usize = 4;
+    /// Extensor activation state.
+    pub const ACT_EXT: usize = 5;
+}

@@ -1,0 +1,156 @@
+//! What a run reports (arm-scenario.md "What a run reports"): the [`Summary`] (reach
+//! time, peak angular velocity and angle, final angle, work counters) with its metrics
+//! for tables, the paper's figures ([`PAPER`]) and why a run failed ([`ArmError`]).
+
+use crate::contraction::ModelVariant;
+use crate::dopri5::SolveError;
+use crate::error::HillError;
+
+/// The summary of one run (arm-scenario.md "What a run reports").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// Model variant simulated.
+    pub model: ModelVariant,
+    /// First time `φ ≥ φ_des − tol` (s), `None` if never reached.
+    pub t_reach_s: Option<f64>,
+    /// Peak angular velocity (°/s).
+    pub omega_max_deg_s: f64,
+    /// Time of the peak angular velocity (s).
+    pub t_omega_max_s: f64,
+    /// Peak elbow angle (°).
+    pub phi_max_deg: f64,
+    /// Elbow angle at `t_end` (°).
+    pub phi_end_deg: f64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Accepted steps.
+    pub steps_accepted: u64,
+    /// Rejected steps.
+    pub steps_rejected: u64,
+}
+
+/// The value of one [`Summary`] metric.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Metric {
+    /// A real number (s, °, °/s).
+    Real(f64),
+    /// No value (`t_reach_s` when the target is never reached).
+    Missing,
+    /// A count (rhs calls, steps).
+    Count(u64),
+}
+
+impl Summary {
+    /// Names of the metrics, in [`Summary::metrics`] order: with `model` first, the keys of
+    /// the CLI's JSON run object and of Python's `simulate_arm(...).summary`.
+    pub const KEYS: [&'static str; 8] = [
+        "t_reach_s",
+        "omega_max_deg_s",
+        "t_omega_max_s",
+        "phi_max_deg",
+        "phi_end_deg",
+        "rhs_evals",
+        "steps_accepted",
+        "steps_rejected",
+    ];
+
+    /// Return whether metric `index` (into [`Summary::KEYS`]) is a [`Metric::Count`]
+    /// (the work counters) rather than a real number.
+    pub const fn is_count(index: usize) -> bool {
+        index >= 5
+    }
+
+    /// Return every metric with its name, in [`Summary::KEYS`] order.
+    pub fn metrics(&self) -> [(&'static str, Metric); 8] {
+        let values = [
+            self.t_reach_s.map_or(Metric::Missing, Metric::Real),
+            Metric::Real(self.omega_max_deg_s),
+            Metric::Real(self.t_omega_max_s),
+            Metric::Real(self.phi_max_deg),
+            Metric::Real(self.phi_end_deg),
+            Metric::Count(self.rhs_evals),
+            Metric::Count(self.steps_accepted),
+            Metric::Count(self.steps_rejected),
+        ];
+        core::array::from_fn(|i| (Self::KEYS[i], values[i]))
+    }
+}
+
+/// The paper's figures for the side-by-side table (section 3): `(model, t_reach (s), ω_max (°/s))`.
+pub const PAPER: [(ModelVariant, f64, f64); 2] =
+    [(ModelVariant::Haeufle2014, 0.29, 868.0), (ModelVariant::Previous, 0.5, 572.0)];
+
+/// Why a run failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum ArmError {
+    /// A parameter, tolerance or sample time is invalid (nothing was integrated).
+    Setup(HillError),
+    /// The muscle model rejected a state during the integration.
+    Model {
+        /// Time (s).
+        t: f64,
+        /// The model's error.
+        error: HillError,
+    },
+    /// The integrator failed (step size underflow, step budget, non-finite derivative).
+    Integration {
+        /// Time (s).
+        t: f64,
+        /// What went wrong.
+        reason: &'static str,
+    },
+}
+
+impl core::fmt::Display for ArmError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ArmError::Setup(e) => write!(f, "{e}"),
+            ArmError::Model { t, error } => write!(f, "muscle model failed at t = {t} s: {error}"),
+            ArmError::Integration { t, reason } => {
+                write!(f, "integration failed at t = {t} s: {reason}")
+            }
+        }
+    }
+}
+
+impl core::error::Error for ArmError {}
+
+impl From<HillError> for ArmError {
+    fn from(e: HillError) -> Self {
+        ArmError::Setup(e)
+    }
+}
+
+impl ArmError {
+    /// Translate an integrator failure (time in s).
+    pub(super) fn from_solve(e: SolveError<HillError>) -> Self {
+        match e {
+            SolveError::System { t, error } => ArmError::Model { t, error },
+            SolveError::InvalidOption { name, value, allowed }
+            | SolveError::InvalidTime { name, value, allowed } => {
+                ArmError::Setup(HillError::InvalidParameter { name, value, allowed })
+            }
+            SolveError::StepSizeUnderflow { t, .. } => {
+                ArmError::Integration { t, reason: "step size underflow" }
+            }
+            SolveError::StepBudgetExhausted { t, .. } => {
+                ArmError::Integration { t, reason: "step budget exhausted" }
+            }
+            SolveError::NonFiniteState { t, .. } => {
+                ArmError::Integration { t, reason: "non-finite state" }
+            }
+            SolveError::NonFiniteDerivative { t, .. } => {
+                ArmError::Integration { t, reason: "non-finite derivative" }
+            }
+            SolveError::NonFiniteEvent { t, .. } => ArmError::Integration {
+                t,
+                reason: "non-finite event function (muscle model failed)",
+            },
+            // `SolveError` is non-exhaustive: a future runtime failure of the integrator.
+            other => {
+                ArmError::Integration { t: other.t().unwrap_or(0.0), reason: "integrator failed" }
+            }
+        }
+    }
+}
