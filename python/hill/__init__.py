@@ -420,7 +420,7 @@ def _sweep_columns(runs: Mapping[str, ArrayLike] | Sequence[Mapping[str, float]]
 
 
 def sweep_arm(
-    runs: Mapping[str, ArrayLike] | Sequence[Mapping[str, float]],
+    runs: Mapping[str, ArrayLike] | Sequence[Mapping[str, float]] | str | os.PathLike[str],
     *,
     model: str = "haeufle2014",
     threads: int | None = None,
@@ -431,8 +431,10 @@ def sweep_arm(
     """Run the elbow-arm scenario once per run, in parallel, with the GIL released.
 
     Args:
-        runs: the varied parameters: a dict of equal-length arrays, or a list of
-            dicts with the same keys. Names are the arm-scenario.md fields (I,
+        runs: the varied parameters: a dict of equal-length arrays, a list of
+            dicts with the same keys, or the path of a grid file as `hill sweep
+            --grid` reads it (.toml: the cartesian product of its axes, .csv: one
+            row per run). Names are the arm-scenario.md fields (I,
             q_flex, q_ext, phi0_deg, t_end, flex_lmtc[0], ...) and muscle
             parameters as "flexor.<code name>" / "extensor.<code name>"
             (e.g. "flexor.F_max").
@@ -450,8 +452,10 @@ def sweep_arm(
 
     Raises:
         HillError: an unknown parameter name, ragged columns, an empty sweep,
-            an unknown model.
+            an unknown model, a bad grid file (OSError if it cannot be read).
     """
+    if isinstance(runs, (str, os.PathLike)):
+        runs = dict(zip(*_hill.read_grid(runs), strict=True))
     cols = _sweep_columns(runs)
     if threads is None:
         threads = os.cpu_count() or 1

@@ -9,6 +9,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "sweep_arm_flat",
+    "read_grid",
     "HillError",
     "IntegrationError",
     "Params",
@@ -234,6 +235,10 @@ def _bench_batch(
     threads: int | None = None,
     repeat: int = 5,
 ) -> list[float]: ...
+def read_grid(path: str | os.PathLike[str]) -> tuple[list[str], list[NDArray[np.float64]]]:
+    """Read a sweep grid file (.toml axes or .csv rows): the names and one column per name."""
+    ...
+
 def sweep_arm_flat(
     names: list[str],
     columns: list[NDArray[np.float64]],

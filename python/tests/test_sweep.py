@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pathlib
+
 import numpy as np
 import pytest
 
@@ -81,6 +83,37 @@ def test_bad_grids_are_rejected_with_a_message() -> None:
         hill.sweep_arm({"q_flex": [0.5]}, model="hill")
     with pytest.raises(hill.HillError, match="threads"):
         hill.sweep_arm({"q_flex": [0.5]}, threads=0)
+
+
+def assert_same_rows(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> None:
+    assert list(a) == list(b)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])
+
+
+def test_a_grid_file_is_the_runs_hill_sweep_reads(tmp_path: pathlib.Path) -> None:
+    # TOML: the cartesian product of the axes, the last one varying fastest.
+    toml = tmp_path / "grid.toml"
+    toml.write_text("q_flex = [0.45, 0.66, 0.9]\n[arm]\nI = [0.04, 0.05, 0.06]\n")
+    product = {"q_flex": np.repeat([0.45, 0.66, 0.9], 3), "I": np.tile([0.04, 0.05, 0.06], 3)}
+    assert_same_rows(hill.sweep_arm(toml, threads=2), hill.sweep_arm(product, threads=2))
+    # CSV: one row per run, in file order (the path may be a str).
+    runs = grid()
+    csv = tmp_path / "grid.csv"
+    lines = [",".join(runs)] + [",".join(repr(float(v[i])) for v in runs.values()) for i in range(9)]
+    csv.write_text("# runs\n" + "\n".join(lines) + "\n")
+    assert_same_rows(hill.sweep_arm(str(csv), threads=1), hill.sweep_arm(runs, threads=1))
+
+
+def test_bad_grid_files_name_the_file_and_line(tmp_path: pathlib.Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("q_flex = [0.5]\nI = [1, \"x\"]\n")
+    with pytest.raises(hill.HillError, match=r"bad.toml: line 2: `I`: value 2 must be a number, not a string"):
+        hill.sweep_arm(bad)
+    with pytest.raises(hill.HillError, match=r"must end in .toml \(axes\) or .csv \(rows\)"):
+        hill.sweep_arm(tmp_path / "grid.txt")
+    with pytest.raises(FileNotFoundError):
+        hill.sweep_arm(tmp_path / "missing.csv")
 
 
 def test_dask_local_cluster_returns_exactly_the_local_result() -> None:

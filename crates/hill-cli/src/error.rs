@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use hill_core::HillError;
 use hill_core::arm::ArmError;
 use hill_core::dopri5::InvalidTolerance;
-use hill_io::ParamsFileError;
+use hill_io::{GridFileError, ParamsFileError};
 
 /// Why a command failed.
 #[derive(Debug)]
@@ -104,6 +104,22 @@ impl std::error::Error for CliError {}
 impl From<ParamsFileError> for CliError {
     fn from(e: ParamsFileError) -> Self {
         CliError::Params(e)
+    }
+}
+
+impl From<GridFileError> for CliError {
+    fn from(e: GridFileError) -> Self {
+        match e {
+            GridFileError::Extension { path } => CliError::Usage(format!(
+                "--grid {}: the file name must end in .toml (axes) or .csv (rows)",
+                path.display()
+            )),
+            GridFileError::Read { path, source } => CliError::Read { path: Some(path), source },
+            GridFileError::Grid { path, error } => {
+                CliError::Grid { path, line: error.line(), message: error.to_string() }
+            }
+            other => CliError::Usage(other.to_string()),
+        }
     }
 }
 

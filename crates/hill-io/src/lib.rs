@@ -1,5 +1,6 @@
-//! Parameter files of the hill model: the TOML format read by `hill --params` and the
-//! Python bindings.
+//! Files of the hill model, shared by the `hill` command line and the Python bindings:
+//! parameter files (the TOML format read by `hill --params`; below) and sweep grids
+//! (`hill sweep --grid`, `hill.sweep_arm(path)`: [`load_grid`], [`Grid`]).
 //!
 //! A file has up to three sections, each optional, each key optional; a missing key
 //! keeps the value of the scenario the file is applied to:
@@ -29,11 +30,16 @@
 #![deny(missing_docs)]
 
 mod error;
+mod grid;
 mod keys;
 mod parse;
 mod render;
 
 pub use error::ParamsFileError;
+pub use grid::{
+    Grid, GridError, GridFileError, MAX_RUNS, load_grid, parse_grid_csv, parse_grid_toml,
+    unknown_parameter,
+};
 pub use keys::{ARM_KEYS, MUSCLE_KEYS, SECTIONS, closest};
 pub use parse::{load_params, parse_params};
 pub use render::{render_muscle, render_params};

@@ -3,7 +3,7 @@
 use core::fmt::Display;
 
 use hill_core::arm::ArmError;
-use hill_io::ParamsFileError;
+use hill_io::{GridFileError, ParamsFileError};
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 
@@ -59,6 +59,17 @@ pub fn file_error(e: &ParamsFileError) -> PyErr {
             PyFileNotFoundError::new_err(e.to_string())
         }
         ParamsFileError::Read { .. } => PyOSError::new_err(e.to_string()),
+        _ => hill_error(e),
+    }
+}
+
+/// Translate a grid-file error: unreadable files are `OSError`s, the rest `HillError`s.
+pub fn grid_error(e: &GridFileError) -> PyErr {
+    match e {
+        GridFileError::Read { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+            PyFileNotFoundError::new_err(e.to_string())
+        }
+        GridFileError::Read { .. } => PyOSError::new_err(e.to_string()),
         _ => hill_error(e),
     }
 }

@@ -33,6 +33,7 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::equilibrium_l_ce_flat, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_bench_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_arm_flat, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::read_grid, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     for bit in [1u8, 2, 4, 8] {
         if let Some(name) = Flags::from_bits_truncate(bit).names().next() {

@@ -1,13 +1,16 @@
-//! `hill._hill.sweep_arm_flat`: many arm runs in parallel, one summary row per run.
+//! `hill._hill.sweep_arm_flat`: many arm runs in parallel, one summary row per run;
+//! `hill._hill.read_grid`: the runs of a sweep grid file (as `hill sweep --grid` reads it).
 
 use hill_core::arm::Metric;
 use hill_core::{ArmScenario, Tolerances, sweep};
-use numpy::{IntoPyArray, PyReadonlyArray1};
+use std::path::PathBuf;
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::batch::variant;
-use crate::errors::hill_error;
+use crate::errors::{grid_error, hill_error};
 use crate::scenario::resolve;
 
 /// Build one scenario per run from `base` and the named columns.
@@ -75,6 +78,18 @@ pub fn sweep_arm_flat<'py>(
     let tol = Tolerances { rtol, atol };
     let rows = py.detach(|| sweep::sweep_parallel(&runs, v, tol, threads));
     summary_columns(py, model, &rows)
+}
+
+/// One NumPy array per parameter.
+type Columns<'py> = Vec<Bound<'py, PyArray1<f64>>>;
+
+/// Read the sweep grid file at `path` (`.toml` axes or `.csv` rows, by hill-io): return
+/// the parameter names and one array of values per name, in run order.
+#[pyfunction]
+pub fn read_grid(py: Python<'_>, path: PathBuf) -> PyResult<(Vec<String>, Columns<'_>)> {
+    let grid = hill_io::load_grid(&path).map_err(|e| grid_error(&e))?;
+    let columns = grid.columns().into_iter().map(|c| c.into_pyarray(py)).collect();
+    Ok((grid.names().to_vec(), columns))
 }
 
 /// Transpose the rows into the dict of arrays described on [`sweep_arm_flat`].

@@ -9,8 +9,8 @@ use hill_core::{force_length, parallel_elastic, serial_damping, serial_elastic};
 
 use crate::args::{Curve, CurvesArgs, MuscleChoice};
 use crate::error::{CliError, finite};
-use crate::output::{emit, num};
-use crate::plot::{self, Line, Panel};
+use crate::render::svg::{self as plot, Line, Panel};
+use crate::render::{emit, num};
 
 const ALL: [Curve; 5] = [Curve::Fl, Curve::Fv, Curve::Pee, Curve::See, Curve::Sde];
 
@@ -19,7 +19,7 @@ const ALL: [Curve; 5] = [Curve::Fl, Curve::Fv, Curve::Pee, Curve::See, Curve::Sd
 /// # Errors
 /// Bad parameters or options (`--q`, `--l-ce`), non-finite values, write errors.
 pub fn run(args: &CurvesArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let s = crate::load_scenario(args.params.as_deref())?;
+    let s = super::load_scenario(args.params.as_deref())?;
     let p = match args.muscle {
         MuscleChoice::Flexor => s.flexor,
         MuscleChoice::Extensor => s.extensor,

@@ -9,7 +9,7 @@ use hill_core::{ModelVariant, MtcInput, MtcOutput, Muscle};
 
 use crate::args::{DataFormat, EvalArgs};
 use crate::error::{CliError, finite};
-use crate::output::{Json, emit, num};
+use crate::render::{Json, emit, num};
 
 /// The input columns every file must have.
 const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
@@ -25,7 +25,7 @@ const OUTPUTS: [&str; 9] =
 /// Unreadable input or parameter file, a bad header or row (with its line), write errors.
 pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let text = read_input(args.input.as_deref())?;
-    let s = crate::load_scenario(args.params.as_deref())?;
+    let s = super::load_scenario(args.params.as_deref())?;
     let muscles = [s.flexor.validate()?, s.extensor.validate()?];
     let variant = args.model.into();
     let table = evaluate(&text, &muscles, variant, args.threads as usize)?;

@@ -8,8 +8,8 @@ use hill_core::{ArmScenario, ModelVariant, Tolerances};
 
 use crate::args::{ArmArgs, ArmFormat};
 use crate::error::{CliError, finite};
-use crate::output::{Json, emit, num};
-use crate::plot::{self, Line, Panel};
+use crate::render::svg::{self as plot, Line, Panel};
+use crate::render::{Json, emit, num, table};
 
 /// Most samples `--dt` may ask for per run.
 const MAX_GRID: f64 = 1e7;
@@ -48,7 +48,7 @@ pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
 }
 
 fn scenario(args: &ArmArgs) -> Result<ArmScenario, CliError> {
-    let mut s = crate::load_scenario(args.params.as_deref())?;
+    let mut s = super::load_scenario(args.params.as_deref())?;
     if let Some(t) = args.t_end {
         s.arm.t_end = t;
     }
@@ -149,26 +149,7 @@ fn table(runs: &[Run]) -> String {
         "steps acc/rej",
     ];
     let rows: Vec<Vec<String>> = runs.iter().map(|r| table_row(&r.summary)).collect();
-    let widths: Vec<usize> = (0..header.len())
-        .map(|i| {
-            rows.iter()
-                .map(|r| r[i].chars().count())
-                .chain([header[i].chars().count()])
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let mut s = String::new();
-    let cells = std::iter::once(header.map(String::from).to_vec()).chain(rows);
-    for row in cells {
-        let line: Vec<String> = row
-            .iter()
-            .zip(&widths)
-            .enumerate()
-            .map(|(i, (c, &w))| if i == 0 { format!("{c:<w$}") } else { format!("{c:>w$}") })
-            .collect();
-        let _ = writeln!(s, "{}", line.join("  ").trim_end());
-    }
+    let mut s = table::aligned(&header, rows);
     s.push_str("paper: Haeufle et al. (2014), section 3; its arm geometry is not published, so equal numbers are not expected.\n");
     s
 }

@@ -1,0 +1,26 @@
+//! One file per subcommand: `arm` (simulate the elbow-arm scenario, paper section 3),
+//! `eval` (MTC evaluations of a CSV of states, Eq. 16–19), `curves` (the element
+//! characteristics, Eq. 2–14), `equilibrium` (section 2.6), `params` (parameter files)
+//! and `sweep` (many arm runs from a grid file). Each parses nothing itself (see
+//! [`crate::args`]), calls hill-core and hands its rows to [`crate::render`].
+
+use std::path::Path;
+
+use hill_core::ArmScenario;
+
+use crate::error::CliError;
+
+pub mod arm;
+pub mod curves;
+pub mod equilibrium;
+pub mod eval;
+pub mod params;
+pub mod sweep;
+
+/// Return the default scenario with the parameter file at `path` applied, if any.
+fn load_scenario(path: Option<&Path>) -> Result<ArmScenario, CliError> {
+    match path {
+        Some(p) => Ok(hill_io::load_params(p)?),
+        None => Ok(ArmScenario::default()),
+    }
+}
