@@ -1,4 +1,5 @@
-//! The command line (clap derive).
+//! The command line (clap derive): one `Args` struct per subcommand with its options,
+//! value enums for models, formats, muscles and curves; no behaviour.
 
 use std::path::PathBuf;
 

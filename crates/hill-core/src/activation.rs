@@ -1,4 +1,7 @@
-//! Activation dynamics: stimulation `u` → activity `q` (arm-scenario.md, "Optional activation dynamics").
+//! Activation dynamics: stimulation `u` → activity `q` (arm-scenario.md, "Optional
+//! activation dynamics"): none (`q = u`), first order (`q̇ = (u − q)/τ`) or Hatze's
+//! (1977) `γ̇ = m (u − γ)` with a length-dependent `q(γ, l_CE)`; the activity enters
+//! Eq. 3–11 and 13.
 
 use crate::error::{Allowed, HillError};
 use crate::numeric::math;

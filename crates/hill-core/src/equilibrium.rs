@@ -1,4 +1,6 @@
-//! Initial condition: `l_CE` from the static force balance (paper, section 2.6 step 1).
+//! Initial condition (paper section 2.6 step 1): `l_CE` from the static force balance
+//! `q F_isom F_max + F_PEE = F_SEE` (Eq. 1 with all velocities zero; Eq. 2, 12, 14),
+//! bracketed on `[0, l_MTC]` and solved by Brent's method (`hill_ode::roots`).
 
 use crate::elements::{force_length, parallel_elastic, serial_elastic};
 use crate::error::{Allowed, HillError};

@@ -1,4 +1,7 @@
-//! Typed errors: every message names the quantity, its value and the allowed range.
+//! Typed errors of the model: [`HillError`] for invalid parameters and inputs, singular
+//! contraction dynamics (Eq. 16 with `C_2 = C_1 = 0`), non-finite outputs and a failed
+//! equilibrium; every message names the quantity, its value and the allowed range
+//! ([`Allowed`], shared with the integrator).
 
 use core::fmt;
 

@@ -21,6 +21,22 @@
 //! # Ok::<(), hill_core::HillError>(())
 //! ```
 //!
+//! # Layout
+//!
+//! One module per part of the model, named after what it models:
+//!
+//! * [`elements`] — the four elements, one file each: [`force_length`] (Eq. 2),
+//!   [`force_velocity`] (Eq. 3–11), [`parallel_elastic`] (Eq. 12), [`serial_damping`]
+//!   (Eq. 13), [`serial_elastic`] (Eq. 14); re-exported at the crate root;
+//! * [`contraction`] — the force balance (Eq. 1) solved for `l̇_CE` (Eq. 15–19):
+//!   [`Muscle::evaluate`], [`MtcInput`], [`MtcOutput`], [`Flags`];
+//! * [`params`] (parameters and derived constants), [`equilibrium`] (section 2.6),
+//!   [`activation`] (first order, Hatze), [`error`];
+//! * [`arm`] — the elbow-arm scenario of section 3 (Eq. 20), integrated by [`dopri5`]
+//!   (the `hill-ode` crate) with [`Tolerances`]; [`sweep`] runs many scenarios;
+//! * [`batch`] — many states at once (structure of arrays, optionally in parallel);
+//! * `numeric` (private) — the float shim and `x^ν` fast paths.
+//!
 //! Reference: D.F.B. Haeufle, M. Günther, A. Bayer, S. Schmitt (2014),
 //! *Hill-type muscle model with serial damping and eccentric force–velocity
 //! relation*, J. Biomech. 47(6), 1531–1536, doi:10.1016/j.jbiomech.2014.02.009.

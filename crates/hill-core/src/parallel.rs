@@ -1,4 +1,5 @@
-//! Rayon thread pools, built once per thread count and reused by batches and sweeps.
+//! Rayon thread pools (feature `parallel`), built once per thread count and reused by
+//! the parallel batch driver and the sweeps, so that repeated calls do not spawn threads.
 
 use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, OnceLock};

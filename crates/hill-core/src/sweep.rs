@@ -1,4 +1,6 @@
-//! Parameter sweeps: many arm scenarios, one summary per run, in input order.
+//! Parameter sweeps: many arm scenarios (section 3), each set by parameter name
+//! ([`ArmScenario::set`](crate::ArmScenario::set)), one summary per run, in input order,
+//! optionally on a rayon pool (feature `parallel`) with identical results.
 
 use alloc::vec::Vec;
 

@@ -65,6 +65,7 @@
 //! | `solve` | [`solve`], [`Observation`], [`Solution`] |
 //! | `stats`, `error` | [`Stats`]; [`SolveError`], [`InvalidTolerance`], [`Allowed`] |
 //! | [`roots`] | Brent's bracketed root finder (also an advanced API for dependent crates) |
+//! | [`math`] | the float functions of the selected backend (`std` or `libm`) |
 //!
 //! Features: `std` (default) or `libm` select the float functions (`sqrt`, `powf`);
 //! one of them is required. `hill-core` (the Haeufle et al. 2014 muscle model)
@@ -79,7 +80,7 @@ extern crate std;
 mod dense;
 mod error;
 mod events;
-mod math;
+pub mod math;
 mod options;
 pub mod roots;
 mod solve;

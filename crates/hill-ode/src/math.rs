@@ -1,14 +1,27 @@
-//! Float functions that dispatch to `std` or `libm`, as selected by the crate features.
-//!
-//! `abs`, `min` and `max` come from `core`; `sqrt` (error norm) and `powf` (step-size
-//! controller) from `std` or `libm`.
+//! Float functions that dispatch to `std` or `libm`, as selected by the crate features:
+//! `sqrt` (error norm), `powf` (step-size controller) and `exp` from `std` or `libm`;
+//! `abs`, `min` and `max` from `core`. Public so that crates built on this one (the muscle
+//! model of `hill-core`) use the same float backend instead of a copy of this shim.
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("hill-ode needs one of the features `std` or `libm` for its float functions");
 
+/// `e^x`.
+#[inline(always)]
+pub fn exp(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.exp()
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::exp(x)
+    }
+}
+
 /// `x^y` for real `y`.
 #[inline(always)]
-pub(crate) fn powf(x: f64, y: f64) -> f64 {
+pub fn powf(x: f64, y: f64) -> f64 {
     #[cfg(feature = "std")]
     {
         x.powf(y)
@@ -21,7 +34,7 @@ pub(crate) fn powf(x: f64, y: f64) -> f64 {
 
 /// `√x`.
 #[inline(always)]
-pub(crate) fn sqrt(x: f64) -> f64 {
+pub fn sqrt(x: f64) -> f64 {
     #[cfg(feature = "std")]
     {
         x.sqrt()
@@ -34,18 +47,18 @@ pub(crate) fn sqrt(x: f64) -> f64 {
 
 /// `|x|` (in `core`).
 #[inline(always)]
-pub(crate) fn abs(x: f64) -> f64 {
+pub fn abs(x: f64) -> f64 {
     x.abs()
 }
 
 /// `min(x, y)`, ignoring a NaN operand (IEEE `minNum`; in `core`).
 #[inline(always)]
-pub(crate) fn min(x: f64, y: f64) -> f64 {
+pub fn min(x: f64, y: f64) -> f64 {
     x.min(y)
 }
 
 /// `max(x, y)`, ignoring a NaN operand (IEEE `maxNum`; in `core`).
 #[inline(always)]
-pub(crate) fn max(x: f64, y: f64) -> f64 {
+pub fn max(x: f64, y: f64) -> f64 {
     x.max(y)
 }

@@ -1,4 +1,6 @@
-//! `hill arm`: simulate the elbow-arm scenario and report it.
+//! `hill arm`: simulate the elbow-arm scenario (paper section 3, Eq. 20) for one or both
+//! models and report it: a side-by-side table with the paper's figures, CSV or JSON
+//! (summary and optional time series), and the Fig. 5 look-alike as SVG.
 
 use std::fmt::Write as _;
 use std::io::Write;

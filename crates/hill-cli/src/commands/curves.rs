@@ -1,4 +1,6 @@
-//! `hill curves`: the element characteristics as CSV or SVG.
+//! `hill curves`: the element characteristics as CSV or SVG (the paper's Figs. 2–4):
+//! force–length (Eq. 2), force–velocity on both branches (Eq. 3–11), PEE (Eq. 12),
+//! SEE (Eq. 14) and the SDE damping coefficient (Eq. 13), all evaluated by hill-core.
 
 use std::fmt::Write as _;
 use std::io::Write;

@@ -1,4 +1,5 @@
-//! `hill eval`: evaluate the MTC model for the states of a CSV file.
+//! `hill eval`: evaluate the MTC model (Eq. 16–19 per state, through hill-core's batch)
+//! for the states of a CSV file (`l_CE,l_MTC,dot_l_MTC,q[,muscle]`), as CSV or JSON.
 
 use std::fmt::Write as _;
 use std::io::{Read, Write};

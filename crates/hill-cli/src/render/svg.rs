@@ -1,4 +1,5 @@
-//! Hand-written SVG line charts: panels with axes, ticks, labels and a legend.
+//! Hand-written SVG line charts: a figure of panels, each with axes, ticks at 1-2-5
+//! steps, labels, dashed or solid lines and a legend placed where it hides least.
 
 use std::fmt::Write as _;
 

@@ -1,4 +1,6 @@
-//! CE force–length relation (Eq. 2).
+//! CE force–length relation (paper section 2.1, Eq. 2): the isometric force `F_isom(l_CE)`
+//! of the contractile element, a bell curve `exp(−|(l_CE/l_CE,opt − 1)/ΔW|^ν)` with
+//! separate width and exponent on the ascending and descending limb.
 
 use crate::numeric::math;
 use crate::params::Muscle;

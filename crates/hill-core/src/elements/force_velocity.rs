@@ -1,4 +1,7 @@
-//! CE force–velocity relation: concentric (Eq. 3–7) and eccentric (Eq. 8–11) hyperbolas.
+//! CE force–velocity relation (paper section 2.1): the Hill parameters `A_rel`, `B_rel`
+//! of the concentric hyperbola (Eq. 3–7, depending on `l_CE` and `q`) and of the eccentric
+//! one (Eq. 8–11, with the slope factor `S_e` and the force factor `F_e`), and the CE force
+//! on either branch for a given `l̇_CE`.
 
 use crate::params::Muscle;
 

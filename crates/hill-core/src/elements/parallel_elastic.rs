@@ -1,4 +1,5 @@
-//! Parallel elastic element, PEE (Eq. 12).
+//! Parallel elastic element, PEE (paper section 2.2, Eq. 12): zero below the rest length
+//! `l_PEE,0`, then the power law `K_PEE (l_CE − l_PEE,0)^ν_PEE`.
 
 use crate::params::Muscle;
 

@@ -1,4 +1,6 @@
-//! Serial damping element, SDE (Eq. 13).
+//! Serial damping element, SDE (paper section 2.3, Eq. 13): a viscous force on the
+//! velocity difference `l̇_MTC − l̇_CE` whose coefficient grows linearly with the muscle
+//! force `F_CE + F_PEE` from `R_SE d_SE,max` to `d_SE,max`.
 
 use crate::params::Muscle;
 

@@ -1,4 +1,5 @@
-//! Serial elastic element, SEE: tendon and aponeurosis (Eq. 14).
+//! Serial elastic element, SEE: tendon and aponeurosis (paper section 2.4, Eq. 14): slack
+//! below `l_SEE,0`, a non-linear toe zone up to `l_SEE,nll`, then linear.
 
 use crate::params::Muscle;
 

@@ -1,4 +1,6 @@
-//! `x^ν` for the exponents of the model, with cheap exact-form fast paths.
+//! `x^ν` for the exponents of the model (`ν_PEE`, `ν_SEE`, `ν_CE` of Eq. 2, 12, 14),
+//! classified once per muscle so that the common values (1, 1.5, 2, 2.5, 3) use products
+//! of `x` and `√x` instead of `powf`.
 
 use crate::numeric::math;
 
