@@ -1,5 +1,6 @@
 //! Conformance with the authors' own code: every row of `tests/data/golden/`.
 
+use hill_core::batch::{self, Columns, Inputs, Level};
 use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
 
 fn golden(name: &str) -> Vec<Vec<f64>> {
@@ -42,6 +43,38 @@ fn every_mtc_row_matches_the_authors_code() {
         }
     }
     println!("worst relative deviation over 2000 rows: {worst:e}");
+}
+
+/// The same rows through the batch path (one table of both muscles), at every dispatch
+/// level this CPU runs (each forced), within 1e-9 of the golden data.
+#[test]
+fn every_mtc_row_matches_through_the_batch_path_at_every_level() {
+    let rows = golden("mtc_reference.csv");
+    let table = [muscle(1.0), muscle(2.0)];
+    let which: Vec<u32> = rows.iter().map(|r| r[0] as u32 - 1).collect();
+    let col = |k: usize| rows.iter().map(|r| r[k]).collect::<Vec<f64>>();
+    let (l_ce, l_mtc, dot_l_mtc, q) = (col(1), col(2), col(3), col(4));
+    let inputs = Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
+    let levels: Vec<Level> = Level::ALL.into_iter().filter(|l| l.is_available()).collect();
+    assert!(levels.contains(&Level::Portable));
+    for level in levels {
+        let mut out = Columns::new(rows.len());
+        let mut sel = batch::Selected::from(out.outputs());
+        batch::evaluate_selected_each_at(level, &table, &which, ModelVariant::Haeufle2014, &inputs, &mut sel)
+            .unwrap();
+        let mut worst = 0.0_f64;
+        for (i, r) in rows.iter().enumerate() {
+            let o = out.row(i);
+            assert!(o.flags.is_empty(), "{} row {i}: flags {}", level.name(), o.flags);
+            let got = [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
+            for (k, (&g, &w)) in got.iter().zip(&r[5..]).enumerate() {
+                let e = rel_err(g, w, if k == 1 { 1e-12 } else { 1e-9 });
+                worst = worst.max(e);
+                assert!(e <= 1e-9, "{} row {i} column {k}: got {g:e}, golden {w:e}", level.name());
+            }
+        }
+        println!("batch at {}: worst relative deviation {worst:e}", level.name());
+    }
 }
 
 #[test]

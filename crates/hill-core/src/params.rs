@@ -300,6 +300,12 @@ impl Muscle {
         self.inv_f_max
     }
 
+    /// The exponents `ν_CE,des`, `ν_CE,asc`, `ν_PEE`, `ν_SEE` as classified for [`Power::of`].
+    #[inline(always)]
+    pub(crate) fn powers(&self) -> [Power; 4] {
+        [self.pow_ce_des, self.pow_ce_asc, self.pow_pee, self.pow_see]
+    }
+
     /// `x^ν_CE,des` (descending limb, Eq. 2).
     #[inline(always)]
     pub(crate) fn pow_ce_des(&self, x: f64) -> f64 {

@@ -1,17 +1,18 @@
-//! The batch API equals the scalar path exactly.
+//! The batch API equals the scalar path (to the ≤ 1 ulp of the SIMD kernel's `exp`).
 #![allow(clippy::needless_range_loop)] // columns are indexed in parallel
 
 use hill_core::batch::{self, BatchError, Columns, Inputs};
 use hill_core::{Branch, HillError, ModelVariant, MtcInput, Muscle, MuscleParams};
 
-/// The test's view of the batch columns: compare state `i` with the scalar call bit for bit.
+/// The test's view of the batch columns: compare state `i` with the scalar call (real outputs
+/// within 1e-13 relative, floor 1e-12 absolute; branch and flags identical).
 fn assert_matches(c: &Columns, i: usize, m: &Muscle, v: ModelVariant, input: &MtcInput) {
     let o = m.evaluate(v, input).unwrap();
     let row = c.row(i);
     let got = [row.dot_l_ce, row.f_mtc, row.f_see, row.f_pee, row.f_isom, row.f_ce, row.f_sde];
     let want = [o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
     for (g, w) in got.iter().zip(want) {
-        assert_eq!(g.to_bits(), w.to_bits(), "state {i}");
+        assert!((g - w).abs() <= (1e-13 * w.abs()).max(1e-12), "state {i}: {g:e} vs {w:e}");
     }
     assert_eq!(c.branch[i], (o.branch == Branch::Eccentric) as u8);
     assert_eq!(c.flags[i], o.flags.bits());
@@ -39,7 +40,7 @@ fn inputs(c: &[Vec<f64>; 4]) -> Inputs<'_> {
 }
 
 #[test]
-fn batch_equals_scalar_calls_bit_for_bit() {
+fn batch_equals_scalar_calls() {
     let m = MuscleParams::flexor_2014().validate().unwrap();
     let cols = states(5000, m.params());
     for v in ModelVariant::ALL {

@@ -1,6 +1,6 @@
 //! The columns of a batch: borrowed structure-of-arrays inputs ([`Inputs`]: `l_CE`,
 //! `l_MTC`, `l̇_MTC`, `q`) and outputs ([`Outputs`]: `l̇_CE`, the element forces, branch
-//! and flags), owned output columns ([`Columns`], with `alloc`), and [`BatchError`] naming
+//! and flags; [`Selected`](super::Selected) when only some are wanted), owned output columns ([`Columns`], with `alloc`), and [`BatchError`] naming
 //! the column or the state that failed.
 
 use core::fmt;
@@ -184,45 +184,18 @@ impl Inputs<'_> {
 }
 
 impl Outputs<'_> {
-    pub(super) fn check_len(&self, n: usize) -> Result<(), BatchError> {
-        let cols = [
-            ("dot_l_CE", self.dot_l_ce.len()),
-            ("F_MTC", self.f_mtc.len()),
-            ("F_SEE", self.f_see.len()),
-            ("F_PEE", self.f_pee.len()),
-            ("F_isom", self.f_isom.len()),
-            ("F_CE", self.f_ce.len()),
-            ("F_SDE", self.f_sde.len()),
-            ("branch", self.branch.len()),
-            ("flags", self.flags.len()),
-        ];
-        match cols.into_iter().find(|&(_, len)| len != n) {
-            Some((name, len)) => Err(BatchError::LengthMismatch { name, len, expected: n }),
-            None => Ok(()),
+    /// Reborrow every column for a shorter call (e.g. `Selected::from(out.reborrow())`).
+    pub fn reborrow(&mut self) -> Outputs<'_> {
+        Outputs {
+            dot_l_ce: self.dot_l_ce,
+            f_mtc: self.f_mtc,
+            f_see: self.f_see,
+            f_pee: self.f_pee,
+            f_isom: self.f_isom,
+            f_ce: self.f_ce,
+            f_sde: self.f_sde,
+            branch: self.branch,
+            flags: self.flags,
         }
-    }
-
-    pub(super) fn set(&mut self, i: usize, o: &MtcOutput) {
-        self.dot_l_ce[i] = o.dot_l_ce;
-        self.f_mtc[i] = o.f_mtc;
-        self.f_see[i] = o.f_see;
-        self.f_pee[i] = o.f_pee;
-        self.f_isom[i] = o.f_isom;
-        self.f_ce[i] = o.f_ce;
-        self.f_sde[i] = o.f_sde;
-        self.branch[i] = (o.branch == Branch::Eccentric) as u8;
-        self.flags[i] = o.flags.bits();
-    }
-
-    /// Split every column at `mid`.
-    #[cfg(feature = "parallel")]
-    pub(super) fn split_at(self, mid: usize) -> (Self, Self) {
-        macro_rules! split {
-            ($($f:ident),*) => {{
-                $(let $f = self.$f.split_at_mut(mid);)*
-                (Outputs { $($f: $f.0),* }, Outputs { $($f: $f.1),* })
-            }};
-        }
-        split!(dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags)
     }
 }

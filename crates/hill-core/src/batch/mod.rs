@@ -1,16 +1,29 @@
 //! Batch evaluation of the MTC over structure-of-arrays columns, without allocation:
-//! `columns` (inputs, outputs, errors), `serial` (the kernel: Eq. 16–19 per state) and
-//! `parallel` (rayon driver over the same kernel, feature `parallel`). A vectorised
-//! kernel would be a sibling of `serial` with the same signature.
+//! `columns` (inputs, outputs, errors), `selected` (only the columns asked for), `simd`
+//! (the branch-free kernel: model.md steps 1–10 on a chunk of lanes), `dispatch` (the
+//! instruction set chosen at run time and the chunk loop with its scalar tail), `serial`
+//! (the single-threaded entry points) and `parallel` (rayon driver over the same kernel,
+//! feature `parallel`).
 
 mod columns;
+mod dispatch;
 #[cfg(feature = "parallel")]
 mod parallel;
+mod selected;
 mod serial;
+mod simd;
 
 #[cfg(feature = "alloc")]
 pub use columns::Columns;
 pub use columns::{BatchError, Inputs, Outputs};
+pub use dispatch::Level;
 #[cfg(feature = "parallel")]
-pub use parallel::{evaluate_each_parallel, evaluate_parallel};
-pub use serial::{evaluate, evaluate_each};
+pub use parallel::{
+    evaluate_each_parallel, evaluate_parallel, evaluate_selected_each_parallel,
+    evaluate_selected_parallel,
+};
+pub use selected::{Column, Selected};
+pub use serial::{
+    evaluate, evaluate_each, evaluate_selected, evaluate_selected_at, evaluate_selected_each,
+    evaluate_selected_each_at,
+};

@@ -1,14 +1,19 @@
-//! The serial kernel: one [`Muscle::evaluate`] per state, in order, writing each result
-//! into the output columns (the contraction dynamics of Eq. 16–19 per state, no
-//! allocation). Output `i` is bit for bit the scalar call on input `i`.
+//! The single-threaded entry points: one muscle ([`evaluate`], [`evaluate_selected`]) or a
+//! table of muscles with an index per state ([`evaluate_each`], [`evaluate_selected_each`]),
+//! all running the SIMD kernel (`simd`, through `dispatch`) on the CPU's best instruction set,
+//! and `_at` variants that force a [`Level`] for tests and benches.
 
 use crate::contraction::ModelVariant;
 use crate::error::HillError;
 use crate::params::Muscle;
 
-use super::{BatchError, Inputs, Outputs};
+use super::dispatch::{self, Level, Source};
+use super::{BatchError, Inputs, Outputs, Selected};
 
-/// Evaluate one muscle over many states; output `i` equals [`Muscle::evaluate`] of input `i`.
+/// Evaluate one muscle over many states; output `i` equals [`Muscle::evaluate`] of input `i`
+/// (to the ≤ 1 ulp of the kernel's `exp`; branch and flags identical).
+///
+/// Runs the SIMD kernel on the best instruction set of the CPU ([`Level::detect`]).
 ///
 /// # Errors
 /// [`BatchError::LengthMismatch`], or [`BatchError::State`] for the lowest failing index
@@ -19,7 +24,52 @@ pub fn evaluate(
     inputs: &Inputs<'_>,
     out: &mut Outputs<'_>,
 ) -> Result<(), BatchError> {
-    evaluate_with(|_| m, variant, inputs, out, 0)
+    evaluate_selected(m, variant, inputs, &mut Selected::from(out.reborrow()))
+}
+
+/// [`evaluate`] writing only the columns present in `out` (e.g. `l̇_CE` and `F_MTC`).
+///
+/// # Errors
+/// As [`evaluate`]; errors do not depend on which columns are selected.
+///
+/// # Examples
+/// ```
+/// use hill_core::batch::{self, Inputs, Selected};
+/// use hill_core::{ModelVariant, MuscleParams};
+/// let m = MuscleParams::flexor_2014().validate()?;
+/// let (l_ce, l_mtc, dot_l_mtc, q) = ([0.09; 5], [0.27; 5], [0.1; 5], [0.5; 5]);
+/// let (mut dot_l_ce, mut f_mtc) = ([0.0; 5], [0.0; 5]);
+/// let inputs = Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
+/// let mut out = Selected { dot_l_ce: Some(&mut dot_l_ce), f_mtc: Some(&mut f_mtc), ..Default::default() };
+/// batch::evaluate_selected(&m, ModelVariant::Haeufle2014, &inputs, &mut out)?;
+/// assert!(f_mtc.iter().all(|&f| f > 0.0));
+/// # Ok::<(), hill_core::batch::BatchError>(())
+/// ```
+pub fn evaluate_selected(
+    m: &Muscle,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+) -> Result<(), BatchError> {
+    evaluate_selected_at(Level::detect(), m, variant, inputs, out)
+}
+
+/// [`evaluate_selected`] on a forced instruction set (for tests and benches; an unavailable
+/// level runs the best available one below it).
+///
+/// # Errors
+/// As [`evaluate`].
+#[doc(hidden)]
+pub fn evaluate_selected_at(
+    level: Level,
+    m: &Muscle,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+) -> Result<(), BatchError> {
+    let n = inputs.checked_len()?;
+    out.check_len(n)?;
+    dispatch::run(level, Source::One(m), variant, inputs, out, 0)
 }
 
 /// Evaluate many muscles: state `i` uses `table[which[i]]`.
@@ -33,16 +83,43 @@ pub fn evaluate_each(
     inputs: &Inputs<'_>,
     out: &mut Outputs<'_>,
 ) -> Result<(), BatchError> {
-    check_table(table, which, inputs)?;
-    evaluate_with(|i| &table[which[i] as usize], variant, inputs, out, 0)
+    evaluate_selected_each(table, which, variant, inputs, &mut Selected::from(out.reborrow()))
+}
+
+/// [`evaluate_each`] writing only the columns present in `out`.
+///
+/// # Errors
+/// As [`evaluate_each`].
+pub fn evaluate_selected_each(
+    table: &[Muscle],
+    which: &[u32],
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+) -> Result<(), BatchError> {
+    evaluate_selected_each_at(Level::detect(), table, which, variant, inputs, out)
+}
+
+/// [`evaluate_selected_each`] on a forced instruction set (for tests and benches).
+///
+/// # Errors
+/// As [`evaluate_each`].
+#[doc(hidden)]
+pub fn evaluate_selected_each_at(
+    level: Level,
+    table: &[Muscle],
+    which: &[u32],
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+) -> Result<(), BatchError> {
+    let n = check_table(table, which, inputs)?;
+    out.check_len(n)?;
+    dispatch::run(level, Source::Table(table, which), variant, inputs, out, 0)
 }
 
 /// Check that `which` has one valid table index per input state; return the batch length.
-pub(super) fn check_table(
-    table: &[Muscle],
-    which: &[u32],
-    inputs: &Inputs<'_>,
-) -> Result<usize, BatchError> {
+pub(super) fn check_table(table: &[Muscle], which: &[u32], inputs: &Inputs<'_>) -> Result<usize, BatchError> {
     let n = inputs.checked_len()?;
     if which.len() != n {
         return Err(BatchError::LengthMismatch { name: "muscle", len: which.len(), expected: n });
@@ -59,23 +136,4 @@ pub(super) fn check_table(
         }
         None => Ok(n),
     }
-}
-
-/// Evaluate `muscle(offset + i)` at input `i` into output `i`: the kernel every driver runs.
-pub(super) fn evaluate_with<'m>(
-    muscle: impl Fn(usize) -> &'m Muscle,
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: &mut Outputs<'_>,
-    offset: usize,
-) -> Result<(), BatchError> {
-    let n = inputs.checked_len()?;
-    out.check_len(n)?;
-    for i in 0..n {
-        let o = muscle(offset + i)
-            .evaluate(variant, &inputs.get(i))
-            .map_err(|error| BatchError::State { index: offset + i, error })?;
-        out.set(i, &o);
-    }
-    Ok(())
 }

@@ -11,6 +11,7 @@ mod flags;
 mod quadratic;
 
 pub use flags::Flags;
+pub(crate) use quadratic::C2_RELATIVE_FLOOR;
 
 /// Which model to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

@@ -148,7 +148,7 @@ pub(crate) fn non_finite(input: &MtcInput, outputs: [(&'static str, f64); 3]) ->
 }
 
 /// `|C_2|` below this fraction of its scale is round-off (≈ 1000 ulps).
-const C2_RELATIVE_FLOOR: f64 = 1e3 * f64::EPSILON;
+pub(crate) const C2_RELATIVE_FLOOR: f64 = 1e3 * f64::EPSILON;
 
 #[cfg(test)]
 mod tests {

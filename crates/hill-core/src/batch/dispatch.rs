@@ -1,0 +1,232 @@
+//! Runtime choice of the instruction set for the batch kernel and the chunk loop around it.
+//!
+//! The states of a batch run in structure-of-arrays chunks of `L` lanes through
+//! [`simd::evaluate`] (4 lanes with AVX2 + FMA, 8 with AVX-512, 4 portable lanes with the
+//! target's compile-time features otherwise), the remainder through the scalar
+//! [`Muscle::evaluate`]. A chunk the kernel declines (an invalid input or an error state) is
+//! re-run through the scalar path, so that the error names the first bad state and its value.
+//! On x86-64 `pulp` detects the CPU once and runs the kernel inside a function compiled for
+//! that instruction set; the crate itself has no `unsafe`.
+
+use core::sync::atomic::{AtomicU8, Ordering};
+
+use crate::contraction::ModelVariant;
+use crate::numeric::lanes::F;
+use crate::params::Muscle;
+
+use super::simd::{self, LaneInput, LaneMuscle, LaneOutput};
+use super::{BatchError, Inputs, Selected};
+
+/// An instruction set the batch kernel runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Level {
+    /// The reference loop: [`Muscle::evaluate`] per state, bit for bit.
+    Scalar,
+    /// Branch-free lanes with the target's compile-time features (SSE2 on x86-64).
+    Portable,
+    /// AVX2 + FMA, 4 lanes (x86-64, detected at run time).
+    Avx2,
+    /// AVX-512F/DQ/VL, 8 lanes (x86-64, detected at run time).
+    Avx512,
+}
+
+impl Level {
+    /// Every level, slowest first.
+    pub const ALL: [Level; 4] = [Level::Scalar, Level::Portable, Level::Avx2, Level::Avx512];
+
+    /// Return the lower-case name (`scalar`, `portable`, `avx2`, `avx512`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Level::Scalar => "scalar",
+            Level::Portable => "portable",
+            Level::Avx2 => "avx2",
+            Level::Avx512 => "avx512",
+        }
+    }
+
+    /// Return whether this CPU can run the level.
+    pub fn is_available(self) -> bool {
+        match self {
+            Level::Scalar | Level::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Level::Avx2 => pulp::x86::V3::try_new().is_some(),
+            #[cfg(target_arch = "x86_64")]
+            Level::Avx512 => pulp::x86::V4::try_new().is_some(),
+            #[cfg(not(target_arch = "x86_64"))]
+            Level::Avx2 | Level::Avx512 => false,
+        }
+    }
+
+    /// Return the best level this CPU runs (detected once, then cached).
+    pub fn detect() -> Level {
+        static BEST: AtomicU8 = AtomicU8::new(u8::MAX);
+        match BEST.load(Ordering::Relaxed) {
+            i if (i as usize) < Self::ALL.len() => Self::ALL[i as usize],
+            _ => {
+                let best = [Level::Avx512, Level::Avx2]
+                    .into_iter()
+                    .find(|l| l.is_available())
+                    .unwrap_or(Level::Portable);
+                let index = Self::ALL.iter().position(|&l| l == best).unwrap_or(1);
+                BEST.store(index as u8, Ordering::Relaxed);
+                best
+            }
+        }
+    }
+}
+
+/// Where the muscle of state `i` comes from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Source<'a> {
+    /// One muscle for every state.
+    One(&'a Muscle),
+    /// State `i` uses `table[which[i]]` (indices checked beforehand).
+    Table(&'a [Muscle], &'a [u32]),
+}
+
+impl Source<'_> {
+    #[inline(always)]
+    fn muscle(&self, i: usize) -> &Muscle {
+        match *self {
+            Source::One(m) => m,
+            Source::Table(table, which) => &table[which[i] as usize],
+        }
+    }
+}
+
+/// Evaluate `inputs` (state `j` is batch state `offset + j`) at `level` into `out`.
+///
+/// An unavailable level runs the best available one below it. Lengths must have been checked.
+pub(crate) fn run(
+    level: Level,
+    src: Source<'_>,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+    offset: usize,
+) -> Result<(), BatchError> {
+    let n = inputs.l_ce.len();
+    match level {
+        Level::Scalar => scalar(src, variant, inputs, out, offset, 0, n),
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx512 | Level::Avx2 => {
+            if let (Level::Avx512, Some(simd)) = (level, pulp::x86::V4::try_new()) {
+                let op = Kernel::<8, true> { src, variant, inputs, out, offset };
+                return pulp::Simd::vectorize(simd, op);
+            }
+            match pulp::x86::V3::try_new() {
+                Some(simd) => {
+                    let op = Kernel::<4, true> { src, variant, inputs, out, offset };
+                    pulp::Simd::vectorize(simd, op)
+                }
+                None => lanes::<4, false>(src, variant, inputs, out, offset),
+            }
+        }
+        _ => lanes::<4, false>(src, variant, inputs, out, offset),
+    }
+}
+
+/// The chunk loop as a `pulp` operation (compiled inside the instruction set's function).
+struct Kernel<'s, 'i, 'o, 'p, const L: usize, const FMA: bool> {
+    src: Source<'s>,
+    variant: ModelVariant,
+    inputs: &'i Inputs<'i>,
+    out: &'o mut Selected<'p>,
+    offset: usize,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<const L: usize, const FMA: bool> pulp::WithSimd for Kernel<'_, '_, '_, '_, L, FMA> {
+    type Output = Result<(), BatchError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        lanes::<L, FMA>(self.src, self.variant, self.inputs, self.out, self.offset)
+    }
+}
+
+/// Run full chunks of `L` states through the kernel, the rest through the scalar path.
+#[inline(always)]
+fn lanes<const L: usize, const FMA: bool>(
+    src: Source<'_>,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+    offset: usize,
+) -> Result<(), BatchError> {
+    let n = inputs.l_ce.len();
+    let full = n - n % L;
+    let flags = out.flags.is_some();
+    let one = match src {
+        Source::One(m) => Some(LaneMuscle::<L>::gather(|_| m)),
+        Source::Table(..) => None,
+    };
+    let mut i = 0;
+    while i < full {
+        let gathered;
+        let m = match &one {
+            Some(m) => m,
+            None => {
+                gathered = LaneMuscle::gather(|j| src.muscle(offset + i + j));
+                &gathered
+            }
+        };
+        let x = LaneInput {
+            l_ce: load(inputs.l_ce, i),
+            l_mtc: load(inputs.l_mtc, i),
+            dot_l_mtc: load(inputs.dot_l_mtc, i),
+            q: load(inputs.q, i),
+        };
+        match simd::evaluate::<L, FMA>(m, variant, &x, flags) {
+            Some(o) => store(out, i, &o),
+            None => scalar(src, variant, inputs, out, offset, i, i + L)?,
+        }
+        i += L;
+    }
+    scalar(src, variant, inputs, out, offset, full, n)
+}
+
+#[inline(always)]
+fn load<const L: usize>(column: &[f64], i: usize) -> F<L> {
+    let mut lanes = [0.0; L];
+    lanes.copy_from_slice(&column[i..i + L]);
+    F(lanes)
+}
+
+/// Write the present columns of lanes `i..i + L`.
+#[inline(always)]
+fn store<const L: usize>(out: &mut Selected<'_>, i: usize, o: &LaneOutput<L>) {
+    macro_rules! put {
+        ($($f:ident),*) => {$(
+            if let Some(c) = out.$f.as_deref_mut() { c[i..i + L].copy_from_slice(&o.$f.0); }
+        )*};
+    }
+    put!(dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde);
+    if let Some(c) = out.branch.as_deref_mut() {
+        c[i..i + L].copy_from_slice(&o.eccentric.bits(1));
+    }
+    if let Some(c) = out.flags.as_deref_mut() {
+        c[i..i + L].copy_from_slice(&o.flags);
+    }
+}
+
+/// The reference path for states `lo..hi`: [`Muscle::evaluate`] per state.
+fn scalar(
+    src: Source<'_>,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+    offset: usize,
+    lo: usize,
+    hi: usize,
+) -> Result<(), BatchError> {
+    for j in lo..hi {
+        let o = src
+            .muscle(offset + j)
+            .evaluate(variant, &inputs.get(j))
+            .map_err(|error| BatchError::State { index: offset + j, error })?;
+        out.set(j, &o);
+    }
+    Ok(())
+}

@@ -1,0 +1,333 @@
+//! Fixed-width lanes of `f64` for the branch-free batch kernel: arithmetic, masks and
+//! selects, and a vectorised `e^x` (Cody–Waite reduction + degree-13 polynomial).
+//!
+//! A lane vector is a plain `[f64; L]` whose element-wise operations are written so that
+//! LLVM turns them into SIMD instructions of whatever target features the surrounding
+//! function is compiled with (the batch kernel runs inside `pulp`'s dispatch, which enables
+//! AVX2+FMA or AVX-512; without it, the baseline features of the target). Nothing here is
+//! `unsafe`. Every operation is the IEEE operation of the scalar code, lane by lane, so that
+//! `+ − × ÷ √` agree bit for bit with the scalar path; only [`exp`] differs (≤ 1 ulp).
+
+use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+use crate::numeric::math;
+
+/// `L` values of `f64`, one per state of a chunk.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct F<const L: usize>(pub(crate) [f64; L]);
+
+/// `L` booleans, one per state of a chunk (the result of a lane comparison).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Mask<const L: usize>(pub(crate) [bool; L]);
+
+impl<const L: usize> F<L> {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub(crate) fn splat(x: f64) -> Self {
+        F([x; L])
+    }
+
+    /// Apply `f` to every lane.
+    #[inline(always)]
+    pub(crate) fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        F(core::array::from_fn(|i| f(self.0[i])))
+    }
+
+    /// Apply `f` lane by lane to `self` and `o`.
+    #[inline(always)]
+    pub(crate) fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        F(core::array::from_fn(|i| f(self.0[i], o.0[i])))
+    }
+
+    /// Compare lane by lane.
+    #[inline(always)]
+    fn cmp(self, o: Self, f: impl Fn(f64, f64) -> bool) -> Mask<L> {
+        Mask(core::array::from_fn(|i| f(self.0[i], o.0[i])))
+    }
+
+    /// `self < o` per lane.
+    #[inline(always)]
+    pub(crate) fn lt(self, o: Self) -> Mask<L> {
+        self.cmp(o, |a, b| a < b)
+    }
+
+    /// `self ≤ o` per lane.
+    #[inline(always)]
+    pub(crate) fn le(self, o: Self) -> Mask<L> {
+        self.cmp(o, |a, b| a <= b)
+    }
+
+    /// `self > o` per lane.
+    #[inline(always)]
+    pub(crate) fn gt(self, o: Self) -> Mask<L> {
+        self.cmp(o, |a, b| a > b)
+    }
+
+    /// `self ≥ o` per lane.
+    #[inline(always)]
+    pub(crate) fn ge(self, o: Self) -> Mask<L> {
+        self.cmp(o, |a, b| a >= b)
+    }
+
+    /// Finite (neither ±∞ nor NaN) per lane.
+    #[inline(always)]
+    pub(crate) fn is_finite(self) -> Mask<L> {
+        Mask(core::array::from_fn(|i| math::abs(self.0[i]) < f64::INFINITY))
+    }
+
+    /// `|x|` per lane.
+    #[inline(always)]
+    pub(crate) fn abs(self) -> Self {
+        self.map(math::abs)
+    }
+
+    /// `√x` per lane (IEEE, as the scalar `sqrt`).
+    #[inline(always)]
+    pub(crate) fn sqrt(self) -> Self {
+        self.map(math::sqrt)
+    }
+
+    /// `max(x, o)` per lane (the `maxNum` of the scalar code).
+    #[inline(always)]
+    pub(crate) fn max(self, o: Self) -> Self {
+        self.zip(o, f64::max)
+    }
+}
+
+impl<const L: usize> Mask<L> {
+    /// Whether some lane is set.
+    #[inline(always)]
+    pub(crate) fn any(self) -> bool {
+        self.0.iter().fold(false, |a, &b| a | b)
+    }
+
+    /// Whether every lane is set.
+    #[inline(always)]
+    pub(crate) fn all(self) -> bool {
+        self.0.iter().fold(true, |a, &b| a & b)
+    }
+
+    /// Per lane `if self { t } else { f }`.
+    #[inline(always)]
+    pub(crate) fn select(self, t: F<L>, f: F<L>) -> F<L> {
+        F(core::array::from_fn(|i| if self.0[i] { t.0[i] } else { f.0[i] }))
+    }
+
+    /// Per lane `if self { bit } else { 0 }`, as flag bytes.
+    #[inline(always)]
+    pub(crate) fn bits(self, bit: u8) -> [u8; L] {
+        core::array::from_fn(|i| bit * self.0[i] as u8)
+    }
+}
+
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const L: usize> $tr for F<L> {
+            type Output = F<L>;
+            #[inline(always)]
+            fn $f(self, o: F<L>) -> F<L> {
+                F(core::array::from_fn(|i| self.0[i] $op o.0[i]))
+            }
+        }
+        impl<const L: usize> $tr<f64> for F<L> {
+            type Output = F<L>;
+            #[inline(always)]
+            fn $f(self, o: f64) -> F<L> {
+                F(core::array::from_fn(|i| self.0[i] $op o))
+            }
+        }
+        impl<const L: usize> $tr<F<L>> for f64 {
+            type Output = F<L>;
+            #[inline(always)]
+            fn $f(self, o: F<L>) -> F<L> {
+                F(core::array::from_fn(|i| self $op o.0[i]))
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl<const L: usize> Neg for F<L> {
+    type Output = F<L>;
+    #[inline(always)]
+    fn neg(self) -> F<L> {
+        self.map(|x| -x)
+    }
+}
+
+macro_rules! mask_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const L: usize> $tr for Mask<L> {
+            type Output = Mask<L>;
+            #[inline(always)]
+            fn $f(self, o: Mask<L>) -> Mask<L> {
+                Mask(core::array::from_fn(|i| self.0[i] $op o.0[i]))
+            }
+        }
+    };
+}
+mask_op!(BitAnd, bitand, &);
+mask_op!(BitOr, bitor, |);
+
+impl<const L: usize> Not for Mask<L> {
+    type Output = Mask<L>;
+    #[inline(always)]
+    fn not(self) -> Mask<L> {
+        Mask(self.0.map(|b| !b))
+    }
+}
+
+/// `a b + c`, fused (one rounding) when `FMA` and the platform's `mul_add` is available.
+///
+/// Only the dispatch levels whose instruction set has FMA pass `FMA = true`; elsewhere
+/// `mul_add` would be a slow software routine.
+#[inline(always)]
+fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(feature = "std")]
+    if FMA {
+        return a.mul_add(b, c);
+    }
+    a * b + c
+}
+
+/// `1.5 · 2⁵²`: adding and subtracting it rounds a double of magnitude < 2⁵¹ to an integer.
+const ROUND: f64 = 6_755_399_441_055_744.0;
+/// `2⁵² + 1023`: adding it to an integer `k ∈ [−1022, 1023]` puts `k + 1023` in the low bits.
+const BIAS: f64 = 4_503_599_627_371_520.0 + 1023.0;
+/// `ln 2` split so that `k · LN2_HI` is exact for `|k| < 2²¹` (fdlibm's constants).
+const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+/// `ln 2 − LN2_HI`.
+const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+
+/// `1/k!` for `k = 13, 12, …, 2`: the Taylor coefficients of `(eʳ − 1 − r)/r²`.
+///
+/// On the reduced interval `|r| ≤ ln 2 / 2` the first omitted term, `r¹⁴/14!`, is below
+/// `4.1e-18`, i.e. 0.02 ulp of a result in `[0.7, 1.42]`.
+const EXP_TAIL: [f64; 12] = [
+    1.0 / 6_227_020_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 39_916_800.0,
+    1.0 / 3_628_800.0,
+    1.0 / 362_880.0,
+    1.0 / 40_320.0,
+    1.0 / 5_040.0,
+    1.0 / 720.0,
+    1.0 / 120.0,
+    1.0 / 24.0,
+    1.0 / 6.0,
+    1.0 / 2.0,
+];
+
+/// `2ᵏ` for an integer-valued `k ∈ [−1022, 1023]`, built from its exponent bits.
+#[inline(always)]
+fn pow2(k: f64) -> f64 {
+    f64::from_bits((k + BIAS).to_bits() << 52)
+}
+
+/// `e^x` for one lane; see [`exp`].
+#[inline(always)]
+fn exp1<const FMA: bool>(x: f64) -> f64 {
+    // Clamp so that every step stays finite; e^710 overflows and e^−746 underflows anyway.
+    let xc = x.clamp(-746.0, 710.0);
+    // Cody–Waite: x = k ln 2 + r, |r| ≤ ln 2 / 2 (+ round-off), k = round(x / ln 2).
+    let k = (xc * core::f64::consts::LOG2_E + ROUND) - ROUND;
+    let r = mul_add::<FMA>(k, -LN2_LO, mul_add::<FMA>(k, -LN2_HI, xc));
+    // e^r = 1 + r + r² p(r), p by Horner with the Taylor coefficients.
+    let mut p = EXP_TAIL[0];
+    for &c in &EXP_TAIL[1..] {
+        p = mul_add::<FMA>(p, r, c);
+    }
+    let e_r = 1.0 + mul_add::<FMA>(r * r, p, r);
+    // e^x = e^r 2^k, in two exactly representable factors so that subnormal results
+    // round once and k = 1024 overflows to +∞.
+    let k1 = (k * 0.5 + ROUND) - ROUND;
+    let y = e_r * pow2(k1) * pow2(k - k1);
+    if x.is_nan() { x } else { y }
+}
+
+/// `e^x` per lane, within 1 ulp of the correctly rounded result over the whole domain.
+///
+/// ```text
+/// k = round(x / ln 2),  r = x − k ln2_hi − k ln2_lo          (Cody–Waite, |r| ≤ 0.3466)
+/// e^x = 2^k (1 + r + r² Σ_{j=2}^{13} r^{j−2}/j!)
+/// ```
+/// `+∞` above 709.78, `0` (through the subnormals) below −745.13, NaN stays NaN. `FMA` fuses
+/// the reduction and the Horner steps (the bound holds with and without it; the tests check
+/// both against `std`/`libm`).
+#[inline(always)]
+pub(crate) fn exp<const L: usize, const FMA: bool>(x: F<L>) -> F<L> {
+    x.map(exp1::<FMA>)
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::println;
+
+    /// Distance in units in the last place between two finite doubles of the same sign.
+    fn ulps(a: f64, b: f64) -> u64 {
+        if a == b {
+            return 0;
+        }
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    fn worst_ulps<const FMA: bool>(lo: f64, hi: f64, n: usize) -> (u64, f64) {
+        let mut worst = (0, lo);
+        let mut batch = [0.0; 8];
+        for i in 0..n {
+            let x = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
+            batch[i % 8] = x;
+            if i % 8 == 7 {
+                let got = exp::<8, FMA>(F(batch));
+                for (g, x) in got.0.iter().zip(batch) {
+                    let e = ulps(*g, math::exp(x));
+                    if e > worst.0 {
+                        worst = (e, x);
+                    }
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn exp_is_within_one_ulp_over_the_whole_domain() {
+        // The finite domain, the model's range (x ∈ [−40, 0]) densely, and the subnormal end.
+        for (lo, hi, n) in [(-745.2, 709.8, 2_000_000), (-40.0, 0.0, 2_000_000), (-745.2, -708.0, 200_000)]
+        {
+            let fused = worst_ulps::<true>(lo, hi, n);
+            let plain = worst_ulps::<false>(lo, hi, n);
+            println!("[{lo}, {hi}]: worst {} ulp (FMA) at {}, {} ulp (no FMA) at {}", fused.0, fused.1, plain.0, plain.1);
+            assert!(fused.0 <= 1 && plain.0 <= 1, "{fused:?} {plain:?}");
+        }
+    }
+
+    #[test]
+    fn exp_special_lanes_match_libm() {
+        let x = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            709.8,
+            -745.2,
+            0.0,
+            -0.0,
+            709.782_712_893_383_9,
+        ];
+        for fma in [false, true] {
+            let got = if fma { exp::<8, true>(F(x)) } else { exp::<8, false>(F(x)) };
+            for (g, x) in got.0.iter().zip(x) {
+                let want = math::exp(x);
+                assert!(g.to_bits() == want.to_bits() || ulps(*g, want) <= 1, "exp({x}) = {g}, libm {want}");
+            }
+        }
+        let nan_mixed = exp::<4, true>(F([f64::NAN, 1.0, f64::NAN, -1.0]));
+        assert!(nan_mixed.0[0].is_nan() && nan_mixed.0[2].is_nan());
+        assert_eq!(nan_mixed.0[1], core::f64::consts::E);
+    }
+}

@@ -1,0 +1,251 @@
+//! The SIMD batch kernel against the scalar reference, at every dispatch level this CPU
+//! runs (each forced): ≥ 10⁶ random valid states per variant, errors, output selection,
+//! per-lane muscles and non-default exponents.
+
+use hill_core::batch::{self, BatchError, Column, Columns, Inputs, Level, Selected};
+use hill_core::{
+    Branch, HillError, ModelVariant, MtcInput, MtcOutput, Muscle, MuscleParams, force_length,
+    force_velocity, parallel_elastic, serial_elastic,
+};
+
+/// The SIMD levels this CPU runs (the scalar level is the reference itself).
+fn simd_levels() -> Vec<Level> {
+    let levels: Vec<Level> =
+        Level::ALL.into_iter().filter(|&l| l != Level::Scalar && l.is_available()).collect();
+    assert!(levels.contains(&Level::Portable));
+    println!("levels tested: {:?}", levels.iter().map(|l| l.name()).collect::<Vec<_>>());
+    levels
+}
+
+/// splitmix64: a reproducible uniform stream in [0, 1).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+    }
+}
+
+/// `n` random states over the physiological domain: both limbs and PEE slack
+/// (`l_CE ∈ [0.5, 1.6] l_CE,opt`), every SEE region (`l_SEE ∈ [0.98, 1.1] l_SEE,0`),
+/// shortening and lengthening (`|l̇_MTC| ≤ 1.5 m/s`), `q` log-uniform in `[q_0, 1]`.
+fn random_states(n: usize, p: &MuscleParams, seed: u64) -> [Vec<f64>; 4] {
+    let mut rng = Rng(seed);
+    let mut cols = [vec![], vec![], vec![], vec![]];
+    for _ in 0..n {
+        let l_ce = (0.5 + 1.1 * rng.next()) * p.l_ce_opt;
+        cols[0].push(l_ce);
+        cols[1].push(l_ce + (0.98 + 0.12 * rng.next()) * p.l_see0);
+        cols[2].push(3.0 * rng.next() - 1.5);
+        cols[3].push(p.q_0.powf(rng.next()));
+    }
+    cols
+}
+
+fn inputs(c: &[Vec<f64>; 4]) -> Inputs<'_> {
+    Inputs { l_ce: &c[0], l_mtc: &c[1], dot_l_mtc: &c[2], q: &c[3] }
+}
+
+fn state(c: &[Vec<f64>; 4], i: usize) -> MtcInput {
+    MtcInput { l_ce: c[0][i], l_mtc: c[1][i], dot_l_mtc: c[2][i], q: c[3][i] }
+}
+
+/// The concentric root of Eq. 16–19 in textbook form, written out from the paper's
+/// equations (Eq. 17–19 with `D_0` of Eq. 18) and the public element functions.
+fn concentric_root(m: &Muscle, x: &MtcInput) -> f64 {
+    let p = m.params();
+    let f_isom = force_length::f_isom(m, x.l_ce);
+    let f_pee = parallel_elastic::force(m, x.l_ce);
+    let f_see = serial_elastic::force(m, x.l_mtc - x.l_ce);
+    let h = force_velocity::concentric(m, x.l_ce, f_isom, x.q);
+    let (d, r, lb) = (m.d_se_max(), p.r_se, p.l_ce_opt * h.b_rel);
+    let d0 = lb * d * (r + (1.0 - r) * (x.q * f_isom + f_pee / p.f_max));
+    let c2 = d * (r - (h.a_rel - f_pee / p.f_max) * (1.0 - r));
+    let c1 = -(c2 * x.dot_l_mtc + d0 + f_see - f_pee + p.f_max * h.a_rel);
+    let c0 = d0 * x.dot_l_mtc + lb * (f_see - f_pee - p.f_max * x.q * f_isom);
+    (-c1 - (c1 * c1 - 4.0 * c2 * c0).max(0.0).sqrt()) / (2.0 * c2)
+}
+
+/// Compare a batch row with the scalar output; return whether branch/flags differ
+/// (allowed only where the concentric root is within 1e-12 of zero).
+fn check_row(got: &MtcOutput, want: &MtcOutput, m: &Muscle, x: &MtcInput, what: &str) -> bool {
+    let g = [got.dot_l_ce, got.f_mtc, got.f_see, got.f_pee, got.f_isom, got.f_ce, got.f_sde];
+    let w = [want.dot_l_ce, want.f_mtc, want.f_see, want.f_pee, want.f_isom, want.f_ce, want.f_sde];
+    if got.branch != want.branch || got.flags != want.flags {
+        let root = concentric_root(m, x);
+        assert!(root.abs() <= 1e-12, "{what} {x:?}: {got:?} vs {want:?} (root {root:e})");
+        return true;
+    }
+    for (k, (g, w)) in g.iter().zip(w).enumerate() {
+        let tol = (1e-13 * w.abs()).max(1e-12);
+        assert!((g - w).abs() <= tol, "{what} {x:?} output {k}: {g:e} vs scalar {w:e}");
+    }
+    false
+}
+
+#[test]
+fn simd_kernel_equals_the_scalar_path_on_a_million_random_states_per_variant() {
+    const N: usize = 1_000_003; // not a multiple of 8: the scalar tail runs too
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let cols = random_states(N, m.params(), 11);
+    for variant in ModelVariant::ALL {
+        let want: Vec<MtcOutput> =
+            (0..N).map(|i| m.evaluate(variant, &state(&cols, i)).unwrap()).collect();
+        let eccentric = want.iter().filter(|o| o.branch == Branch::Eccentric).count();
+        let flagged = want.iter().filter(|o| !o.flags.is_empty()).count();
+        for level in simd_levels() {
+            let mut out = Columns::new(N);
+            let mut sel = Selected::from(out.outputs());
+            batch::evaluate_selected_at(level, &m, variant, &inputs(&cols), &mut sel).unwrap();
+            let what = format!("{} {}", level.name(), variant.name());
+            let near_zero = (0..N)
+                .filter(|&i| check_row(&out.row(i), &want[i], &m, &state(&cols, i), &what))
+                .count();
+            println!(
+                "{what}: {N} states ({eccentric} eccentric, {flagged} flagged): \
+                 {near_zero} branch/flag differences, all with |concentric root| <= 1e-12"
+            );
+        }
+    }
+}
+
+#[test]
+fn scalar_level_is_the_reference_bit_for_bit() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let cols = random_states(10_000, m.params(), 5);
+    let mut out = Columns::new(10_000);
+    let v = ModelVariant::Haeufle2014;
+    let mut sel = Selected::from(out.outputs());
+    batch::evaluate_selected_at(Level::Scalar, &m, v, &inputs(&cols), &mut sel).unwrap();
+    for i in 0..10_000 {
+        assert_eq!(out.row(i), m.evaluate(v, &state(&cols, i)).unwrap());
+    }
+}
+
+#[test]
+fn every_level_reports_the_first_bad_state_with_its_value() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let mut cols = random_states(1000, m.params(), 7);
+    // Two bad states in one chunk of 8, a third later: the lowest index is reported.
+    cols[3][413] = 1.5;
+    cols[0][410] = f64::NAN;
+    cols[1][900] = -1.0;
+    for level in Level::ALL.into_iter().filter(|l| l.is_available()) {
+        let mut out = Columns::new(1000);
+        let err = batch::evaluate_selected_at(
+            level,
+            &m,
+            ModelVariant::Haeufle2014,
+            &inputs(&cols),
+            &mut Selected::from(out.outputs()),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, BatchError::State { index: 410, error: HillError::InvalidInput { name: "l_CE", .. } }),
+            "{}: {err}",
+            level.name()
+        );
+        assert_eq!(err.to_string(), "state 410: invalid input l_CE = NaN: must be finite and > 0");
+        // States before the failing chunk are written.
+        assert_eq!(out.row(3), m.evaluate(ModelVariant::Haeufle2014, &state(&cols, 3)).unwrap().clone_with(&out.row(3)));
+    }
+}
+
+/// Test helper: the scalar output with the real columns of `batch` where they agree to 1e-13.
+trait CloneWith {
+    fn clone_with(self, batch: &MtcOutput) -> MtcOutput;
+}
+
+impl CloneWith for MtcOutput {
+    fn clone_with(self, batch: &MtcOutput) -> MtcOutput {
+        let close = |a: f64, b: f64| (a - b).abs() <= (1e-13 * b.abs()).max(1e-12);
+        let all = close(batch.dot_l_ce, self.dot_l_ce)
+            && close(batch.f_mtc, self.f_mtc)
+            && close(batch.f_see, self.f_see)
+            && close(batch.f_pee, self.f_pee)
+            && close(batch.f_isom, self.f_isom)
+            && close(batch.f_ce, self.f_ce)
+            && close(batch.f_sde, self.f_sde);
+        if all { *batch } else { self }
+    }
+}
+
+#[test]
+fn only_the_selected_columns_are_written() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let cols = random_states(1001, m.params(), 3);
+    let v = ModelVariant::Haeufle2014;
+    for level in simd_levels() {
+        let mut full = Columns::new(1001);
+        batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut Selected::from(full.outputs()))
+            .unwrap();
+        let (mut dot, mut f_mtc, mut f_see) = (vec![-7.0; 1001], vec![-7.0; 1001], vec![-7.0; 1001]);
+        let mut sel = Selected { dot_l_ce: Some(&mut dot), f_mtc: Some(&mut f_mtc), ..Default::default() };
+        assert!(sel.has(Column::FMtc) && !sel.has(Column::FSee) && !sel.has(Column::Flags));
+        batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut sel).unwrap();
+        assert_eq!(dot, full.real[0], "{}", level.name());
+        assert_eq!(f_mtc, full.real[1], "{}", level.name());
+        assert!(f_see.iter().all(|&x| x == -7.0));
+        // A present column of the wrong length is named.
+        let mut short = vec![0u8; 1000];
+        let mut sel = Selected { f_see: Some(&mut f_see), branch: Some(&mut short), ..Default::default() };
+        let err = batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut sel).unwrap_err();
+        assert_eq!(err, BatchError::LengthMismatch { name: "branch", len: 1000, expected: 1001 });
+    }
+}
+
+#[test]
+fn column_names_round_trip_in_any_case() {
+    for c in Column::ALL {
+        assert_eq!(Column::from_name(c.name()), Some(c));
+        assert_eq!(Column::from_name(&c.name().to_lowercase()), Some(c));
+    }
+    assert_eq!(Column::from_name("F_mtc"), Some(Column::FMtc));
+    assert_eq!(Column::from_name("force"), None);
+}
+
+/// Interleaved muscles, some with non-default exponents (`powf` lanes, uniform and mixed
+/// within a chunk), through the gathered-parameter kernel.
+#[test]
+fn per_lane_muscles_and_general_exponents_equal_the_scalar_path() {
+    let base = MuscleParams::flexor_2014();
+    let table: Vec<Muscle> = [
+        base,
+        MuscleParams::extensor_2014(),
+        MuscleParams { nu_ce_des: 1.7, nu_pee: 2.2, ..base },
+        MuscleParams { nu_ce_asc: 2.6, delta_u_see_l: 0.02, ..base },
+        MuscleParams { f_max: 900.0, l_ce_opt: 0.05, l_see0: 0.1, delta_f_see0: 360.0, ..base },
+    ]
+    .iter()
+    .map(|p| p.validate().unwrap())
+    .collect();
+    const N: usize = 200_005;
+    let cols = random_states(N, &base, 9);
+    // Interleaved (every lane a different muscle), then uniform runs of general exponents.
+    let interleaved: Vec<u32> = (0..N).map(|i| (i % table.len()) as u32).collect();
+    let runs: Vec<u32> = (0..N).map(|i| ((i / 64) % table.len()) as u32).collect();
+    for variant in ModelVariant::ALL {
+        for which in [&interleaved, &runs] {
+            // Keep states that are valid for their own muscle (l_CE < l_MTC for every table entry).
+            for level in simd_levels() {
+                let mut out = Columns::new(N);
+                let mut sel = Selected::from(out.outputs());
+                batch::evaluate_selected_each_at(level, &table, which, variant, &inputs(&cols), &mut sel)
+                    .unwrap();
+                let what = format!("each {} {}", level.name(), variant.name());
+                let near_zero = (0..N)
+                    .filter(|&i| {
+                        let m = &table[which[i] as usize];
+                        let want = m.evaluate(variant, &state(&cols, i)).unwrap();
+                        check_row(&out.row(i), &want, m, &state(&cols, i), &what)
+                    })
+                    .count();
+                println!("{what}: {near_zero} branch/flag differences near a zero root");
+            }
+        }
+    }
+}
