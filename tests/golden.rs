@@ -60,8 +60,15 @@ fn every_mtc_row_matches_through_the_batch_path_at_every_level() {
     for level in levels {
         let mut out = Columns::new(rows.len());
         let mut sel = batch::Selected::from(out.outputs());
-        batch::evaluate_selected_each_at(level, &table, &which, ModelVariant::Haeufle2014, &inputs, &mut sel)
-            .unwrap();
+        batch::evaluate_selected_each_at(
+            level,
+            &table,
+            &which,
+            ModelVariant::Haeufle2014,
+            &inputs,
+            &mut sel,
+        )
+        .unwrap();
         let mut worst = 0.0_f64;
         for (i, r) in rows.iter().enumerate() {
             let o = out.row(i);

@@ -142,6 +142,10 @@ pub struct EvalArgs {
     /// Evaluate on N threads (the output is identical for every N).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS))]
     pub threads: u32,
+    /// Compute and write only these output columns, comma-separated, in this order
+    /// (default: F_MTC,dot_l_CE,F_SEE,F_PEE,F_isom,F_CE,F_SDE,branch,flags).
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub outputs: Option<Vec<String>>,
 }
 
 /// Most threads `--threads` accepts.

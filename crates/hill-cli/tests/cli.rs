@@ -454,6 +454,28 @@ fn eval_matches_the_authors_code() {
 }
 
 #[test]
+fn eval_outputs_writes_only_the_named_columns_and_rejects_unknown_names() {
+    let (input, rows) = golden_sample();
+    let out = ok_with(&["eval", "--outputs", "dot_l_CE,F_MTC"], Some(&input));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "muscle,l_CE,l_MTC,dot_l_MTC,q,dot_l_CE,F_MTC");
+    for (line, expected) in lines[1..].iter().zip(&rows) {
+        let got: Vec<f64> = line.split(',').skip(5).map(|v| v.parse().unwrap()).collect();
+        let want: [f64; 2] = [expected[6].parse().unwrap(), expected[5].parse().unwrap()];
+        assert!(
+            close(got[0], want[0], 1e-9, 1e-12) && close(got[1], want[1], 1e-9, 1e-9),
+            "{line}"
+        );
+    }
+    let err = fails(&["eval", "--outputs", "dot_l_CE,F_MT"], Some(&input), 2);
+    assert!(err.contains("unknown output `F_MT`"), "{err}");
+    assert!(
+        err.contains("F_MTC, dot_l_CE, F_SEE, F_PEE, F_isom, F_CE, F_SDE, branch, flags"),
+        "{err}"
+    );
+}
+
+#[test]
 fn eval_json_from_a_file_with_the_previous_model() {
     let dir = temp_dir("eval-json");
     let (input, rows) = golden_sample();

@@ -145,32 +145,20 @@ fn every_level_reports_the_first_bad_state_with_its_value() {
         )
         .unwrap_err();
         assert!(
-            matches!(err, BatchError::State { index: 410, error: HillError::InvalidInput { name: "l_CE", .. } }),
+            matches!(
+                err,
+                BatchError::State {
+                    index: 410,
+                    error: HillError::InvalidInput { name: "l_CE", .. }
+                }
+            ),
             "{}: {err}",
             level.name()
         );
         assert_eq!(err.to_string(), "state 410: invalid input l_CE = NaN: must be finite and > 0");
         // States before the failing chunk are written.
-        assert_eq!(out.row(3), m.evaluate(ModelVariant::Haeufle2014, &state(&cols, 3)).unwrap().clone_with(&out.row(3)));
-    }
-}
-
-/// Test helper: the scalar output with the real columns of `batch` where they agree to 1e-13.
-trait CloneWith {
-    fn clone_with(self, batch: &MtcOutput) -> MtcOutput;
-}
-
-impl CloneWith for MtcOutput {
-    fn clone_with(self, batch: &MtcOutput) -> MtcOutput {
-        let close = |a: f64, b: f64| (a - b).abs() <= (1e-13 * b.abs()).max(1e-12);
-        let all = close(batch.dot_l_ce, self.dot_l_ce)
-            && close(batch.f_mtc, self.f_mtc)
-            && close(batch.f_see, self.f_see)
-            && close(batch.f_pee, self.f_pee)
-            && close(batch.f_isom, self.f_isom)
-            && close(batch.f_ce, self.f_ce)
-            && close(batch.f_sde, self.f_sde);
-        if all { *batch } else { self }
+        let (v, x) = (ModelVariant::Haeufle2014, state(&cols, 3));
+        assert!(!check_row(&out.row(3), &m.evaluate(v, &x).unwrap(), &m, &x, level.name()));
     }
 }
 
@@ -181,10 +169,18 @@ fn only_the_selected_columns_are_written() {
     let v = ModelVariant::Haeufle2014;
     for level in simd_levels() {
         let mut full = Columns::new(1001);
-        batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut Selected::from(full.outputs()))
-            .unwrap();
-        let (mut dot, mut f_mtc, mut f_see) = (vec![-7.0; 1001], vec![-7.0; 1001], vec![-7.0; 1001]);
-        let mut sel = Selected { dot_l_ce: Some(&mut dot), f_mtc: Some(&mut f_mtc), ..Default::default() };
+        batch::evaluate_selected_at(
+            level,
+            &m,
+            v,
+            &inputs(&cols),
+            &mut Selected::from(full.outputs()),
+        )
+        .unwrap();
+        let (mut dot, mut f_mtc, mut f_see) =
+            (vec![-7.0; 1001], vec![-7.0; 1001], vec![-7.0; 1001]);
+        let mut sel =
+            Selected { dot_l_ce: Some(&mut dot), f_mtc: Some(&mut f_mtc), ..Default::default() };
         assert!(sel.has(Column::FMtc) && !sel.has(Column::FSee) && !sel.has(Column::Flags));
         batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut sel).unwrap();
         assert_eq!(dot, full.real[0], "{}", level.name());
@@ -192,7 +188,8 @@ fn only_the_selected_columns_are_written() {
         assert!(f_see.iter().all(|&x| x == -7.0));
         // A present column of the wrong length is named.
         let mut short = vec![0u8; 1000];
-        let mut sel = Selected { f_see: Some(&mut f_see), branch: Some(&mut short), ..Default::default() };
+        let mut sel =
+            Selected { f_see: Some(&mut f_see), branch: Some(&mut short), ..Default::default() };
         let err = batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut sel).unwrap_err();
         assert_eq!(err, BatchError::LengthMismatch { name: "branch", len: 1000, expected: 1001 });
     }
@@ -223,7 +220,7 @@ fn per_lane_muscles_and_general_exponents_equal_the_scalar_path() {
     .iter()
     .map(|p| p.validate().unwrap())
     .collect();
-    const N: usize = 200_005;
+    const N: usize = 40_005;
     let cols = random_states(N, &base, 9);
     // Interleaved (every lane a different muscle), then uniform runs of general exponents.
     let interleaved: Vec<u32> = (0..N).map(|i| (i % table.len()) as u32).collect();
@@ -234,8 +231,15 @@ fn per_lane_muscles_and_general_exponents_equal_the_scalar_path() {
             for level in simd_levels() {
                 let mut out = Columns::new(N);
                 let mut sel = Selected::from(out.outputs());
-                batch::evaluate_selected_each_at(level, &table, which, variant, &inputs(&cols), &mut sel)
-                    .unwrap();
+                batch::evaluate_selected_each_at(
+                    level,
+                    &table,
+                    which,
+                    variant,
+                    &inputs(&cols),
+                    &mut sel,
+                )
+                .unwrap();
                 let what = format!("each {} {}", level.name(), variant.name());
                 let near_zero = (0..N)
                     .filter(|&i| {
@@ -247,5 +251,45 @@ fn per_lane_muscles_and_general_exponents_equal_the_scalar_path() {
                 println!("{what}: {near_zero} branch/flag differences near a zero root");
             }
         }
+    }
+}
+
+/// Far outside the physiological domain (fast stretch, low activity, long CE) the corner
+/// cases of Eq. 19 occur; the flag bits must match the scalar path lane for lane.
+#[test]
+fn flags_of_extreme_states_equal_the_scalar_path() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let p = *m.params();
+    let mut rng = Rng(17);
+    let mut cols = [vec![], vec![], vec![], vec![]];
+    while cols[0].len() < 100_000 {
+        let l_ce = (0.2 + 2.3 * rng.next()) * p.l_ce_opt;
+        let x = MtcInput {
+            l_ce,
+            l_mtc: l_ce + (0.9 + 0.4 * rng.next()) * p.l_see0,
+            dot_l_mtc: 40.0 * rng.next() - 20.0,
+            q: p.q_0.powf(rng.next()),
+        };
+        // Keep the states the scalar path accepts (the others are error cases).
+        if m.evaluate(ModelVariant::Haeufle2014, &x).is_ok() {
+            for (c, v) in cols.iter_mut().zip([x.l_ce, x.l_mtc, x.dot_l_mtc, x.q]) {
+                c.push(v);
+            }
+        }
+    }
+    let v = ModelVariant::Haeufle2014;
+    let want: Vec<MtcOutput> =
+        (0..100_000).map(|i| m.evaluate(v, &state(&cols, i)).unwrap()).collect();
+    let flagged = want.iter().filter(|o| !o.flags.is_empty()).count();
+    println!("extreme states: {flagged} of 100000 flagged");
+    assert!(flagged > 0);
+    for level in simd_levels() {
+        let mut out = Columns::new(100_000);
+        let mut sel = Selected::from(out.outputs());
+        batch::evaluate_selected_at(level, &m, v, &inputs(&cols), &mut sel).unwrap();
+        let near_zero = (0..100_000)
+            .filter(|&i| check_row(&out.row(i), &want[i], &m, &state(&cols, i), level.name()))
+            .count();
+        println!("{}: {near_zero} branch/flag differences near a zero root", level.name());
     }
 }

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::io::{Read, Write};
 use std::path::Path;
 
-use hill_core::batch;
+use hill_core::batch::{self, Column, Selected};
 use hill_core::{ModelVariant, MtcInput, MtcOutput, Muscle};
 
 use crate::args::{DataFormat, EvalArgs};
@@ -16,9 +16,41 @@ use crate::render::{Json, emit, num};
 const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
 /// The optional muscle column.
 const MUSCLE: &str = "muscle";
-/// The output columns, after the input columns.
-const OUTPUTS: [&str; 9] =
-    ["F_MTC", "dot_l_CE", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE", "branch", "flags"];
+/// The output columns, after the input columns, when `--outputs` is not given.
+const OUTPUTS: [Column; 9] = [
+    Column::FMtc,
+    Column::DotLCe,
+    Column::FSee,
+    Column::FPee,
+    Column::FIsom,
+    Column::FCe,
+    Column::FSde,
+    Column::Branch,
+    Column::Flags,
+];
+
+/// Parse `--outputs` (names as the output header prints them, any ASCII case).
+///
+/// # Errors
+/// [`CliError::Usage`] for an unknown or repeated name, listing the valid ones.
+fn output_columns(names: Option<&[String]>) -> Result<Vec<Column>, CliError> {
+    let Some(names) = names else { return Ok(OUTPUTS.to_vec()) };
+    let valid = || OUTPUTS.map(Column::name).join(", ");
+    let mut columns = Vec::with_capacity(names.len());
+    for name in names.iter().map(|n| n.trim()) {
+        let c = Column::from_name(name).ok_or_else(|| {
+            CliError::Usage(format!("unknown output `{name}` (valid outputs: {})", valid()))
+        })?;
+        if columns.contains(&c) {
+            return Err(CliError::Usage(format!("output `{name}` is listed twice")));
+        }
+        columns.push(c);
+    }
+    if columns.is_empty() {
+        return Err(CliError::Usage(format!("--outputs is empty (valid outputs: {})", valid())));
+    }
+    Ok(columns)
+}
 
 /// Run `hill eval`.
 ///
@@ -29,7 +61,8 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let s = super::load_scenario(args.params.as_deref())?;
     let muscles = [s.flexor.validate()?, s.extensor.validate()?];
     let variant = args.model.into();
-    let table = evaluate(&text, &muscles, variant, args.threads as usize)?;
+    let columns = output_columns(args.outputs.as_deref())?;
+    let table = evaluate(&text, &muscles, variant, args.threads as usize, &columns)?;
     let rendered = match args.format {
         DataFormat::Csv => table.csv(),
         DataFormat::Json => table.json(variant).render(),
@@ -70,6 +103,8 @@ struct Row {
 struct Table {
     header: Header,
     rows: Vec<Row>,
+    /// The output columns computed and written, in order.
+    columns: Vec<Column>,
 }
 
 fn csv_error(line: usize, message: String) -> CliError {
@@ -77,7 +112,7 @@ fn csv_error(line: usize, message: String) -> CliError {
 }
 
 /// Evaluate every row of the CSV `text` with `muscles` = [flexor, extensor] on `threads`
-/// threads.
+/// threads, computing the output `columns`.
 ///
 /// The first bad row in file order is reported, whatever the thread count: rows are parsed
 /// up to the first one that does not parse, those before it are evaluated, and a failed
@@ -87,6 +122,7 @@ fn evaluate(
     muscles: &[Muscle; 2],
     variant: ModelVariant,
     threads: usize,
+    columns: &[Column],
 ) -> Result<Table, CliError> {
     let mut lines = text
         .lines()
@@ -111,11 +147,13 @@ fn evaluate(
             }
         }
     }
-    let (outputs, failed) = evaluate_rows(&parsed, muscles, variant, threads)?;
+    let (outputs, failed) = evaluate_rows(&parsed, muscles, variant, threads, columns)?;
     let mut rows = Vec::with_capacity(parsed.len());
     for (p, out) in parsed.into_iter().zip(outputs) {
-        for (name, x) in OUTPUTS.iter().zip(numbers(&out)) {
-            finite(|| format!("line {}: {name}", p.line), x)?;
+        for &c in columns {
+            if let Some(x) = number(&out, c) {
+                finite(|| format!("line {}: {c}", p.line), x)?;
+            }
         }
         rows.push(Row {
             line: p.line,
@@ -128,19 +166,21 @@ fn evaluate(
     if let Some(e) = failed.or(unparsable) {
         return Err(e);
     }
-    Ok(Table { header, rows })
+    Ok(Table { header, rows, columns: columns.to_vec() })
 }
 
 /// The muscle column's values, in `muscles` order.
 const MUSCLE_NAMES: [&str; 2] = ["flexor", "extensor"];
 
-/// Evaluate `rows` with [`batch::evaluate_each_parallel`] (serial for one thread or a small
-/// batch); return the outputs before the first failing row and that row's error.
+/// Evaluate `rows` with [`batch::evaluate_selected_each_parallel`] (serial for one thread or a
+/// small batch), computing only `columns` (the others stay zero in the returned outputs);
+/// return the outputs before the first failing row and that row's error.
 fn evaluate_rows(
     rows: &[Parsed],
     muscles: &[Muscle; 2],
     variant: ModelVariant,
     threads: usize,
+    columns: &[Column],
 ) -> Result<(Vec<MtcOutput>, Option<CliError>), CliError> {
     let n = rows.len();
     let column = |f: fn(&MtcInput) -> f64| rows.iter().map(|r| f(&r.input)).collect::<Vec<_>>();
@@ -149,8 +189,22 @@ fn evaluate_rows(
     let which: Vec<u32> = rows.iter().map(|r| r.muscle as u32).collect();
     let inputs = batch::Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
     let mut cols = batch::Columns::new(n);
-    let outputs = cols.outputs();
-    let result = batch::evaluate_each_parallel(muscles, &which, variant, &inputs, outputs, threads);
+    let mut out = Selected::from(cols.outputs());
+    for c in Column::ALL.into_iter().filter(|c| !columns.contains(c)) {
+        match c {
+            Column::DotLCe => out.dot_l_ce = None,
+            Column::FMtc => out.f_mtc = None,
+            Column::FSee => out.f_see = None,
+            Column::FPee => out.f_pee = None,
+            Column::FIsom => out.f_isom = None,
+            Column::FCe => out.f_ce = None,
+            Column::FSde => out.f_sde = None,
+            Column::Branch => out.branch = None,
+            Column::Flags => out.flags = None,
+        }
+    }
+    let result =
+        batch::evaluate_selected_each_parallel(muscles, &which, variant, &inputs, out, threads);
     let (done, failed) = match result {
         Ok(()) => (n, None),
         Err(batch::BatchError::State { index, error }) => {
@@ -228,17 +282,36 @@ fn parse_row(h: &Header, line: usize, text: &str) -> Result<Parsed, CliError> {
     Ok(Parsed { line, fields, input, muscle })
 }
 
-fn numbers(o: &MtcOutput) -> [f64; 7] {
-    [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde]
+/// The real output `c` of `o` (`None` for branch and flags).
+fn number(o: &MtcOutput, c: Column) -> Option<f64> {
+    Some(match c {
+        Column::DotLCe => o.dot_l_ce,
+        Column::FMtc => o.f_mtc,
+        Column::FSee => o.f_see,
+        Column::FPee => o.f_pee,
+        Column::FIsom => o.f_isom,
+        Column::FCe => o.f_ce,
+        Column::FSde => o.f_sde,
+        Column::Branch | Column::Flags => return None,
+    })
+}
+
+/// Output `c` of `o` as text (numbers as [`num`] prints them).
+fn text(o: &MtcOutput, c: Column) -> String {
+    match c {
+        Column::Branch => o.branch.name().to_owned(),
+        Column::Flags => o.flags.to_string(),
+        _ => number(o, c).map_or_else(String::new, num),
+    }
 }
 
 impl Table {
     fn csv(&self) -> String {
-        let mut s = format!("{},{}\n", self.header.names.join(","), OUTPUTS.join(","));
+        let names: Vec<&str> = self.columns.iter().map(|c| c.name()).collect();
+        let mut s = format!("{},{}\n", self.header.names.join(","), names.join(","));
         for r in &self.rows {
-            let values: Vec<String> = numbers(&r.out).into_iter().map(num).collect();
-            let (branch, flags) = (r.out.branch.name(), r.out.flags);
-            let _ = writeln!(s, "{},{},{branch},{flags}", r.fields.join(","), values.join(","));
+            let values: Vec<String> = self.columns.iter().map(|&c| text(&r.out, c)).collect();
+            let _ = writeln!(s, "{},{}", r.fields.join(","), values.join(","));
         }
         s
     }
@@ -247,12 +320,13 @@ impl Table {
         let rows = self.rows.iter().map(|r| {
             let i = &r.input;
             let inputs = INPUTS.iter().zip([i.l_ce, i.l_mtc, i.dot_l_mtc, i.q]);
-            let outputs = OUTPUTS.iter().zip(numbers(&r.out));
             let mut fields = vec![("line".to_owned(), Json::Int(r.line as u64))];
             fields.push((MUSCLE.into(), Json::Str(r.muscle.into())));
-            fields.extend(inputs.chain(outputs).map(|(k, x)| ((*k).to_owned(), Json::Num(x))));
-            fields.push(("branch".into(), Json::Str(r.out.branch.name().into())));
-            fields.push(("flags".into(), Json::Str(r.out.flags.to_string())));
+            fields.extend(inputs.map(|(k, x)| ((*k).to_owned(), Json::Num(x))));
+            for &c in &self.columns {
+                let value = number(&r.out, c).map_or_else(|| Json::Str(text(&r.out, c)), Json::Num);
+                fields.push((c.name().to_owned(), value));
+            }
             Json::Obj(fields)
         });
         Json::Obj(vec![
@@ -271,6 +345,43 @@ mod tests {
         [MuscleParams::flexor_2014(), MuscleParams::extensor_2014()].map(|p| p.validate().unwrap())
     }
 
+    fn eval_all(
+        text: &str,
+        m: &[Muscle; 2],
+        v: ModelVariant,
+        threads: usize,
+    ) -> Result<Table, CliError> {
+        evaluate(text, m, v, threads, &OUTPUTS)
+    }
+
+    #[test]
+    fn outputs_select_columns_in_the_given_order() {
+        let names = |s: &str| s.split(',').map(String::from).collect::<Vec<_>>();
+        let cols = output_columns(Some(&names("f_mtc,dot_l_CE"))).unwrap();
+        assert_eq!(cols, [Column::FMtc, Column::DotLCe]);
+        let e = output_columns(Some(&names("dot_l_CE,force"))).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        assert!(
+            e.to_string().contains("unknown output `force` (valid outputs: F_MTC, dot_l_CE"),
+            "{e}"
+        );
+        assert!(output_columns(Some(&names("F_MTC,F_MTC"))).is_err());
+        let text = "l_CE,l_MTC,dot_l_MTC,q\n0.09,0.27,0.1,0.5\n";
+        let all = eval_all(text, &muscles(), ModelVariant::Haeufle2014, 1).unwrap();
+        let two = evaluate(
+            text,
+            &muscles(),
+            ModelVariant::Haeufle2014,
+            1,
+            &[Column::DotLCe, Column::FMtc],
+        )
+        .unwrap();
+        let csv = two.csv();
+        assert!(csv.starts_with("l_CE,l_MTC,dot_l_MTC,q,dot_l_CE,F_MTC\n"), "{csv}");
+        let (o, fields) = (all.rows[0].out, csv.lines().nth(1).unwrap());
+        assert_eq!(fields, format!("0.09,0.27,0.1,0.5,{},{}", num(o.dot_l_ce), num(o.f_mtc)));
+    }
+
     fn csv_line(e: CliError) -> usize {
         match e {
             CliError::Csv { line, .. } => line,
@@ -282,11 +393,11 @@ mod tests {
     fn header_errors_name_the_column() {
         let m = muscles();
         let e =
-            evaluate("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
+            eval_all("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
         assert!(e.to_string().contains("did you mean `l_CE`?"), "{e}");
-        let e = evaluate("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
+        let e = eval_all("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
         assert!(e.to_string().starts_with("line 3: missing column `dot_l_MTC`"), "{e}");
-        let e = evaluate("", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
+        let e = eval_all("", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
         assert_eq!(csv_line(e), 1);
     }
 
@@ -294,9 +405,9 @@ mod tests {
     fn rows_keep_their_line_numbers_and_columns_any_order() {
         let text =
             "q,muscle,l_MTC,l_CE,dot_l_MTC\n\n0.5,extensor,0.28,0.09,0\n0.5,flexor,0.264,x,0\n";
-        let e = evaluate(text, &muscles(), ModelVariant::Previous, 1).err().unwrap();
+        let e = eval_all(text, &muscles(), ModelVariant::Previous, 1).err().unwrap();
         assert_eq!(csv_line(e), 4);
-        let t = evaluate(
+        let t = eval_all(
             &text[..text.rfind("0.5,flexor").unwrap()],
             &muscles(),
             ModelVariant::Previous,
@@ -321,19 +432,19 @@ mod tests {
         lines[2998] = "0.09,x,0,0.5".into();
         text = lines.join("\n");
         for threads in [1, 2, 3] {
-            let e = evaluate(&text, &m, v, threads).err().unwrap();
+            let e = eval_all(&text, &m, v, threads).err().unwrap();
             assert_eq!(csv_line(e), 2502, "{threads} threads");
         }
         lines[2501] = "0.09,0.28,0,0.5".into();
         text = lines.join("\n");
         for threads in [1, 2] {
-            let e = evaluate(&text, &m, v, threads).err().unwrap();
+            let e = eval_all(&text, &m, v, threads).err().unwrap();
             assert_eq!(csv_line(e), 2999, "{threads} threads");
         }
         lines[2998] = "0.09,0.28,0,0.5".into();
         text = lines.join("\n");
-        let one = evaluate(&text, &m, v, 1).unwrap();
-        let two = evaluate(&text, &m, v, 2).unwrap();
+        let one = eval_all(&text, &m, v, 1).unwrap();
+        let two = eval_all(&text, &m, v, 2).unwrap();
         assert_eq!(one.csv(), two.csv());
         assert_eq!(one.rows.len(), 3000);
     }

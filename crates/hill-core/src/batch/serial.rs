@@ -119,7 +119,11 @@ pub fn evaluate_selected_each_at(
 }
 
 /// Check that `which` has one valid table index per input state; return the batch length.
-pub(super) fn check_table(table: &[Muscle], which: &[u32], inputs: &Inputs<'_>) -> Result<usize, BatchError> {
+pub(super) fn check_table(
+    table: &[Muscle],
+    which: &[u32],
+    inputs: &Inputs<'_>,
+) -> Result<usize, BatchError> {
     let n = inputs.checked_len()?;
     if which.len() != n {
         return Err(BatchError::LengthMismatch { name: "muscle", len: which.len(), expected: n });

@@ -229,10 +229,7 @@ fn concentric<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>, f_isom: F<L>)
 #[inline(always)]
 fn eccentric<const L: usize>(m: &LaneMuscle<L>, c: Hill<L>, f_isom: F<L>, q: F<L>) -> Hill<L> {
     let qf = q * f_isom;
-    Hill {
-        a_rel: -m.f_e * qf,
-        b_rel: c.b_rel * qf * (1.0 - m.f_e) / (m.s_e * (qf + c.a_rel)),
-    }
+    Hill { a_rel: -m.f_e * qf, b_rel: c.b_rel * qf * (1.0 - m.f_e) / (m.s_e * (qf + c.a_rel)) }
 }
 
 /// The root `(−C_1 + sign √(C_1² − 4 C_2 C_0)) / (2 C_2)` of Eq. 16–19 on hyperbola `h`,
@@ -291,7 +288,10 @@ pub(crate) fn evaluate<const L: usize, const FMA: bool>(
     let mut dot_l_ce = rc.value;
     let mut bits = [0; L];
     if flags {
-        bits = or(rc.clamped.bits(Flags::CONCENTRIC_DISCRIMINANT_CLAMPED.bits()), rc.c2_small.bits(Flags::C2_NEAR_ZERO.bits()));
+        bits = or(
+            rc.clamped.bits(Flags::CONCENTRIC_DISCRIMINANT_CLAMPED.bits()),
+            rc.c2_small.bits(Flags::C2_NEAR_ZERO.bits()),
+        );
     }
     // The eccentric pass, Eq. 8–11, where l̇_CE > 0 in the 2014 model.
     let ecc = dot_l_ce.gt(zero) & Mask([variant == ModelVariant::Haeufle2014; L]);
@@ -299,7 +299,10 @@ pub(crate) fn evaluate<const L: usize, const FMA: bool>(
         let he = eccentric(m, conc, b.f_isom, x.q);
         let re = root(m, he, &b, x.dot_l_mtc, 1.0);
         error = error | (ecc & re.error);
-        hill = Hill { a_rel: ecc.select(he.a_rel, conc.a_rel), b_rel: ecc.select(he.b_rel, conc.b_rel) };
+        hill = Hill {
+            a_rel: ecc.select(he.a_rel, conc.a_rel),
+            b_rel: ecc.select(he.b_rel, conc.b_rel),
+        };
         dot_l_ce = ecc.select(re.value, dot_l_ce);
         if flags {
             let negative = ecc & re.value.lt(zero);

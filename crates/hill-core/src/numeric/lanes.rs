@@ -298,11 +298,15 @@ mod tests {
     #[test]
     fn exp_is_within_one_ulp_over_the_whole_domain() {
         // The finite domain, the model's range (x ∈ [−40, 0]) densely, and the subnormal end.
-        for (lo, hi, n) in [(-745.2, 709.8, 2_000_000), (-40.0, 0.0, 2_000_000), (-745.2, -708.0, 200_000)]
+        for (lo, hi, n) in
+            [(-745.2, 709.8, 2_000_000), (-40.0, 0.0, 2_000_000), (-745.2, -708.0, 200_000)]
         {
             let fused = worst_ulps::<true>(lo, hi, n);
             let plain = worst_ulps::<false>(lo, hi, n);
-            println!("[{lo}, {hi}]: worst {} ulp (FMA) at {}, {} ulp (no FMA) at {}", fused.0, fused.1, plain.0, plain.1);
+            println!(
+                "[{lo}, {hi}]: worst {} ulp (FMA) at {}, {} ulp (no FMA) at {}",
+                fused.0, fused.1, plain.0, plain.1
+            );
             assert!(fused.0 <= 1 && plain.0 <= 1, "{fused:?} {plain:?}");
         }
     }
@@ -323,7 +327,10 @@ mod tests {
             let got = if fma { exp::<8, true>(F(x)) } else { exp::<8, false>(F(x)) };
             for (g, x) in got.0.iter().zip(x) {
                 let want = math::exp(x);
-                assert!(g.to_bits() == want.to_bits() || ulps(*g, want) <= 1, "exp({x}) = {g}, libm {want}");
+                assert!(
+                    g.to_bits() == want.to_bits() || ulps(*g, want) <= 1,
+                    "exp({x}) = {g}, libm {want}"
+                );
             }
         }
         let nan_mixed = exp::<4, true>(F([f64::NAN, 1.0, f64::NAN, -1.0]));
