@@ -59,16 +59,17 @@ impl<const L: usize> LanePower<L> {
         if p.iter().all(|&x| x == p[0]) { LanePower::Uniform(p[0]) } else { LanePower::Mixed(p) }
     }
 
-    /// `x^ν` per lane for `x ≥ 0`; the products of `x` and `√x` of [`Power::of`].
+    /// `x^ν` per lane for `x ≥ 0`: the products of `x` and `√x` of [`Power::of`], the
+    /// vector [`lanes::powf`] for a uniform general exponent, `powf` per lane when mixed.
     #[inline(always)]
-    fn of(&self, x: F<L>) -> F<L> {
+    fn of<const FMA: bool>(&self, x: F<L>) -> F<L> {
         match *self {
             LanePower::Uniform(Power::One) => x,
             LanePower::Uniform(Power::ThreeHalves) => x * x.sqrt(),
             LanePower::Uniform(Power::Two) => x * x,
             LanePower::Uniform(Power::FiveHalves) => x * x * x.sqrt(),
             LanePower::Uniform(Power::Three) => x * x * x,
-            LanePower::Uniform(p @ Power::General(_)) => x.map(|x| p.of(x)),
+            LanePower::Uniform(Power::General(nu)) => lanes::powf::<L, FMA>(x, F::splat(nu)),
             LanePower::Mixed(p) => F(core::array::from_fn(|i| p[i].of(x.0[i]))),
         }
     }
@@ -189,16 +190,17 @@ fn balance<const L: usize, const FMA: bool>(m: &LaneMuscle<L>, x: &LaneInput<L>)
     let stretch = x.l_ce * m.inv_l_ce_opt - 1.0;
     let descending = x.l_ce.ge(m.l_ce_opt);
     let power = descending.select(
-        m.pow_ce_des.of((stretch * m.inv_w_des).abs()),
-        m.pow_ce_asc.of((stretch * m.inv_w_asc).abs()),
+        m.pow_ce_des.of::<FMA>((stretch * m.inv_w_des).abs()),
+        m.pow_ce_asc.of::<FMA>((stretch * m.inv_w_asc).abs()),
     );
     let f_isom = lanes::exp::<L, FMA>(-power);
     // Eq. 12: F_PEE = K_PEE (l_CE − l_PEE,0)^ν_PEE, zero while slack.
     let pee_stretch = x.l_ce - m.l_pee0;
-    let f_pee = pee_stretch.lt(zero).select(zero, m.k_pee * m.pow_pee.of(pee_stretch.max(zero)));
+    let f_pee =
+        pee_stretch.lt(zero).select(zero, m.k_pee * m.pow_pee.of::<FMA>(pee_stretch.max(zero)));
     // Eq. 14: F_SEE over its three regions.
     let l_see = (x.l_mtc - x.l_ce).abs();
-    let nonlinear = m.k_see_nl * m.pow_see.of((l_see - m.l_see0).max(zero));
+    let nonlinear = m.k_see_nl * m.pow_see.of::<FMA>((l_see - m.l_see0).max(zero));
     let linear = m.delta_f_see0 + m.k_see_l * (l_see - m.l_see_nll);
     let f_see = l_see.le(m.l_see0).select(zero, l_see.lt(m.l_see_nll).select(nonlinear, linear));
     // ForceBalance::new.
@@ -338,4 +340,47 @@ pub(crate) fn evaluate<const L: usize, const FMA: bool>(
 #[inline(always)]
 fn or<const L: usize>(a: [u8; L], b: [u8; L]) -> [u8; L] {
     core::array::from_fn(|i| a[i] | b[i])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contraction::{Branch, MtcInput};
+    use crate::params::MuscleParams;
+
+    /// The kernel itself (not the scalar fallback of the chunk loop) accepts valid states
+    /// and agrees with the scalar path, on both branches and limbs.
+    #[test]
+    fn kernel_evaluates_valid_chunks_without_falling_back() {
+        let m = MuscleParams::flexor_2014().validate().unwrap();
+        let lm = LaneMuscle::<4>::gather(|_| &m);
+        let l_ce = [0.07, 0.085, 0.1, 0.11];
+        let x = LaneInput {
+            l_ce: F(l_ce),
+            l_mtc: F(l_ce.map(|l| l + 0.175)),
+            dot_l_mtc: F([-0.5, 0.4, -0.1, 0.8]),
+            q: F([0.3, 0.9, 0.05, 1.0]),
+        };
+        for variant in ModelVariant::ALL {
+            let fused = evaluate::<4, true>(&lm, variant, &x, true).expect("valid chunk");
+            let plain = evaluate::<4, false>(&lm, variant, &x, true).expect("valid chunk");
+            for (i, o) in [fused, plain].iter().flat_map(|o| (0..4).map(move |i| (i, o))) {
+                let input = MtcInput {
+                    l_ce: l_ce[i],
+                    l_mtc: x.l_mtc.0[i],
+                    dot_l_mtc: x.dot_l_mtc.0[i],
+                    q: x.q.0[i],
+                };
+                let s = m.evaluate(variant, &input).unwrap();
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-13 * b.abs().max(1e-1);
+                assert!(close(o.f_mtc.0[i], s.f_mtc) && close(o.dot_l_ce.0[i], s.dot_l_ce), "{i}");
+                assert!(close(o.f_isom.0[i], s.f_isom) && close(o.f_ce.0[i], s.f_ce), "{i}");
+                assert_eq!(o.eccentric.0[i], s.branch == Branch::Eccentric);
+                assert_eq!(o.flags[i], s.flags.bits());
+            }
+        }
+        // An invalid lane makes the kernel decline the chunk.
+        let bad = LaneInput { q: F([0.3, 2.0, 0.05, 1.0]), ..x };
+        assert!(evaluate::<4, true>(&lm, ModelVariant::Haeufle2014, &bad, false).is_none());
+    }
 }

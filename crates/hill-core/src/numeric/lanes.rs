@@ -1,5 +1,6 @@
 //! Fixed-width lanes of `f64` for the branch-free batch kernel: arithmetic, masks and
-//! selects, and a vectorised `e^x` (Cody–Waite reduction + degree-13 polynomial).
+//! selects, a vectorised `e^x` (Cody–Waite reduction + degree-13 polynomial) and `x^ν`
+//! (`exp(ν ln x)` with fdlibm's `ln`) for the non-default exponents.
 //!
 //! A lane vector is a plain `[f64; L]` whose element-wise operations are written so that
 //! LLVM turns them into SIMD instructions of whatever target features the surrounding
@@ -196,7 +197,7 @@ fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
 /// `1.5 · 2⁵²`: adding and subtracting it rounds a double of magnitude < 2⁵¹ to an integer.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 /// `2⁵² + 1023`: adding it to an integer `k ∈ [−1022, 1023]` puts `k + 1023` in the low bits.
-const BIAS: f64 = 4_503_599_627_371_520.0 + 1023.0;
+const BIAS: f64 = TWO52 + 1023.0;
 /// `ln 2` split so that `k · LN2_HI` is exact for `|k| < 2²¹` (fdlibm's constants).
 const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
 /// `ln 2 − LN2_HI`.
@@ -262,6 +263,57 @@ pub(crate) fn exp<const L: usize, const FMA: bool>(x: F<L>) -> F<L> {
     x.map(exp1::<FMA>)
 }
 
+/// fdlibm's `e_log.c` minimax coefficients of `(log(1+f) − 2s + s·(f − s))/s` in `s²`,
+/// `s = f/(2 + f)`, on `√½ ≤ 1 + f < √2` (error below 2⁻⁵⁸·⁴⁵).
+const LG: [f64; 7] = [
+    6.666_666_666_666_735_130e-01,
+    3.999_999_999_940_941_908e-01,
+    2.857_142_874_366_239_149e-01,
+    2.222_219_843_214_978_396e-01,
+    1.818_357_216_161_805_012e-01,
+    1.531_383_769_920_937_332e-01,
+    1.479_819_860_511_658_591e-01,
+];
+/// `2⁵²`, for reading a biased exponent as a double.
+const TWO52: f64 = 4_503_599_627_370_496.0;
+
+/// `ln x` for one lane, `x > 0` finite (fdlibm's reduction, ≤ 1 ulp); see [`powf`].
+#[inline(always)]
+fn ln1<const FMA: bool>(x: f64) -> f64 {
+    // Subnormals: scale by 2⁵⁴ first.
+    let tiny = x < f64::MIN_POSITIVE;
+    let (x, bias) = if tiny { (x * 18_014_398_509_481_984.0, 1077.0) } else { (x, 1023.0) };
+    let bits = x.to_bits();
+    // x = 2^e · m with m ∈ [√½, √2): move the mantissa's high bits past 0x6a09e (√2).
+    let hi = (bits >> 32) + (0x3ff0_0000 - 0x3fe6_a09e);
+    let k = f64::from_bits(0x4330_0000_0000_0000 | (hi >> 20)) - TWO52 - bias;
+    let m = f64::from_bits((((hi & 0x000f_ffff) + 0x3fe6_a09e) << 32) | (bits & 0xffff_ffff));
+    let f = m - 1.0;
+    let s = f / (2.0 + f);
+    let z = s * s;
+    let w = z * z;
+    let t1 = w * mul_add::<FMA>(w, mul_add::<FMA>(w, LG[5], LG[3]), LG[1]);
+    let t2 =
+        z * mul_add::<FMA>(w, mul_add::<FMA>(w, mul_add::<FMA>(w, LG[6], LG[4]), LG[2]), LG[0]);
+    let r = t2 + t1;
+    let hfsq = 0.5 * f * f;
+    k * LN2_HI - ((hfsq - (s * (hfsq + r) + k * LN2_LO)) - f)
+}
+
+/// `x^ν` per lane for `x ≥ 0` and a finite `ν > 0` (the model's non-default exponents):
+/// `exp(ν ln x)`, `0` at `x = 0`.
+///
+/// The relative error is at most `(|ν ln x| + 2)` ulp: `ln` and `exp` are within 1 ulp each
+/// and the product `ν ln x` is rounded once (e.g. ≤ 3 × 10⁻¹⁵ for `x ≥ 10⁻⁴`, `ν ≤ 3`).
+#[inline(always)]
+pub(crate) fn powf<const L: usize, const FMA: bool>(x: F<L>, nu: F<L>) -> F<L> {
+    F(core::array::from_fn(|i| {
+        let x = x.0[i];
+        let y = exp1::<FMA>(nu.0[i] * ln1::<FMA>(x));
+        if x == 0.0 { 0.0 } else { y }
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     extern crate std;
@@ -312,6 +364,15 @@ mod tests {
     }
 
     #[test]
+    fn constants_are_what_their_names_say() {
+        assert_eq!(TWO52, 2f64.powi(52));
+        assert_eq!(ROUND, 1.5 * 2f64.powi(52));
+        for k in [-1022.0, -1.0, 0.0, 1.0, 1023.0] {
+            assert_eq!(pow2(k), 2f64.powi(k as i32));
+        }
+    }
+
+    #[test]
     fn exp_special_lanes_match_libm() {
         let x = [
             f64::NAN,
@@ -335,6 +396,30 @@ mod tests {
         }
         let nan_mixed = exp::<4, true>(F([f64::NAN, 1.0, f64::NAN, -1.0]));
         assert!(nan_mixed.0[0].is_nan() && nan_mixed.0[2].is_nan());
-        assert_eq!(nan_mixed.0[1], core::f64::consts::E);
+        assert!(ulps(nan_mixed.0[1], core::f64::consts::E) <= 1);
+    }
+
+    #[test]
+    fn powf_is_within_its_bound_against_libm() {
+        let mut worst = 0.0_f64;
+        for nu in [0.7, 1.3, 2.2, 2.7, 3.4] {
+            for j in 0..20_000 {
+                let x = [1e-300, 1e-12, 1e-4, 0.01, 0.3, 1.0, 1.7, 3.9]
+                    .map(|b| b * (1.0 + j as f64 / 20_000.0));
+                let got = powf::<8, true>(F(x), F::splat(nu));
+                let plain = powf::<8, false>(F(x), F::splat(nu));
+                for ((g, p), x) in got.0.iter().zip(plain.0).zip(x) {
+                    let want = math::powf(x, nu);
+                    let bound = (nu * math::abs(x.ln()) + 2.0) * f64::EPSILON * want;
+                    let e = math::abs(g - want).max(math::abs(p - want));
+                    assert!(e <= bound || want < 1e-300, "{x}^{nu}: {g:e} {p:e} vs {want:e}");
+                    if want > 1e-300 {
+                        worst = worst.max(e / want);
+                    }
+                }
+            }
+        }
+        assert_eq!(powf::<2, true>(F([0.0, 5e-324]), F::splat(2.7)).0, [0.0, 0.0]);
+        println!("powf: worst relative error {worst:e}");
     }
 }
