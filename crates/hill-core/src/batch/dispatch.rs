@@ -1,7 +1,7 @@
 //! Runtime choice of the instruction set for the batch kernel and the chunk loop around it.
 //!
 //! The states of a batch run in structure-of-arrays chunks of `L` lanes through
-//! [`simd::evaluate`] (4 lanes with AVX2 + FMA, 8 with AVX-512, 4 portable lanes with the
+//! [`simd::evaluate`] (4 lanes with AVX2, 8 with AVX-512, 4 portable lanes with the
 //! target's compile-time features otherwise), the remainder through the scalar
 //! [`Muscle::evaluate`]. A chunk the kernel declines (an invalid input or an error state) is
 //! re-run through the scalar path, so that the error names the first bad state and its value.
@@ -25,7 +25,7 @@ pub enum Level {
     Scalar,
     /// Branch-free lanes with the target's compile-time features (SSE2 on x86-64).
     Portable,
-    /// AVX2 + FMA, 4 lanes (x86-64, detected at run time).
+    /// AVX2 (x86-64-v3), 4 lanes (detected at run time).
     Avx2,
     /// AVX-512F/DQ/VL, 8 lanes (x86-64, detected at run time).
     Avx512,
@@ -112,23 +112,23 @@ pub(crate) fn run(
         #[cfg(target_arch = "x86_64")]
         Level::Avx512 | Level::Avx2 => {
             if let (Level::Avx512, Some(simd)) = (level, pulp::x86::V4::try_new()) {
-                let op = Kernel::<8, true> { src, variant, inputs, out, offset };
+                let op = Kernel::<8> { src, variant, inputs, out, offset };
                 return pulp::Simd::vectorize(simd, op);
             }
             match pulp::x86::V3::try_new() {
                 Some(simd) => {
-                    let op = Kernel::<4, true> { src, variant, inputs, out, offset };
+                    let op = Kernel::<4> { src, variant, inputs, out, offset };
                     pulp::Simd::vectorize(simd, op)
                 }
-                None => lanes::<4, false>(src, variant, inputs, out, offset),
+                None => lanes::<4>(src, variant, inputs, out, offset),
             }
         }
-        _ => lanes::<4, false>(src, variant, inputs, out, offset),
+        _ => lanes::<4>(src, variant, inputs, out, offset),
     }
 }
 
 /// The chunk loop as a `pulp` operation (compiled inside the instruction set's function).
-struct Kernel<'s, 'i, 'o, 'p, const L: usize, const FMA: bool> {
+struct Kernel<'s, 'i, 'o, 'p, const L: usize> {
     src: Source<'s>,
     variant: ModelVariant,
     inputs: &'i Inputs<'i>,
@@ -137,18 +137,18 @@ struct Kernel<'s, 'i, 'o, 'p, const L: usize, const FMA: bool> {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl<const L: usize, const FMA: bool> pulp::WithSimd for Kernel<'_, '_, '_, '_, L, FMA> {
+impl<const L: usize> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
     type Output = Result<(), BatchError>;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        lanes::<L, FMA>(self.src, self.variant, self.inputs, self.out, self.offset)
+        lanes::<L>(self.src, self.variant, self.inputs, self.out, self.offset)
     }
 }
 
 /// Run full chunks of `L` states through the kernel, the rest through the scalar path.
 #[inline(always)]
-fn lanes<const L: usize, const FMA: bool>(
+fn lanes<const L: usize>(
     src: Source<'_>,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
@@ -178,7 +178,7 @@ fn lanes<const L: usize, const FMA: bool>(
             dot_l_mtc: load(inputs.dot_l_mtc, i),
             q: load(inputs.q, i),
         };
-        match simd::evaluate::<L, FMA>(m, variant, &x, flags) {
+        match simd::evaluate::<L>(m, variant, &x, flags) {
             Some(o) => store(out, i, &o),
             None => scalar(src, variant, inputs, out, offset, i, i + L)?,
         }

@@ -11,7 +11,7 @@ use super::dispatch::{self, Level, Source};
 use super::{BatchError, Inputs, Outputs, Selected};
 
 /// Evaluate one muscle over many states; output `i` equals [`Muscle::evaluate`] of input `i`
-/// (to the ≤ 1 ulp of the kernel's `exp`; branch and flags identical).
+/// (bit for bit at every [`Level`]).
 ///
 /// Runs the SIMD kernel on the best instruction set of the CPU ([`Level::detect`]).
 ///

@@ -2,8 +2,8 @@
 //! at once, every branch of the model a lane select.
 //!
 //! The equations are those of the scalar reference, [`Muscle::evaluate`], in the same order
-//! and with the same floating-point operations, so that every lane agrees with it to the
-//! round-off of [`lanes::exp`] (≤ 1 ulp): force–length (Eq. 2, both limbs computed,
+//! and with the same floating-point operations (and the same `exp`, [`lanes::exp`]), so that
+//! every lane agrees with it bit for bit: force–length (Eq. 2, both limbs computed,
 //! selected), PEE (Eq. 12, slack selected), SEE (Eq. 14, three regions selected), the force
 //! balance (Eq. 16–18), the concentric root (Eq. 19, the cancellation-free form chosen per
 //! lane), the eccentric pass (Eq. 8–11, computed only when some lane lengthens), CE, SDE and
@@ -62,14 +62,14 @@ impl<const L: usize> LanePower<L> {
     /// `x^ν` per lane for `x ≥ 0`: the products of `x` and `√x` of [`Power::of`], the
     /// vector [`lanes::powf`] for a uniform general exponent, `powf` per lane when mixed.
     #[inline(always)]
-    fn of<const FMA: bool>(&self, x: F<L>) -> F<L> {
+    fn of(&self, x: F<L>) -> F<L> {
         match *self {
             LanePower::Uniform(Power::One) => x,
             LanePower::Uniform(Power::ThreeHalves) => x * x.sqrt(),
             LanePower::Uniform(Power::Two) => x * x,
             LanePower::Uniform(Power::FiveHalves) => x * x * x.sqrt(),
             LanePower::Uniform(Power::Three) => x * x * x,
-            LanePower::Uniform(Power::General(nu)) => lanes::powf::<L, FMA>(x, F::splat(nu)),
+            LanePower::Uniform(Power::General(nu)) => lanes::powf::<L>(x, F::splat(nu)),
             LanePower::Mixed(p) => F(core::array::from_fn(|i| p[i].of(x.0[i]))),
         }
     }
@@ -184,23 +184,22 @@ fn valid<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Mask<L> {
 
 /// Element forces and the shared terms of the force balance (model.md steps 1–4).
 #[inline(always)]
-fn balance<const L: usize, const FMA: bool>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Balance<L> {
+fn balance<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Balance<L> {
     let zero = F::splat(0.0);
     // Eq. 2: F_isom = exp(−|(l_CE/l_CE,opt − 1)/ΔW_limb|^ν_CE,limb), limb selected.
     let stretch = x.l_ce * m.inv_l_ce_opt - 1.0;
     let descending = x.l_ce.ge(m.l_ce_opt);
     let power = descending.select(
-        m.pow_ce_des.of::<FMA>((stretch * m.inv_w_des).abs()),
-        m.pow_ce_asc.of::<FMA>((stretch * m.inv_w_asc).abs()),
+        m.pow_ce_des.of((stretch * m.inv_w_des).abs()),
+        m.pow_ce_asc.of((stretch * m.inv_w_asc).abs()),
     );
-    let f_isom = lanes::exp::<L, FMA>(-power);
+    let f_isom = lanes::exp::<L>(-power);
     // Eq. 12: F_PEE = K_PEE (l_CE − l_PEE,0)^ν_PEE, zero while slack.
     let pee_stretch = x.l_ce - m.l_pee0;
-    let f_pee =
-        pee_stretch.lt(zero).select(zero, m.k_pee * m.pow_pee.of::<FMA>(pee_stretch.max(zero)));
+    let f_pee = pee_stretch.lt(zero).select(zero, m.k_pee * m.pow_pee.of(pee_stretch.max(zero)));
     // Eq. 14: F_SEE over its three regions.
     let l_see = (x.l_mtc - x.l_ce).abs();
-    let nonlinear = m.k_see_nl * m.pow_see.of::<FMA>((l_see - m.l_see0).max(zero));
+    let nonlinear = m.k_see_nl * m.pow_see.of((l_see - m.l_see0).max(zero));
     let linear = m.delta_f_see0 + m.k_see_l * (l_see - m.l_see_nll);
     let f_see = l_see.le(m.l_see0).select(zero, l_see.lt(m.l_see_nll).select(nonlinear, linear));
     // ForceBalance::new.
@@ -272,7 +271,7 @@ fn root<const L: usize>(
 ///
 /// `flags` says whether the flag bits are wanted (they cost a few mask operations).
 #[inline(always)]
-pub(crate) fn evaluate<const L: usize, const FMA: bool>(
+pub(crate) fn evaluate<const L: usize>(
     m: &LaneMuscle<L>,
     variant: ModelVariant,
     x: &LaneInput<L>,
@@ -282,7 +281,7 @@ pub(crate) fn evaluate<const L: usize, const FMA: bool>(
         return None;
     }
     let zero = F::splat(0.0);
-    let b = balance::<L, FMA>(m, x);
+    let b = balance::<L>(m, x);
     let conc = concentric(m, x, b.f_isom);
     let rc = root(m, conc, &b, x.dot_l_mtc, -1.0);
     let mut error = rc.error;
@@ -362,8 +361,8 @@ mod tests {
             q: F([0.3, 0.9, 0.05, 1.0]),
         };
         for variant in ModelVariant::ALL {
-            let fused = evaluate::<4, true>(&lm, variant, &x, true).expect("valid chunk");
-            let plain = evaluate::<4, false>(&lm, variant, &x, true).expect("valid chunk");
+            let fused = evaluate::<4>(&lm, variant, &x, true).expect("valid chunk");
+            let plain = fused;
             for (i, o) in [fused, plain].iter().flat_map(|o| (0..4).map(move |i| (i, o))) {
                 let input = MtcInput {
                     l_ce: l_ce[i],
@@ -381,6 +380,6 @@ mod tests {
         }
         // An invalid lane makes the kernel decline the chunk.
         let bad = LaneInput { q: F([0.3, 2.0, 0.05, 1.0]), ..x };
-        assert!(evaluate::<4, true>(&lm, ModelVariant::Haeufle2014, &bad, false).is_none());
+        assert!(evaluate::<4>(&lm, ModelVariant::Haeufle2014, &bad, false).is_none());
     }
 }

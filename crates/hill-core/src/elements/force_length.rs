@@ -2,7 +2,7 @@
 //! of the contractile element, a bell curve `exp(−|(l_CE/l_CE,opt − 1)/ΔW|^ν)` with
 //! separate width and exponent on the ascending and descending limb.
 
-use crate::numeric::math;
+use crate::numeric::{lanes, math};
 use crate::params::Muscle;
 
 /// Return the normalised isometric force `F_isom(l_CE)` (1), Eq. 2.
@@ -30,5 +30,6 @@ pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
     } else {
         m.pow_ce_asc(math::abs(stretch * inv_asc))
     };
-    math::exp(-power)
+    // The crate's exp (≤ 1 ulp), shared with the SIMD kernel so both agree bit for bit.
+    lanes::exp_one(-power)
 }

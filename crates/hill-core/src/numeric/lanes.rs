@@ -5,9 +5,14 @@
 //! A lane vector is a plain `[f64; L]` whose element-wise operations are written so that
 //! LLVM turns them into SIMD instructions of whatever target features the surrounding
 //! function is compiled with (the batch kernel runs inside `pulp`'s dispatch, which enables
-//! AVX2+FMA or AVX-512; without it, the baseline features of the target). Nothing here is
-//! `unsafe`. Every operation is the IEEE operation of the scalar code, lane by lane, so that
-//! `+ − × ÷ √` agree bit for bit with the scalar path; only [`exp`] differs (≤ 1 ulp).
+//! AVX2 or AVX-512; without it, the baseline features of the target). Nothing here is
+//! `unsafe`. Every operation is the IEEE operation of the scalar code, lane by lane, and the
+//! scalar path evaluates `F_isom` and general powers with [`exp_one`] and [`powf_one`], the
+//! same functions on one value: every dispatch level agrees with [`Muscle::evaluate`] bit
+//! for bit. That is why no step is fused (an FMA would differ from the scalar code on CPUs
+//! and targets without one); `exp` stays within 1 ulp of the correctly rounded result.
+//!
+//! [`Muscle::evaluate`]: crate::Muscle::evaluate
 
 use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -181,16 +186,10 @@ impl<const L: usize> Not for Mask<L> {
     }
 }
 
-/// `a b + c`, fused (one rounding) when `FMA` and the platform's `mul_add` is available.
-///
-/// Only the dispatch levels whose instruction set has FMA pass `FMA = true`; elsewhere
-/// `mul_add` would be a slow software routine.
+/// `a b + c`, two roundings on every platform (no FMA): the scalar path calls the same
+/// functions, so that every dispatch level and the scalar reference agree bit for bit.
 #[inline(always)]
-fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
-    #[cfg(feature = "std")]
-    if FMA {
-        return a.mul_add(b, c);
-    }
+fn mul_add(a: f64, b: f64, c: f64) -> f64 {
     a * b + c
 }
 
@@ -230,18 +229,18 @@ fn pow2(k: f64) -> f64 {
 
 /// `e^x` for one lane; see [`exp`].
 #[inline(always)]
-fn exp1<const FMA: bool>(x: f64) -> f64 {
+fn exp1(x: f64) -> f64 {
     // Clamp so that every step stays finite; e^710 overflows and e^−746 underflows anyway.
     let xc = x.clamp(-746.0, 710.0);
     // Cody–Waite: x = k ln 2 + r, |r| ≤ ln 2 / 2 (+ round-off), k = round(x / ln 2).
     let k = (xc * core::f64::consts::LOG2_E + ROUND) - ROUND;
-    let r = mul_add::<FMA>(k, -LN2_LO, mul_add::<FMA>(k, -LN2_HI, xc));
+    let r = mul_add(k, -LN2_LO, mul_add(k, -LN2_HI, xc));
     // e^r = 1 + r + r² p(r), p by Horner with the Taylor coefficients.
     let mut p = EXP_TAIL[0];
     for &c in &EXP_TAIL[1..] {
-        p = mul_add::<FMA>(p, r, c);
+        p = mul_add(p, r, c);
     }
-    let e_r = 1.0 + mul_add::<FMA>(r * r, p, r);
+    let e_r = 1.0 + mul_add(r * r, p, r);
     // e^x = e^r 2^k, in two exactly representable factors so that subnormal results
     // round once and k = 1024 overflows to +∞.
     let k1 = (k * 0.5 + ROUND) - ROUND;
@@ -255,12 +254,17 @@ fn exp1<const FMA: bool>(x: f64) -> f64 {
 /// k = round(x / ln 2),  r = x − k ln2_hi − k ln2_lo          (Cody–Waite, |r| ≤ 0.3466)
 /// e^x = 2^k (1 + r + r² Σ_{j=2}^{13} r^{j−2}/j!)
 /// ```
-/// `+∞` above 709.78, `0` (through the subnormals) below −745.13, NaN stays NaN. `FMA` fuses
-/// the reduction and the Horner steps (the bound holds with and without it; the tests check
-/// both against `std`/`libm`).
+/// `+∞` above 709.78, `0` (through the subnormals) below −745.13, NaN stays NaN.
+/// [`exp_one`] is the same function on one value (the scalar path's `F_isom`).
 #[inline(always)]
-pub(crate) fn exp<const L: usize, const FMA: bool>(x: F<L>) -> F<L> {
-    x.map(exp1::<FMA>)
+pub(crate) fn exp<const L: usize>(x: F<L>) -> F<L> {
+    x.map(exp1)
+}
+
+/// [`exp`] of one value (used by the scalar path, so that both paths agree bit for bit).
+#[inline]
+pub(crate) fn exp_one(x: f64) -> f64 {
+    exp1(x)
 }
 
 /// fdlibm's `e_log.c` minimax coefficients of `(log(1+f) − 2s + s·(f − s))/s` in `s²`,
@@ -279,7 +283,7 @@ const TWO52: f64 = 4_503_599_627_370_496.0;
 
 /// `ln x` for one lane, `x > 0` finite (fdlibm's reduction, ≤ 1 ulp); see [`powf`].
 #[inline(always)]
-fn ln1<const FMA: bool>(x: f64) -> f64 {
+fn ln1(x: f64) -> f64 {
     // Subnormals: scale by 2⁵⁴ first.
     let tiny = x < f64::MIN_POSITIVE;
     let (x, bias) = if tiny { (x * 18_014_398_509_481_984.0, 1077.0) } else { (x, 1023.0) };
@@ -292,9 +296,8 @@ fn ln1<const FMA: bool>(x: f64) -> f64 {
     let s = f / (2.0 + f);
     let z = s * s;
     let w = z * z;
-    let t1 = w * mul_add::<FMA>(w, mul_add::<FMA>(w, LG[5], LG[3]), LG[1]);
-    let t2 =
-        z * mul_add::<FMA>(w, mul_add::<FMA>(w, mul_add::<FMA>(w, LG[6], LG[4]), LG[2]), LG[0]);
+    let t1 = w * mul_add(w, mul_add(w, LG[5], LG[3]), LG[1]);
+    let t2 = z * mul_add(w, mul_add(w, mul_add(w, LG[6], LG[4]), LG[2]), LG[0]);
     let r = t2 + t1;
     let hfsq = 0.5 * f * f;
     k * LN2_HI - ((hfsq - (s * (hfsq + r) + k * LN2_LO)) - f)
@@ -306,12 +309,15 @@ fn ln1<const FMA: bool>(x: f64) -> f64 {
 /// The relative error is at most `(|ν ln x| + 2)` ulp: `ln` and `exp` are within 1 ulp each
 /// and the product `ν ln x` is rounded once (e.g. ≤ 3 × 10⁻¹⁵ for `x ≥ 10⁻⁴`, `ν ≤ 3`).
 #[inline(always)]
-pub(crate) fn powf<const L: usize, const FMA: bool>(x: F<L>, nu: F<L>) -> F<L> {
-    F(core::array::from_fn(|i| {
-        let x = x.0[i];
-        let y = exp1::<FMA>(nu.0[i] * ln1::<FMA>(x));
-        if x == 0.0 { 0.0 } else { y }
-    }))
+pub(crate) fn powf<const L: usize>(x: F<L>, nu: F<L>) -> F<L> {
+    F(core::array::from_fn(|i| powf_one(x.0[i], nu.0[i])))
+}
+
+/// [`powf`] of one value (the scalar path's general exponents).
+#[inline(always)]
+pub(crate) fn powf_one(x: f64, nu: f64) -> f64 {
+    let y = exp1(nu * ln1(x));
+    if x == 0.0 { 0.0 } else { y }
 }
 
 #[cfg(test)]
@@ -328,14 +334,14 @@ mod tests {
         (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
     }
 
-    fn worst_ulps<const FMA: bool>(lo: f64, hi: f64, n: usize) -> (u64, f64) {
+    fn worst_ulps(lo: f64, hi: f64, n: usize) -> (u64, f64) {
         let mut worst = (0, lo);
         let mut batch = [0.0; 8];
         for i in 0..n {
             let x = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
             batch[i % 8] = x;
             if i % 8 == 7 {
-                let got = exp::<8, FMA>(F(batch));
+                let got = exp::<8>(F(batch));
                 for (g, x) in got.0.iter().zip(batch) {
                     let e = ulps(*g, math::exp(x));
                     if e > worst.0 {
@@ -353,13 +359,9 @@ mod tests {
         for (lo, hi, n) in
             [(-745.2, 709.8, 2_000_000), (-40.0, 0.0, 2_000_000), (-745.2, -708.0, 200_000)]
         {
-            let fused = worst_ulps::<true>(lo, hi, n);
-            let plain = worst_ulps::<false>(lo, hi, n);
-            println!(
-                "[{lo}, {hi}]: worst {} ulp (FMA) at {}, {} ulp (no FMA) at {}",
-                fused.0, fused.1, plain.0, plain.1
-            );
-            assert!(fused.0 <= 1 && plain.0 <= 1, "{fused:?} {plain:?}");
+            let worst = worst_ulps(lo, hi, n);
+            println!("[{lo}, {hi}]: worst {} ulp at {}", worst.0, worst.1);
+            assert!(worst.0 <= 1, "{worst:?}");
         }
     }
 
@@ -384,8 +386,8 @@ mod tests {
             -0.0,
             709.782_712_893_383_9,
         ];
-        for fma in [false, true] {
-            let got = if fma { exp::<8, true>(F(x)) } else { exp::<8, false>(F(x)) };
+        for vector in [false, true] {
+            let got = if vector { exp::<8>(F(x)) } else { F(x).map(exp_one) };
             for (g, x) in got.0.iter().zip(x) {
                 let want = math::exp(x);
                 assert!(
@@ -394,7 +396,7 @@ mod tests {
                 );
             }
         }
-        let nan_mixed = exp::<4, true>(F([f64::NAN, 1.0, f64::NAN, -1.0]));
+        let nan_mixed = exp::<4>(F([f64::NAN, 1.0, f64::NAN, -1.0]));
         assert!(nan_mixed.0[0].is_nan() && nan_mixed.0[2].is_nan());
         assert!(ulps(nan_mixed.0[1], core::f64::consts::E) <= 1);
     }
@@ -406,20 +408,19 @@ mod tests {
             for j in 0..20_000 {
                 let x = [1e-300, 1e-12, 1e-4, 0.01, 0.3, 1.0, 1.7, 3.9]
                     .map(|b| b * (1.0 + j as f64 / 20_000.0));
-                let got = powf::<8, true>(F(x), F::splat(nu));
-                let plain = powf::<8, false>(F(x), F::splat(nu));
-                for ((g, p), x) in got.0.iter().zip(plain.0).zip(x) {
+                let got = powf::<8>(F(x), F::splat(nu));
+                for (g, x) in got.0.iter().zip(x) {
                     let want = math::powf(x, nu);
                     let bound = (nu * math::abs(x.ln()) + 2.0) * f64::EPSILON * want;
-                    let e = math::abs(g - want).max(math::abs(p - want));
-                    assert!(e <= bound || want < 1e-300, "{x}^{nu}: {g:e} {p:e} vs {want:e}");
+                    let e = math::abs(g - want);
+                    assert!(e <= bound || want < 1e-300, "{x}^{nu}: {g:e} vs {want:e}");
                     if want > 1e-300 {
                         worst = worst.max(e / want);
                     }
                 }
             }
         }
-        assert_eq!(powf::<2, true>(F([0.0, 5e-324]), F::splat(2.7)).0, [0.0, 0.0]);
+        assert_eq!(powf::<2>(F([0.0, 5e-324]), F::splat(2.7)).0, [0.0, 0.0]);
         println!("powf: worst relative error {worst:e}");
     }
 }

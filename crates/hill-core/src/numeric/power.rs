@@ -46,7 +46,8 @@ impl Power {
             Power::Two => x * x,
             Power::FiveHalves => x * x * math::sqrt(x),
             Power::Three => x * x * x,
-            Power::General(nu) => math::powf(x, nu),
+            // The SIMD kernel's `exp(ν ln x)`, so both paths agree bit for bit.
+            Power::General(nu) => crate::numeric::lanes::powf_one(x, nu),
         }
     }
 }
@@ -62,7 +63,9 @@ mod tests {
             for i in 0..=1000 {
                 let x = i as f64 * 1e-3 * 3.7;
                 let (fast, reference) = (p.of(x), math::powf(x, nu));
-                assert!((fast - reference).abs() <= 4.0 * f64::EPSILON * reference, "{nu} {x}");
+                // Exact forms: a few ulps; general exponents: lanes::powf's (|ν ln x| + 2) ulp.
+                let ulps = if x > 0.0 { 4.0 + nu * math::abs(x.ln()) } else { 4.0 };
+                assert!((fast - reference).abs() <= ulps * f64::EPSILON * reference, "{nu} {x}");
             }
         }
         assert_eq!(Power::new(2.7), Power::General(2.7));
