@@ -197,9 +197,11 @@ fn mul_add(a: f64, b: f64, c: f64) -> f64 {
 const ROUND: f64 = 6_755_399_441_055_744.0;
 /// `2⁵² + 1023`: adding it to an integer `k ∈ [−1022, 1023]` puts `k + 1023` in the low bits.
 const BIAS: f64 = TWO52 + 1023.0;
-/// `ln 2` split so that `k · LN2_HI` is exact for `|k| < 2²¹` (fdlibm's constants).
+/// `ln 2` split so that `k · LN2_HI` is exact for `|k| < 2²¹` (fdlibm's constants, digits as published).
+#[allow(clippy::excessive_precision)]
 const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
 /// `ln 2 − LN2_HI`.
+#[allow(clippy::excessive_precision)]
 const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
 
 /// `1/k!` for `k = 13, 12, …, 2`: the Taylor coefficients of `(eʳ − 1 − r)/r²`.
@@ -269,6 +271,7 @@ pub(crate) fn exp_one(x: f64) -> f64 {
 
 /// fdlibm's `e_log.c` minimax coefficients of `(log(1+f) − 2s + s·(f − s))/s` in `s²`,
 /// `s = f/(2 + f)`, on `√½ ≤ 1 + f < √2` (error below 2⁻⁵⁸·⁴⁵).
+#[allow(clippy::excessive_precision)] // digits as published in fdlibm
 const LG: [f64; 7] = [
     6.666_666_666_666_735_130e-01,
     3.999_999_999_940_941_908e-01,
@@ -343,7 +346,7 @@ mod tests {
             if i % 8 == 7 {
                 let got = exp::<8>(F(batch));
                 for (g, x) in got.0.iter().zip(batch) {
-                    let e = ulps(*g, math::exp(x));
+                    let e = ulps(*g, hill_ode::math::exp(x));
                     if e > worst.0 {
                         worst = (e, x);
                     }
@@ -389,7 +392,7 @@ mod tests {
         for vector in [false, true] {
             let got = if vector { exp::<8>(F(x)) } else { F(x).map(exp_one) };
             for (g, x) in got.0.iter().zip(x) {
-                let want = math::exp(x);
+                let want = hill_ode::math::exp(x);
                 assert!(
                     g.to_bits() == want.to_bits() || ulps(*g, want) <= 1,
                     "exp({x}) = {g}, libm {want}"
