@@ -16,26 +16,21 @@ use crate::render::{Json, emit, num};
 const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
 /// The optional muscle column.
 const MUSCLE: &str = "muscle";
-/// The output columns, after the input columns, when `--outputs` is not given.
-const OUTPUTS: [Column; 9] = [
-    Column::FMtc,
-    Column::DotLCe,
-    Column::FSee,
-    Column::FPee,
-    Column::FIsom,
-    Column::FCe,
-    Column::FSde,
-    Column::Branch,
-    Column::Flags,
-];
+/// The output columns, after the input columns, when `--outputs` is not given: the core's
+/// order with `F_MTC` first.
+fn default_outputs() -> Vec<Column> {
+    let mut columns = Column::ALL.to_vec();
+    columns.swap(0, 1);
+    columns
+}
 
 /// Parse `--outputs` (names as the output header prints them, any ASCII case).
 ///
 /// # Errors
 /// [`CliError::Usage`] for an unknown or repeated name, listing the valid ones.
 fn output_columns(names: Option<&[String]>) -> Result<Vec<Column>, CliError> {
-    let Some(names) = names else { return Ok(OUTPUTS.to_vec()) };
-    let valid = || OUTPUTS.map(Column::name).join(", ");
+    let Some(names) = names else { return Ok(default_outputs()) };
+    let valid = || default_outputs().iter().map(|c| c.name()).collect::<Vec<_>>().join(", ");
     let mut columns = Vec::with_capacity(names.len());
     for name in names.iter().map(|n| n.trim()) {
         let c = Column::from_name(name).ok_or_else(|| {
@@ -351,7 +346,7 @@ mod tests {
         v: ModelVariant,
         threads: usize,
     ) -> Result<Table, CliError> {
-        evaluate(text, m, v, threads, &OUTPUTS)
+        evaluate(text, m, v, threads, &default_outputs())
     }
 
     #[test]
