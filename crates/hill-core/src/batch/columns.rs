@@ -5,7 +5,9 @@
 
 use core::fmt;
 
-use crate::contraction::{Branch, MtcInput, MtcOutput};
+use crate::contraction::MtcInput;
+#[cfg(feature = "alloc")]
+use crate::contraction::{Branch, MtcOutput};
 use crate::error::HillError;
 
 /// Input columns of a batch: one entry per state, all of equal length.

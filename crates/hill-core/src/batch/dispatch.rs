@@ -128,6 +128,7 @@ pub(crate) fn run(
 }
 
 /// The chunk loop as a `pulp` operation (compiled inside the instruction set's function).
+#[cfg(target_arch = "x86_64")]
 struct Kernel<'s, 'i, 'o, 'p, const L: usize> {
     src: Source<'s>,
     variant: ModelVariant,
