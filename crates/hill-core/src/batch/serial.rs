@@ -36,7 +36,7 @@ pub fn evaluate(
 /// ```
 /// use hill_core::batch::{self, Inputs, Selected};
 /// use hill_core::{ModelVariant, MuscleParams};
-/// let m = MuscleParams::flexor_2014().validate()?;
+/// let m = MuscleParams::flexor_2014().validate().expect("valid preset");
 /// let (l_ce, l_mtc, dot_l_mtc, q) = ([0.09; 5], [0.27; 5], [0.1; 5], [0.5; 5]);
 /// let (mut dot_l_ce, mut f_mtc) = ([0.0; 5], [0.0; 5]);
 /// let inputs = Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
