@@ -97,7 +97,7 @@ fn arm(c: &mut Criterion) {
         let model = ArmScenario::default().model(variant).unwrap();
         group.bench_function(variant.name(), |b| {
             b.iter(|| {
-                model.simulate(black_box(Tolerances::default()), SampleTimes::Steps, &mut |_| {})
+                model.simulate(black_box(Tolerances::default()), SampleTimes::None, &mut |_| {})
             })
         });
     }

@@ -1,6 +1,6 @@
 //! Conformance with the authors' own code: every row of `tests/data/golden/`.
 
-use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
+use hill_core::{Flags, ModelVariant, MtcInput, Muscle, MuscleParams};
 
 fn golden(name: &str) -> Vec<Vec<f64>> {
     let path = format!("{}/../../tests/data/golden/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -29,10 +29,24 @@ fn every_mtc_row_matches_the_authors_code() {
     assert_eq!(rows.len(), 2000);
     let names = ["F_MTC", "dot_l_CE", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE"];
     let mut worst = 0.0_f64;
+    let mut flagged = [0usize; 2];
     for (i, r) in rows.iter().enumerate() {
         let input = MtcInput { l_ce: r[1], l_mtc: r[2], dot_l_mtc: r[3], q: r[4] };
         let out = muscle(r[0]).evaluate(ModelVariant::Haeufle2014, &input).unwrap();
-        assert!(out.flags.is_empty(), "row {i}: unexpected flags {}", out.flags);
+        // The only flags the golden domain may raise are the physical ones, and exactly
+        // where the authors' own values show them: a negative F_CE or F_MTC, a slack SEE.
+        let (f_mtc, f_ce) = (r[5], r[10]);
+        let l_see0 = muscle(r[0]).params().l_see0;
+        let mut want = Flags::NONE;
+        if f_ce < 0.0 || f_mtc < 0.0 {
+            want |= Flags::NEGATIVE_FORCE;
+        }
+        if (r[2] - r[1]).abs() <= l_see0 {
+            want |= Flags::SEE_SLACK;
+        }
+        assert_eq!(out.flags, want, "row {i}: flags {} vs golden-implied {}", out.flags, want);
+        flagged[0] += usize::from(want.contains(Flags::NEGATIVE_FORCE));
+        flagged[1] += usize::from(want.contains(Flags::SEE_SLACK));
         let got = [out.f_mtc, out.dot_l_ce, out.f_see, out.f_pee, out.f_isom, out.f_ce, out.f_sde];
         for (k, (&g, &w)) in got.iter().zip(&r[5..]).enumerate() {
             let floor = if names[k] == "dot_l_CE" { 1e-12 } else { 1e-9 };
@@ -42,6 +56,8 @@ fn every_mtc_row_matches_the_authors_code() {
         }
     }
     println!("worst relative deviation over 2000 rows: {worst:e}");
+    println!("rows flagged negative_force: {}, see_slack: {}", flagged[0], flagged[1]);
+    assert!(flagged[0] > 0 && flagged[1] > 0, "the golden domain has both kinds of rows");
 }
 
 #[test]

@@ -43,6 +43,8 @@ from ._hill import (
     FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_ROOT_NEGATIVE,
+    FLAG_NEGATIVE_FORCE,
+    FLAG_SEE_SLACK,
     MODELS,
     PAPER,
     SUMMARY_KEYS,
@@ -63,6 +65,8 @@ __all__ = [
     "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "FLAG_NEGATIVE_FORCE",
+    "FLAG_SEE_SLACK",
     "MODELS",
     "PAPER",
     "SUMMARY_KEYS",
@@ -268,9 +272,13 @@ class ArmResult:
             names q, l_mtc (m), lever_arm (m), l_ce (m), dot_l_ce (m/s), f_mtc,
             f_see, f_pee, f_ce, f_sde (N), f_isom (1), branch (uint8: 0
             concentric, 1 eccentric) and flags (uint8, FLAG_* bits).
-        summary: dict with model, t_reach_s (None if never reached),
-            omega_max_deg_s, t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals,
-            steps_accepted, steps_rejected.
+        summary: dict with model, t_reach_s (None if never reached, 0.0 if
+            the arm starts at or past the target), omega_max_deg_s,
+            t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals, steps_accepted,
+            steps_rejected, stage_retries (steps retried at a quarter size after
+            a stage left the muscle model's domain), flexor_flags and
+            extensor_flags (lists of flag names: the union over every muscle
+            evaluation of the integration, Runge-Kutta stages included).
         model: the model name. nfev: right-hand-side evaluations.
         status: 0; message: the solver's message; success: True (failures raise
             IntegrationError instead).
@@ -446,7 +454,9 @@ def sweep_arm(
     Returns:
         A dict of 1-d arrays in input order: one per varied parameter, one per
         summary key of simulate_arm(...).summary (t_reach_s is NaN where the
-        target was never reached; metrics are NaN / -1 where a run failed), and
+        target was never reached; metrics are NaN / -1 where a run failed;
+        flexor_flags / extensor_flags are lists of flag-name lists, empty where
+        a run failed), and
         "error" (the run's error message, "" where it succeeded). Each row equals
         simulate_arm for that run exactly.
 

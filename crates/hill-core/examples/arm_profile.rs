@@ -13,7 +13,7 @@ fn main() {
     let mut evals = 0;
     for _ in 0..n {
         let s =
-            model.simulate(Tolerances::default(), SampleTimes::Steps, &mut |_| {}).expect("runs");
+            model.simulate(Tolerances::default(), SampleTimes::None, &mut |_| {}).expect("runs");
         evals += s.rhs_evals;
     }
     println!("{evals}");

@@ -29,12 +29,18 @@ pub enum HillError {
         /// The allowed range.
         allowed: Allowed,
     },
-    /// Both `C_2` and `C_1` of Eq. 16 vanish: `l̇_CE` is not determined.
+    /// The root of Eq. 16 that Eq. 19 selects is unbounded: `C_2` vanishes (the root
+    /// `(−C_1 ± √D)/(2 C_2)` escapes to infinity), or `C_2` and `C_1` both vanish
+    /// (`l̇_CE` is not determined at all). [`Self::vanished`] says which.
     SingularContraction {
         /// CE length (m).
         l_ce: f64,
         /// MTC length (m).
         l_mtc: f64,
+        /// `C_2` of Eq. 17 (N·s²/m²) at the failing root.
+        c2: f64,
+        /// `C_1` of Eq. 17 (N·s/m) at the failing root.
+        c1: f64,
     },
     /// An output came out non-finite (e.g. `l̇_CE` on the pole `l_CE,opt B` of the
     /// concentric hyperbola in the previous model, or absurd lengths).
@@ -64,6 +70,16 @@ pub enum HillError {
         f_lo: f64,
         /// Force imbalance at `hi` (N).
         f_hi: f64,
+    },
+    /// The initial fixed point of Hatze activation and static equilibrium,
+    /// `q(l_CE) ↔ l_CE(q)`, did not converge (arm-scenario.md, initial state).
+    ActivationNotConverged {
+        /// MTC length (m).
+        l_mtc: f64,
+        /// Iterations spent.
+        iterations: u32,
+        /// The last change of `l_CE` (m).
+        change: f64,
     },
     /// The equilibrium solver hit its iteration cap before converging.
     EquilibriumNotConverged {
@@ -104,6 +120,25 @@ impl HillError {
     }
 }
 
+impl HillError {
+    /// Return whether a shorter integration step may avoid this error: a trial state
+    /// outside the model's domain ([`Self::InvalidInput`]) or a non-finite output at such a
+    /// state ([`Self::NonFiniteOutput`]). Invalid parameters, singular coefficients and
+    /// failed initial-state solves are not: an integrator fails at once on them.
+    pub const fn is_recoverable(&self) -> bool {
+        matches!(self, HillError::InvalidInput { .. } | HillError::NonFiniteOutput { .. })
+    }
+
+    /// For [`Self::SingularContraction`], name what vanished: `"C_2"` or `"C_2 and C_1"`.
+    pub fn vanished(&self) -> Option<&'static str> {
+        match *self {
+            HillError::SingularContraction { c1, .. } if c1 == 0.0 => Some("C_2 and C_1"),
+            HillError::SingularContraction { .. } => Some("C_2"),
+            _ => None,
+        }
+    }
+}
+
 impl fmt::Display for HillError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
@@ -113,10 +148,15 @@ impl fmt::Display for HillError {
             HillError::InvalidInput { name, value, allowed } => {
                 write!(f, "invalid input {name} = {value}: {allowed}")
             }
-            HillError::SingularContraction { l_ce, l_mtc } => write!(
+            HillError::SingularContraction { l_ce, l_mtc, c2, c1 } if c1 == 0.0 => write!(
                 f,
                 "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
-                 C_2 and C_1 of Eq. 16 both vanish"
+                 C_2 = {c2} and C_1 = {c1} of Eq. 16 both vanish, so dot_l_CE is not determined"
+            ),
+            HillError::SingularContraction { l_ce, l_mtc, c2, c1 } => write!(
+                f,
+                "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
+                 C_2 = {c2} of Eq. 16 vanishes (C_1 = {c1}), so the root of Eq. 19 is unbounded"
             ),
             HillError::NonFiniteOutput { name, l_ce, l_mtc, dot_l_mtc, q } => write!(
                 f,
@@ -128,6 +168,11 @@ impl fmt::Display for HillError {
                 "no static equilibrium for l_MTC = {l_mtc} m, q = {q}: force imbalance \
                  {f_lo} N at l_CE = {lo} m and {f_hi} N at l_CE = {hi} m have the same sign \
                  (slack tendon needs l_MTC > l_SEE0)"
+            ),
+            HillError::ActivationNotConverged { l_mtc, iterations, change } => write!(
+                f,
+                "initial state for l_MTC = {l_mtc} m: the Hatze activation / static equilibrium \
+                 fixed point did not converge in {iterations} iterations (last l_CE change {change} m)"
             ),
             HillError::EquilibriumNotConverged { l_mtc, q, iterations, width } => write!(
                 f,

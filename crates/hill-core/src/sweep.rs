@@ -71,7 +71,7 @@ pub fn run_one(
     variant: ModelVariant,
     tol: Tolerances,
 ) -> Result<Summary, ArmError> {
-    s.model(variant)?.simulate(tol, SampleTimes::Steps, &mut |_| {})
+    s.model(variant)?.simulate(tol, SampleTimes::None, &mut |_| {})
 }
 
 /// Simulate every scenario in turn; row `i` is run `i`'s summary or error.

@@ -21,11 +21,8 @@ fn terms(p: &MuscleParams, input: &MtcInput, v: f64, branch: Branch) -> Terms {
     let MtcInput { l_ce, l_mtc, dot_l_mtc, q } = *input;
     let l_opt = p.l_ce_opt;
     // Eq. 2: descending-limb constants at and above l_CE,opt.
-    let (w, nu) = if l_ce >= l_opt {
-        (p.delta_w_des, p.nu_ce_des)
-    } else {
-        (p.delta_w_asc, p.nu_ce_asc)
-    };
+    let (w, nu) =
+        if l_ce >= l_opt { (p.delta_w_des, p.nu_ce_des) } else { (p.delta_w_asc, p.nu_ce_asc) };
     let f_isom = (-((l_ce / l_opt - 1.0) / w).abs().powf(nu)).exp();
     // Eq. 12.
     let l_pee0 = p.l_pee0_rel * l_opt;
@@ -38,7 +35,8 @@ fn terms(p: &MuscleParams, input: &MtcInput, v: f64, branch: Branch) -> Terms {
     let f_see = if l_se <= p.l_see0 {
         0.0
     } else if l_se < l_nll {
-        p.delta_f_see0 / (p.delta_u_see_nll * p.l_see0).powf(nu_see) * (l_se - p.l_see0).powf(nu_see)
+        p.delta_f_see0 / (p.delta_u_see_nll * p.l_see0).powf(nu_see)
+            * (l_se - p.l_see0).powf(nu_see)
     } else {
         p.delta_f_see0 + p.delta_f_see0 / (p.delta_u_see_l * p.l_see0) * (l_se - l_nll)
     };
@@ -48,10 +46,9 @@ fn terms(p: &MuscleParams, input: &MtcInput, v: f64, branch: Branch) -> Terms {
     let b_c = p.b_rel0 * (3.0 + 4.0 * q) / 7.0;
     let (a, b) = match branch {
         Branch::Concentric => (a_c, b_c),
-        Branch::Eccentric => (
-            -p.f_e * q * f_isom,
-            b_c * q * f_isom * (1.0 - p.f_e) / (p.s_e * (q * f_isom + a_c)),
-        ),
+        Branch::Eccentric => {
+            (-p.f_e * q * f_isom, b_c * q * f_isom * (1.0 - p.f_e) / (p.s_e * (q * f_isom + a_c)))
+        }
     };
     // Eq. 3 / Eq. 8 at the returned velocity.
     let f_ce = p.f_max * ((q * f_isom + a) / (1.0 - v / (l_opt * b)) - a);

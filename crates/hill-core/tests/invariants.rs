@@ -50,7 +50,8 @@ proptest! {
         let scale = out.f_ce.abs() + out.f_pee.abs() + out.f_see.abs() + out.f_sde.abs();
         let residual = out.f_ce + out.f_pee - out.f_see - out.f_sde;
         prop_assert!(residual.abs() <= 1e-9 * scale.max(1.0), "residual {residual} N of {scale} N");
-        prop_assert_eq!(out.f_mtc, out.f_see + out.f_sde);
+        // (F_MTC = F_SEE + F_SDE holds by construction; tests/force_balance.rs checks Eq. 1
+        // with every term recomputed from the paper.)
     }
 
     #[test]

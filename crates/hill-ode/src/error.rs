@@ -119,13 +119,6 @@ pub enum SolveError<E> {
 }
 
 impl<E> SolveError<E> {
-    /// Return whether this is a failure of the right-hand side inside a trial step
-    /// (an error or a non-finite derivative), which a shorter step may avoid.
-    #[inline]
-    pub(crate) fn is_stage_failure(&self) -> bool {
-        matches!(self, SolveError::System { .. } | SolveError::NonFiniteDerivative { .. })
-    }
-
     /// Return the time at which a runtime failure happened (`None` for invalid arguments).
     pub fn t(&self) -> Option<f64> {
         match *self {

@@ -9,21 +9,31 @@
 //! * error norm `err = √(1/N Σᵢ (δᵢ / scᵢ)²)` with
 //!   `scᵢ = atolᵢ + rtolᵢ · max(|y₀ᵢ|, |y₁ᵢ|)`; a step is accepted when `err ≤ 1`;
 //! * PI step control `h_new = h / fac`,
-//!   `fac = clamp(err^(0.2 − 0.75 β) / (err_old^β · 0.9), 1/10, 1/0.2)`, `β = 0.04`,
+//!   `fac = clamp(err^(0.2 − 0.75 β) / (err_old^β · 0.9), 1/10, 1/0.2)`, `β = 0.04`
+//!   (formed as `exp` of logarithms: no `powf` per step),
 //!   with no step growth directly after a rejection;
 //! * Hairer's automatic initial step (`hinit`) unless a first step is given;
-//! * Shampine's 4th-order continuous extension ([`DenseStep`]) for every accepted step;
+//! * Shampine's 4th-order continuous extension ([`DenseStep`]) of every accepted step,
+//!   formed only where it is evaluated;
 //! * zero crossings of event functions `g(t, y)` located by Brent's method on the
 //!   dense output ([`Event`]).
 //!
 //! Everything is allocation-free and generic over the state dimension `N`.
 //! Integration runs forward in time (`t_end ≥ t0`).
 //!
-//! **Failing stages.** A right-hand side that fails inside a trial step (returns an
-//! error or a non-finite derivative, e.g. a state pushed out of the model's domain by a
-//! too-long step) rejects that step; it is retried with a quarter of the
-//! step size, as SUNDIALS CVODE does for recoverable right-hand-side failures. After
-//! ten such failures in a row the failure is returned.
+//! **Failing stages.** A right-hand side that fails inside a trial step with an error
+//! its [`System::is_recoverable`] accepts (e.g. a state pushed out of the model's domain
+//! by a too-long step) rejects that step; it is retried with a quarter of the step
+//! size, as SUNDIALS CVODE does for recoverable right-hand-side failures, and counted in
+//! [`Stats::stage_retries`]. After ten such failures in a row the failure is returned.
+//! Every other failure — an error the system calls unrecoverable, a non-finite
+//! derivative — ends the integration at once with the error and its time. The
+//! automatic initial step's probe follows the same rule.
+//!
+//! **Pure relative control.** `atol = 0` is allowed where `rtol > 0`: a component is
+//! then weighted by `rtol · max(|y₀ᵢ|, |y₁ᵢ|)` over each step (as in SciPy's `solve_ivp`),
+//! and one that is exactly zero at `t0` is left out of the initial-step estimate
+//! rather than dividing by its zero weight.
 //!
 //! **Cost accounting** ([`Stats::nfev`]): one right-hand-side call at `t0`, one more
 //! for the automatic initial step, six per attempted step (accepted or rejected), and

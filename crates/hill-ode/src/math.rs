@@ -1,5 +1,6 @@
 //! Float functions that dispatch to `std` or `libm`, as selected by the crate features:
-//! `sqrt` (error norm), `powf` (step-size controller) and `exp` from `std` or `libm`;
+//! `sqrt` (error norm), `exp` and `ln` (step-size controller), `powf` (initial step) from
+//! `std` or `libm`;
 //! `abs`, `min` and `max` from `core`. Public so that crates built on this one (the muscle
 //! model of `hill-core`) use the same float backend instead of a copy of this shim.
 
@@ -16,6 +17,19 @@ pub fn exp(x: f64) -> f64 {
     #[cfg(all(not(feature = "std"), feature = "libm"))]
     {
         libm::exp(x)
+    }
+}
+
+/// Natural logarithm `ln x`.
+#[inline(always)]
+pub fn ln(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.ln()
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::log(x)
     }
 }
 

@@ -55,7 +55,8 @@ pub struct Stepper<S, const N: usize> {
     f: SVector<f64, N>,
     f_valid: bool,
     h: f64,
-    err_old: f64,
+    /// `ln(err_old)` of the PI controller (the previous accepted error, at least 1e-4).
+    ln_err_old: f64,
     rejected_last: bool,
     dense: DenseStep<N>,
     stats: Stats,
@@ -97,7 +98,7 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
             f,
             f_valid: true,
             h,
-            err_old: ERR_OLD_MIN,
+            ln_err_old: math::ln(ERR_OLD_MIN),
             rejected_last: false,
             dense: DenseStep::point(t0, y0),
             stats,
@@ -256,11 +257,11 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
                     stage_failures = 0;
                     trial
                 }
-                Err(e) if e.is_stage_failure() && stage_failures < MAX_STAGE_FAILURES => {
+                Err(e) if self.recoverable(&e) && stage_failures < MAX_STAGE_FAILURES => {
                     // A trial stage left the system's domain: retry a shorter step.
                     stage_failures += 1;
                     last_failure = Some(e);
-                    self.stats.rejected += 1;
+                    self.stats.stage_retries += 1;
                     rejected_here = true;
                     self.rejected_last = true;
                     self.h = h * STAGE_FAILURE_SHRINK;
@@ -280,6 +281,15 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
             self.stats.rejected += 1;
             rejected_here = true;
             self.h = h_new;
+        }
+    }
+
+    /// Return whether `e` is a failure a shorter step may cure: a [`SolveError::System`]
+    /// error that [`System::is_recoverable`] accepts.
+    fn recoverable(&self, e: &SolveError<S::Error>) -> bool {
+        match e {
+            SolveError::System { error, .. } => self.system.is_recoverable(error),
+            _ => false,
         }
     }
 
@@ -320,35 +330,43 @@ impl<S: System<N>, const N: usize> Stepper<S, N> {
     }
 
     /// Decide on a trial step `h` with error `err`; return `(accepted, next step size)`.
+    ///
+    /// The PI factor `err^EXPO1 / err_old^BETA` is formed as `exp(EXPO1 ln err − BETA ln err_old)`
+    /// with `ln err_old` kept from the previous accepted step: one `ln` and one `exp` per
+    /// step instead of two `powf`, the same factor to a few ulps.
     fn control(&mut self, err: f64, h: f64) -> (bool, f64) {
-        let fac11 = math::powf(err, EXPO1);
+        let ln_err = math::ln(err);
         if err <= 1.0 {
-            let fac = fac11 / math::powf(self.err_old, BETA) / SAFETY;
+            let fac = math::exp(EXPO1 * ln_err - BETA * self.ln_err_old) / SAFETY;
             let mut h_new =
                 math::min(h / math::max(FACC2, math::min(FACC1, fac)), self.options.h_max());
             if self.rejected_last {
                 h_new = math::min(h_new, h);
             }
-            self.err_old = math::max(err, ERR_OLD_MIN);
+            self.ln_err_old = math::max(ln_err, LN_ERR_OLD_MIN);
             self.rejected_last = false;
             (true, h_new)
         } else {
             self.rejected_last = true;
-            (false, h / math::min(FACC1, fac11 / SAFETY))
+            (false, h / math::min(FACC1, math::exp(EXPO1 * ln_err) / SAFETY))
         }
     }
 
     /// Store the dense output of an accepted trial and move to `(t_new, y₁)` (FSAL swap).
     fn accept(&mut self, trial: &Trial<N>, h: f64, t_new: f64) {
-        let [k1, _, k3, k4, k5, k6, k7] = &trial.k;
-        let y_diff = trial.y1 - self.y;
-        let bspl = k1 * h - y_diff;
-        let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
-        let r = [self.y, y_diff, bspl, y_diff - k7 * h - bspl, r5];
-        self.dense = DenseStep { t_start: self.t, t_end: t_new, h, y_end: trial.y1, r };
+        let [k1, _, k3, k4, k5, k6, k7] = trial.k;
+        self.dense = DenseStep {
+            t_start: self.t,
+            t_end: t_new,
+            h,
+            y_start: self.y,
+            y_end: trial.y1,
+            y_full: trial.y1,
+            k: [k1, k3, k4, k5, k6, k7],
+        };
         self.t = t_new;
         self.y = trial.y1;
-        self.f = *k7;
+        self.f = k7;
         self.stats.accepted += 1;
     }
 
@@ -466,12 +484,31 @@ fn hinit<S: System<N>, const N: usize>(
     f0: &SVector<f64, N>,
 ) -> Result<f64, SolveError<S::Error>> {
     let sc = SVector::<f64, N>::from_fn(|i, _| options.scale(i, math::abs(y0[i])));
-    let norm2 =
-        |v: &SVector<f64, N>| (0..N).map(|i| ratio(v[i], sc[i])).map(|r| r * r).sum::<f64>();
+    // A component with zero weight (atol = 0 and y0 = 0: pure relative control) says
+    // nothing about the scale of the step; leave it out of the norms.
+    let weighted = |i: usize, x: f64| if sc[i] > 0.0 { ratio(x, sc[i]) } else { 0.0 };
+    let norm2 = |v: &SVector<f64, N>| (0..N).map(|i| weighted(i, v[i])).map(|r| r * r).sum::<f64>();
     let (dnf, dny) = (norm2(f0), norm2(y0));
     let h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { math::sqrt(dny / dnf) * 0.01 };
-    let h = math::min(h, options.h_max());
-    let f1 = eval(system, stats, t0 + h, &(y0 + f0 * h))?;
+    let mut h = math::min(h, options.h_max());
+    // The probe is a trial stage: a recoverable failure retries it closer to t0.
+    let mut failures = 0;
+    let f1 = loop {
+        match eval(system, stats, t0 + h, &(y0 + f0 * h)) {
+            Ok(f1) => break f1,
+            Err(SolveError::System { t, error })
+                if system.is_recoverable(&error) && failures < MAX_STAGE_FAILURES =>
+            {
+                failures += 1;
+                stats.stage_retries += 1;
+                h *= STAGE_FAILURE_SHRINK;
+                if h < UNDERFLOW * math::abs(t0) || t0 + h == t0 {
+                    return Err(SolveError::System { t, error });
+                }
+            }
+            Err(e) => return Err(e),
+        }
+    };
     let der2 = math::sqrt(norm2(&(f1 - f0))) / h;
     let der12 = math::max(der2, math::sqrt(dnf));
     let h1 = if der12 <= 1e-15 { math::max(1e-6, h * 1e-3) } else { math::powf(0.01 / der12, 0.2) };

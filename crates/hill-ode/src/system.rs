@@ -14,6 +14,20 @@ pub trait System<const N: usize> {
     /// Any `Self::Error`; the integrator stops with [`SolveError::System`](crate::SolveError::System) at `t`.
     fn rhs(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>)
     -> Result<(), Self::Error>;
+
+    /// Return whether a shorter step may avoid `error`, returned by [`Self::rhs`] at a
+    /// trial stage or the initial-step probe (e.g. a trial state outside the model's
+    /// domain). The integrator then retries that step at a quarter of its size, up to ten
+    /// times in a row; any other error (invalid parameters, singular coefficients) ends
+    /// the integration at once with the error and its time.
+    ///
+    /// The default is `false`: nothing is retried unless the system says so. Non-finite
+    /// derivatives ([`SolveError::NonFiniteDerivative`](crate::SolveError::NonFiniteDerivative))
+    /// are never retried.
+    fn is_recoverable(&self, error: &Self::Error) -> bool {
+        let _ = error;
+        false
+    }
 }
 
 impl<S: System<N> + ?Sized, const N: usize> System<N> for &S {
@@ -21,6 +35,10 @@ impl<S: System<N> + ?Sized, const N: usize> System<N> for &S {
 
     fn rhs(&self, t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) -> Result<(), S::Error> {
         (**self).rhs(t, y, dy)
+    }
+
+    fn is_recoverable(&self, error: &S::Error) -> bool {
+        (**self).is_recoverable(error)
     }
 }
 

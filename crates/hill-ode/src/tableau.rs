@@ -52,6 +52,8 @@ pub(crate) const FACC1: f64 = 1.0 / 0.2;
 pub(crate) const FACC2: f64 = 1.0 / 10.0;
 /// Initial `err_old` of the PI controller.
 pub(crate) const ERR_OLD_MIN: f64 = 1e-4;
+/// `ln(ERR_OLD_MIN)`: the controller keeps `ln(err_old)`.
+pub(crate) const LN_ERR_OLD_MIN: f64 = -9.210340371976182;
 /// A step shorter than `UNDERFLOW · |t|` is a step-size underflow.
 pub(crate) const UNDERFLOW: f64 = 16.0 * f64::EPSILON;
 /// Consecutive trial steps whose stages may fail (rhs error or non-finite value) before

@@ -222,7 +222,9 @@ fn dense_output_matches_solution_between_adaptive_steps() {
             assert_eq!(d.get(d.t_start() - 1e-3), None);
             assert_eq!(d.get(d.t_end()), Some(*d.y_end()));
             for j in 0..=10 {
+                // (t_start + (t_end − t_start) may round past t_end: clamp.)
                 let t = d.t_start() + (d.t_end() - d.t_start()) * f64::from(j) / 10.0;
+                let t = t.min(d.t_end());
                 worst = worst.max((d.get(t).unwrap() - cos_sin(t)).norm());
             }
         }
@@ -878,6 +880,9 @@ impl System<1> for Stiffish {
         dy[0] = -50.0 * y[0];
         Ok(())
     }
+    fn is_recoverable(&self, _error: &&'static str) -> bool {
+        true
+    }
 }
 
 /// `y' = 1` on the domain `y < 1.5`, which the trajectory leaves at `t = 1.5`.
@@ -892,6 +897,9 @@ impl System<1> for Bounded {
         dy[0] = 1.0;
         Ok(())
     }
+    fn is_recoverable(&self, _error: &&'static str) -> bool {
+        true
+    }
 }
 
 #[test]
@@ -899,7 +907,7 @@ fn a_stage_outside_the_domain_rejects_the_step_and_retries_shorter() {
     let opts = Options::new(1e-6, 1e-9).with_first_step(0.5);
     let sol = solve(Stiffish, 0.0, V1::new(1.0), 1.0, &opts, &mut (), no_observer).unwrap();
     assert!((sol.y[0] - (-50.0f64).exp()).abs() < 1e-9);
-    assert!(sol.stats.rejected >= 1, "{:?}", sol.stats);
+    assert!(sol.stats.stage_retries >= 1, "{:?}", sol.stats);
 }
 
 #[test]

@@ -218,6 +218,7 @@ fn run_dict<'py>(py: Python<'py>, run: &Run, dim: usize) -> PyResult<Bound<'py, 
             Metric::Real(x) => summary.set_item(key, x)?,
             Metric::Missing => summary.set_item(key, py.None())?,
             Metric::Count(n) => summary.set_item(key, n)?,
+            Metric::Flags(f) => summary.set_item(key, f.names().collect::<Vec<_>>())?,
         }
     }
     d.set_item("summary", summary)?;

@@ -35,10 +35,8 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_arm_flat, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::read_grid, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
-    for bit in [1u8, 2, 4, 8] {
-        if let Some(name) = Flags::from_bits_truncate(bit).names().next() {
-            m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), bit)?;
-        }
+    for (i, name) in Flags::NAMES.into_iter().enumerate() {
+        m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), 1u8 << i)?;
     }
     m.add("BRANCH_CONCENTRIC", 0u8)?;
     m.add("BRANCH_ECCENTRIC", 1u8)?;

@@ -102,7 +102,17 @@ fn summary_columns<'py>(
     d.set_item("model", vec![model; rows.len()])?;
     for (k, key) in hill_core::Summary::KEYS.into_iter().enumerate() {
         let metric = |r: &Result<hill_core::Summary, _>| r.as_ref().ok().map(|s| s.metrics()[k].1);
-        if !hill_core::Summary::is_count(k) {
+        if hill_core::Summary::is_flags(k) {
+            // A list of flag names per run (empty for a failed run).
+            let col: Vec<Vec<&str>> = rows
+                .iter()
+                .map(|r| match metric(r) {
+                    Some(Metric::Flags(f)) => f.names().collect(),
+                    _ => Vec::new(),
+                })
+                .collect();
+            d.set_item(key, col)?;
+        } else if !hill_core::Summary::is_count(k) {
             let col: Vec<f64> = rows
                 .iter()
                 .map(|r| match metric(r) {

@@ -83,7 +83,7 @@ fn simulate(
     if keep {
         return Ok(model.run(tol, grid)?);
     }
-    let summary = model.simulate(tol, SampleTimes::Steps, &mut |_| {})?;
+    let summary = model.simulate(tol, SampleTimes::None, &mut |_| {})?;
     Ok(Run { summary, samples: Vec::new() })
 }
 

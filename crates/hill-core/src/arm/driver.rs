@@ -3,8 +3,11 @@
 //! peaks of `φ̇` and `φ` on the dense output, and show samples (every step or given
 //! times) to an observer; [`ArmModel::run`] collects them (feature `alloc`).
 
+use core::cell::Cell;
+
 use nalgebra::SVector;
 
+use crate::contraction::Flags;
 use crate::dopri5::{DenseStep, Event, Observation, Options, System, Tolerances, solve};
 use crate::error::{Allowed, HillError};
 use crate::numeric::roots::{self, Bracket};
@@ -17,6 +20,8 @@ use super::summary::{ArmError, Summary};
 /// When the observer of [`ArmModel::simulate`] is called.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SampleTimes<'a> {
+    /// Never: a summary-only run (no muscle evaluations beyond the integrator's).
+    None,
     /// At `t = 0` and after every accepted step.
     Steps,
     /// At these times (ascending, within `[0, t_end]`), from the dense output.
@@ -44,7 +49,9 @@ impl ArmModel {
     ///
     /// `t_reach`, the peak of `φ̇` and the peak of `φ` are located on the dense output
     /// (zero crossings of `φ − φ_target` and `φ̇` as events, of the interpolated `φ̈`
-    /// within each step), so they do not depend on where the steps happen to fall.
+    /// within each step), so they do not depend on where the steps happen to fall. An
+    /// arm that starts at or past the target (`phi0_deg ≥ phi_des_deg − reach_tol_deg`)
+    /// reaches it at `t = 0`.
     ///
     /// # Errors
     /// [`ArmError::Setup`] for bad tolerances or sample times, otherwise the integration's
@@ -98,27 +105,31 @@ impl ArmModel {
         let options = Options::new(tol.rtol, tol.atol);
         let phi_target = (self.arm.phi_des_deg - self.arm.reach_tol_deg) / DEG;
         let mut events = (
-            Event::new(move |_: &Ode<'_>, _t, y: &SVector<f64, N>| y[state::PHI] - phi_target)
+            Event::new(move |_: &&Ode<'_>, _t, y: &SVector<f64, N>| y[state::PHI] - phi_target)
                 .rising(),
-            Event::new(|_: &Ode<'_>, _t, y: &SVector<f64, N>| y[state::OMEGA]).falling(),
+            Event::new(|_: &&Ode<'_>, _t, y: &SVector<f64, N>| y[state::OMEGA]).falling(),
         );
         let mut peaks = Peaks::new(y0[state::PHI], y0[state::OMEGA]);
+        if y0[state::PHI] >= phi_target {
+            // Already at or past the target: the event "φ reaches φ_target" happens at t0.
+            peaks.t_reach = Some(0.0);
+        }
         let mut sampler = Sampler { model: self, times, next: 0, error: None, observer };
         sampler.start(y0.as_slice());
+        let ode = Ode { model: self, flags: Cell::new([Flags::NONE; 2]) };
         let solution =
-            solve(Ode { model: self }, 0.0, y0, self.arm.t_end, &options, &mut events, |obs| {
-                match obs {
-                    Observation::Event(hit) => peaks.event(hit.index, hit.t, hit.y.as_slice()),
-                    Observation::Step(step) => {
-                        peaks.step(step);
-                        sampler.step(step);
-                    }
+            solve(&ode, 0.0, y0, self.arm.t_end, &options, &mut events, |obs| match obs {
+                Observation::Event(hit) => peaks.event(hit.index, hit.t, hit.y.as_slice()),
+                Observation::Step(step) => {
+                    peaks.step(step);
+                    sampler.step(step);
                 }
             })
             .map_err(ArmError::from_solve)?;
         if let Some(e) = sampler.error {
             return Err(ArmError::Model { t: e.0, error: e.1 });
         }
+        let [flexor_flags, extensor_flags] = ode.flags.get();
         Ok(Summary {
             model: self.variant,
             t_reach_s: peaks.t_reach,
@@ -129,19 +140,34 @@ impl ArmModel {
             rhs_evals: solution.stats.nfev,
             steps_accepted: solution.stats.accepted,
             steps_rejected: solution.stats.rejected,
+            stage_retries: solution.stats.stage_retries,
+            flexor_flags,
+            extensor_flags,
         })
     }
 }
 
-/// The arm's ODE as a [`System`] of dimension `N` (4, or 6 with activation dynamics).
+/// The arm's ODE as a [`System`] of dimension `N` (4, or 6 with activation dynamics),
+/// collecting the union of both muscles' flags over every right-hand-side call.
 struct Ode<'a> {
     model: &'a ArmModel,
+    flags: Cell<[Flags; 2]>,
 }
 
 impl<const N: usize> System<N> for Ode<'_> {
     type Error = HillError;
+    #[inline]
     fn rhs(&self, _t: f64, y: &SVector<f64, N>, dy: &mut SVector<f64, N>) -> Result<(), HillError> {
-        self.model.derivatives(y.as_slice(), dy.as_mut_slice())
+        let [f, e] = self.model.derivatives(y.as_slice(), dy.as_mut_slice())?;
+        let [uf, ue] = self.flags.get();
+        self.flags.set([uf | f, ue | e]);
+        Ok(())
+    }
+
+    /// A trial state outside the muscle model's domain is cured by a shorter step;
+    /// invalid parameters or singular coefficients are not.
+    fn is_recoverable(&self, error: &HillError) -> bool {
+        error.is_recoverable()
     }
 }
 
@@ -219,6 +245,7 @@ impl Sampler<'_, '_> {
     /// Sample the initial state (always with `Steps`; with `At` for times equal to 0).
     fn start(&mut self, y0: &[f64]) {
         match self.times {
+            SampleTimes::None => {}
             SampleTimes::Steps => self.emit(0.0, y0),
             SampleTimes::At(ts) => {
                 while self.next < ts.len() && ts[self.next] <= 0.0 {
@@ -231,6 +258,7 @@ impl Sampler<'_, '_> {
 
     fn step<const N: usize>(&mut self, step: &DenseStep<N>) {
         match self.times {
+            SampleTimes::None => {}
             SampleTimes::Steps => self.emit(step.t_end(), step.y_end().as_slice()),
             SampleTimes::At(ts) => {
                 while self.next < ts.len() && ts[self.next] <= step.t_end() {

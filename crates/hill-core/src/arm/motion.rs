@@ -6,7 +6,7 @@
 //! static equilibrium start.
 
 use crate::activation::{ActivationModel, FirstOrder};
-use crate::contraction::{ModelVariant, MtcInput, MtcOutput};
+use crate::contraction::{Flags, ModelVariant, MtcInput, MtcOutput};
 use crate::error::{Allowed, HillError};
 use crate::params::Muscle;
 
@@ -114,7 +114,13 @@ impl ArmScenario {
         match a.activation {
             ActivationModel::None => {}
             ActivationModel::FirstOrder => FirstOrder { tau: a.tau_act }.validate()?,
-            ActivationModel::Hatze => a.hatze.validate()?,
+            ActivationModel::Hatze => {
+                a.hatze.validate()?;
+                // At rest (γ = 0) Hatze's q is hatze_q0: below a muscle's q_0 the very first
+                // evaluation would fail, so reject it here.
+                let q0 = flexor.params().q_0.max(extensor.params().q_0);
+                check("hatze_q0", a.hatze.q0, Allowed::Closed(q0, 1.0))?;
+            }
         }
         Ok(ArmModel {
             flexor: ArmMuscle { muscle: flexor, lmtc: a.flex_lmtc, u: a.q_flex },
@@ -177,8 +183,12 @@ impl ArmModel {
     /// Write the initial state into `y` (length [`Self::dim`]): `φ(0) = phi0_deg`, `φ̇(0) = 0`,
     /// each `l_CE(0)` from the static equilibrium at `l_MTC(φ(0))` and that muscle's initial q.
     ///
+    /// With Hatze activation `q` depends on `l_CE`, so `l_CE(0)` is the fixed point of
+    /// `l_CE ↦ l_CE,eq(q(γ₀, l_CE))`, iterated to 4 ulps of `l_CE`.
+    ///
     /// # Errors
-    /// [`HillError::InvalidInput`] if `y` has the wrong length; the equilibrium's errors.
+    /// [`HillError::InvalidInput`] if `y` has the wrong length; the equilibrium's errors;
+    /// [`HillError::ActivationNotConverged`] if the Hatze fixed point does not converge.
     pub fn initial_state(&self, y: &mut [f64]) -> Result<(), HillError> {
         self.check_len(y.len())?;
         let phi = self.arm.phi0_deg / DEG;
@@ -190,15 +200,8 @@ impl ArmModel {
             let q_guess = self.activity(m, act, m.muscle.params().l_ce_opt)?;
             let mut l_ce = m.muscle.equilibrium_l_ce(l_mtc, q_guess)?;
             if self.arm.activation == ActivationModel::Hatze {
-                // q depends on l_CE: iterate the fixed point q(l_CE) ↔ l_CE(q) to convergence.
-                for _ in 0..50 {
-                    let next = m.muscle.equilibrium_l_ce(l_mtc, self.activity(m, act, l_ce)?)?;
-                    let done = crate::numeric::math::abs(next - l_ce) <= 4.0 * f64::EPSILON * l_ce;
-                    l_ce = next;
-                    if done {
-                        break;
-                    }
-                }
+                let map = |l: f64| m.muscle.equilibrium_l_ce(l_mtc, self.activity(m, act, l)?);
+                l_ce = fixed_point(map, l_ce, l_mtc)?;
             }
             y[l_idx] = l_ce;
             if self.dim() == 6 {
@@ -258,12 +261,13 @@ impl ArmModel {
     pub fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), HillError> {
         self.check_len(y.len())?;
         self.check_len(dy.len())?;
-        self.derivatives(y, dy)
+        self.derivatives(y, dy).map(|_| ())
     }
 
-    /// [`Self::rhs`] without the length checks (`y` and `dy` have length [`Self::dim`]).
+    /// [`Self::rhs`] without the length checks (`y` and `dy` have length [`Self::dim`]);
+    /// return both muscles' [`Flags`] (flexor first).
     #[inline]
-    pub(super) fn derivatives(&self, y: &[f64], dy: &mut [f64]) -> Result<(), HillError> {
+    pub(super) fn derivatives(&self, y: &[f64], dy: &mut [f64]) -> Result<[Flags; 2], HillError> {
         let [fm, em] = self.muscles();
         let (f, e) = (self.muscle_at(fm, y)?, self.muscle_at(em, y)?);
         dy[state::PHI] = y[state::OMEGA];
@@ -275,6 +279,58 @@ impl ArmModel {
             dy[state::ACT_FLEX] = self.activation_rate(&self.flexor, y[state::ACT_FLEX]);
             dy[state::ACT_EXT] = self.activation_rate(&self.extensor, y[state::ACT_EXT]);
         }
-        Ok(())
+        Ok([f.mtc.flags, e.mtc.flags])
+    }
+}
+
+/// Iterations of the Hatze initial fixed point (it converges in a few where it converges).
+const FIXED_POINT_ITERATIONS: u32 = 50;
+
+/// Iterate `l ↦ map(l)` from `l` until two iterates agree to 4 ulps.
+///
+/// # Errors
+/// The map's errors; [`HillError::ActivationNotConverged`] after
+/// [`FIXED_POINT_ITERATIONS`] iterations without convergence.
+fn fixed_point(
+    mut map: impl FnMut(f64) -> Result<f64, HillError>,
+    mut l: f64,
+    l_mtc: f64,
+) -> Result<f64, HillError> {
+    let mut change = f64::INFINITY;
+    for _ in 0..FIXED_POINT_ITERATIONS {
+        let next = map(l)?;
+        change = crate::numeric::math::abs(next - l);
+        l = next;
+        if change <= 4.0 * f64::EPSILON * crate::numeric::math::abs(l) {
+            return Ok(l);
+        }
+    }
+    Err(HillError::ActivationNotConverged { l_mtc, iterations: FIXED_POINT_ITERATIONS, change })
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use std::string::ToString;
+
+    use super::*;
+
+    #[test]
+    fn a_converging_fixed_point_is_found() {
+        // l ↦ (l + 2/l)/2 (Newton for √2) converges from 1.
+        let l = fixed_point(|l| Ok(0.5 * (l + 2.0 / l)), 1.0, 0.3).unwrap();
+        assert!((l - core::f64::consts::SQRT_2).abs() <= 4.0 * f64::EPSILON);
+    }
+
+    #[test]
+    fn a_fixed_point_that_does_not_converge_is_an_error() {
+        // l ↦ 0.2 − l oscillates between two values forever.
+        let err = fixed_point(|l| Ok(0.2 - l), 0.05, 0.3).unwrap_err();
+        let HillError::ActivationNotConverged { l_mtc, iterations, change } = err else {
+            panic!("{err:?}")
+        };
+        assert_eq!((l_mtc, iterations), (0.3, FIXED_POINT_ITERATIONS));
+        assert!((change - 0.1).abs() < 1e-12, "{change}");
+        assert!(err.to_string().contains("did not converge in 50 iterations"), "{err}");
     }
 }

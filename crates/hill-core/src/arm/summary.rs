@@ -2,7 +2,7 @@
 //! time, peak angular velocity and angle, final angle, work counters) with its metrics
 //! for tables, the paper's figures ([`PAPER`]) and why a run failed ([`ArmError`]).
 
-use crate::contraction::ModelVariant;
+use crate::contraction::{Flags, ModelVariant};
 use crate::dopri5::SolveError;
 use crate::error::HillError;
 
@@ -11,7 +11,8 @@ use crate::error::HillError;
 pub struct Summary {
     /// Model variant simulated.
     pub model: ModelVariant,
-    /// First time `φ ≥ φ_des − tol` (s), `None` if never reached.
+    /// First time `φ ≥ φ_des − tol` (s), `None` if never reached; `0` when the arm starts
+    /// at or past the target (`phi0_deg ≥ phi_des_deg − reach_tol_deg`).
     pub t_reach_s: Option<f64>,
     /// Peak angular velocity (°/s).
     pub omega_max_deg_s: f64,
@@ -25,8 +26,17 @@ pub struct Summary {
     pub rhs_evals: u64,
     /// Accepted steps.
     pub steps_accepted: u64,
-    /// Rejected steps.
+    /// Rejected steps (error estimate above the tolerance).
     pub steps_rejected: u64,
+    /// Trial steps retried at a quarter size because a stage left the muscle model's
+    /// domain (the integrator's `Stats::stage_retries`).
+    pub stage_retries: u64,
+    /// Union of the flexor's [`Flags`] over every muscle evaluation of the integration:
+    /// each right-hand-side call, i.e. every Runge–Kutta stage of accepted and rejected
+    /// trial steps and the initial-step probe (not the evaluations made for samples).
+    pub flexor_flags: Flags,
+    /// Union of the extensor's [`Flags`], as [`Self::flexor_flags`].
+    pub extensor_flags: Flags,
 }
 
 /// The value of one [`Summary`] metric.
@@ -38,12 +48,14 @@ pub enum Metric {
     Missing,
     /// A count (rhs calls, steps).
     Count(u64),
+    /// A set of flags (shown as the list of their names).
+    Flags(Flags),
 }
 
 impl Summary {
     /// Names of the metrics, in [`Summary::metrics`] order: with `model` first, the keys of
     /// the CLI's JSON run object and of Python's `simulate_arm(...).summary`.
-    pub const KEYS: [&'static str; 8] = [
+    pub const KEYS: [&'static str; 11] = [
         "t_reach_s",
         "omega_max_deg_s",
         "t_omega_max_s",
@@ -52,16 +64,24 @@ impl Summary {
         "rhs_evals",
         "steps_accepted",
         "steps_rejected",
+        "stage_retries",
+        "flexor_flags",
+        "extensor_flags",
     ];
 
     /// Return whether metric `index` (into [`Summary::KEYS`]) is a [`Metric::Count`]
-    /// (the work counters) rather than a real number.
+    /// (the work counters).
     pub const fn is_count(index: usize) -> bool {
-        index >= 5
+        index >= 5 && index <= 8
+    }
+
+    /// Return whether metric `index` (into [`Summary::KEYS`]) is a [`Metric::Flags`].
+    pub const fn is_flags(index: usize) -> bool {
+        index >= 9 && index < Self::KEYS.len()
     }
 
     /// Return every metric with its name, in [`Summary::KEYS`] order.
-    pub fn metrics(&self) -> [(&'static str, Metric); 8] {
+    pub fn metrics(&self) -> [(&'static str, Metric); 11] {
         let values = [
             self.t_reach_s.map_or(Metric::Missing, Metric::Real),
             Metric::Real(self.omega_max_deg_s),
@@ -71,6 +91,9 @@ impl Summary {
             Metric::Count(self.rhs_evals),
             Metric::Count(self.steps_accepted),
             Metric::Count(self.steps_rejected),
+            Metric::Count(self.stage_retries),
+            Metric::Flags(self.flexor_flags),
+            Metric::Flags(self.extensor_flags),
         ];
         core::array::from_fn(|i| (Self::KEYS[i], values[i]))
     }

@@ -98,6 +98,12 @@ impl Muscle {
         if !(f_mtc.is_finite() && f_ce.is_finite() && fb.f_pee.is_finite()) {
             return Err(non_finite(input, [("F_MTC", f_mtc), ("F_CE", f_ce), ("F_PEE", fb.f_pee)]));
         }
+        if f_ce < 0.0 || f_mtc < 0.0 {
+            flags |= Flags::NEGATIVE_FORCE;
+        }
+        if math::abs(input.l_mtc - l_ce) <= self.params().l_see0 {
+            flags |= Flags::SEE_SLACK;
+        }
         Ok(MtcOutput {
             dot_l_ce,
             f_mtc,

@@ -19,12 +19,35 @@ impl Flags {
     pub const C2_NEAR_ZERO: Flags = Flags(4);
     /// The eccentric (`+`) root came out negative; kept, as in the authors' code.
     pub const ECCENTRIC_ROOT_NEGATIVE: Flags = Flags(8);
+    /// A non-physical pulling force came out negative: `F_CE < 0` or `F_MTC < 0`. The
+    /// values are the authors' (kept: the golden data has them). It happens where the
+    /// contraction is fast against a weak or slack tendon, e.g. a slack SEE (`F_SEE = 0`)
+    /// with the CE shortening faster than its Hill curve allows at that force
+    /// (`l_CE = 0.09, l_MTC = 0.2, l̇_MTC = 0.1, q = 0.5` for the flexor gives
+    /// `F_CE ≈ −31 N`), or a fast-shortening MTC whose damping `F_SDE` outweighs `F_SEE`.
+    pub const NEGATIVE_FORCE: Flags = Flags(16);
+    /// The SEE is slack: `l_SEE = |l_MTC − l_CE| ≤ l_SEE,0`, so `F_SEE = 0` (Eq. 14) and
+    /// the MTC transmits only the damping force `F_SDE`.
+    pub const SEE_SLACK: Flags = Flags(32);
 
-    const NAMED: [(Flags, &'static str); 4] = [
+    /// Every flag with its name, in bit order.
+    const NAMED: [(Flags, &'static str); 6] = [
         (Flags::CONCENTRIC_DISCRIMINANT_CLAMPED, "concentric_discriminant_clamped"),
         (Flags::ECCENTRIC_DISCRIMINANT_CLAMPED, "eccentric_discriminant_clamped"),
         (Flags::C2_NEAR_ZERO, "c2_near_zero"),
         (Flags::ECCENTRIC_ROOT_NEGATIVE, "eccentric_root_negative"),
+        (Flags::NEGATIVE_FORCE, "negative_force"),
+        (Flags::SEE_SLACK, "see_slack"),
+    ];
+
+    /// Every flag's name, in bit order (bit `i` is named `NAMES[i]`).
+    pub const NAMES: [&'static str; 6] = [
+        "concentric_discriminant_clamped",
+        "eccentric_discriminant_clamped",
+        "c2_near_zero",
+        "eccentric_root_negative",
+        "negative_force",
+        "see_slack",
     ];
 
     /// Return the raw bits.
@@ -34,7 +57,7 @@ impl Flags {
 
     /// Build from raw bits (unknown bits are dropped).
     pub const fn from_bits_truncate(bits: u8) -> Self {
-        Flags(bits & 0x0f)
+        Flags(bits & 0x3f)
     }
 
     /// Return whether every flag of `other` is set.

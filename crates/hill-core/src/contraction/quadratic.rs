@@ -134,7 +134,12 @@ impl Quadratic {
         if root.is_finite() {
             Ok(root)
         } else {
-            Err(HillError::SingularContraction { l_ce: input.l_ce, l_mtc: input.l_mtc })
+            Err(HillError::SingularContraction {
+                l_ce: input.l_ce,
+                l_mtc: input.l_mtc,
+                c2: self.c2,
+                c1: self.c1,
+            })
         }
     }
 }
@@ -152,6 +157,9 @@ const C2_RELATIVE_FLOOR: f64 = 1e3 * f64::EPSILON;
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
+    use std::string::ToString;
+
     use super::*;
 
     const INPUT: MtcInput = MtcInput { l_ce: 0.09, l_mtc: 0.27, dot_l_mtc: 0.0, q: 0.5 };
@@ -202,6 +210,22 @@ mod tests {
         // C_2 = 0 with the root that escapes to infinity.
         let mut flags = Flags::NONE;
         let r = quad(0.0, -2.0, 4.0).root(1.0, Flags::NONE, &mut flags, &INPUT);
-        assert_eq!(r, Err(HillError::SingularContraction { l_ce: 0.09, l_mtc: 0.27 }));
+        let err = HillError::SingularContraction { l_ce: 0.09, l_mtc: 0.27, c2: 0.0, c1: -2.0 };
+        assert_eq!(r, Err(err));
+        // Only C_2 vanished: the message must not claim that C_1 did too.
+        assert_eq!(err.vanished(), Some("C_2"));
+        let text = err.to_string();
+        assert!(text.contains("C_2 = 0 of Eq. 16 vanishes (C_1 = -2)"), "{text}");
+        assert!(!text.contains("both vanish"), "{text}");
+    }
+
+    #[test]
+    fn vanishing_c2_and_c1_leave_the_velocity_undetermined() {
+        // 0·x² + 0·x + 0: every x is a root; Eq. 19 gives 0/0.
+        let mut flags = Flags::NONE;
+        let r = quad(0.0, 0.0, 0.0).root(-1.0, Flags::NONE, &mut flags, &INPUT);
+        let err = r.unwrap_err();
+        assert_eq!(err.vanished(), Some("C_2 and C_1"));
+        assert!(err.to_string().contains("both vanish, so dot_l_CE is not determined"), "{err}");
     }
 }
