@@ -73,8 +73,9 @@ The grid (--grid) is a TOML or CSV file of parameter names and values:
 Each run starts from the default scenario (or --params) and sets its values. The
 output has one row per run, in grid order: the parameter columns, then model,
 t_reach_s (empty / null if the target is never reached), omega_max_deg_s,
-t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals, steps_accepted, steps_rejected
-and error. A run that fails (e.g. an invalid value) has empty metrics and its message
+t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals, steps_accepted, steps_rejected,
+stage_retries, flexor_flags and extensor_flags (the flags met by any muscle evaluation
+of the run, names joined by `|`; lists of names in JSON) and error. A run that fails (e.g. an invalid value) has empty metrics and its message
 in `error`; the other runs are unaffected and the exit code stays 0. A bad grid file
 (unknown parameter name, ragged or non-numeric row, no runs) exits 2.
 

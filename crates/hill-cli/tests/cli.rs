@@ -133,7 +133,7 @@ fn arm_table_lists_both_models_with_the_papers_figures() {
     assert!(row_prev.contains(" 0.5 ") && row_prev.contains(" 572 "), "{row_prev}");
 }
 
-const SUMMARY_KEYS: [&str; 9] = [
+const SUMMARY_KEYS: [&str; 12] = [
     "model",
     "t_reach_s",
     "omega_max_deg_s",
@@ -143,7 +143,37 @@ const SUMMARY_KEYS: [&str; 9] = [
     "rhs_evals",
     "steps_accepted",
     "steps_rejected",
+    "stage_retries",
+    "flexor_flags",
+    "extensor_flags",
 ];
+
+#[test]
+fn arm_reports_the_flags_its_muscles_met_in_table_csv_and_json() {
+    // A relaxed extensor (q_ext = q_0): the elbow overshoots and the flexor tendon goes
+    // slack while its CE pushes (F_CE < 0); the default scenario meets no flag.
+    let dir = temp_dir("arm-flags");
+    let file = write(&dir, "relaxed.toml", "[arm]\nq_ext = 0.001\n");
+    let path = file.as_str();
+    let v = json(&ok(&["arm", "--format", "json", "--model", "haeufle2014", "--params", path]));
+    let flexor = v["runs"][0]["flexor_flags"].as_array().unwrap();
+    let names: Vec<&str> = flexor.iter().map(|f| f.as_str().unwrap()).collect();
+    assert!(names.contains(&"see_slack") && names.contains(&"negative_force"), "{names:?}");
+    assert!(v["runs"][0]["stage_retries"].as_u64().is_some());
+    let csv = ok(&["arm", "--format", "csv", "--model", "haeufle2014", "--params", path]);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "flexor_flags").unwrap();
+    assert!(row[col].contains("see_slack"), "{csv}");
+    let table = ok(&["arm", "--model", "haeufle2014", "--params", path]);
+    assert!(table.lines().next().unwrap().contains("flags"), "{table}");
+    assert!(table.contains("see_slack"), "{table}");
+    let default = json(&ok(&["arm", "--format", "json"]));
+    for run in default["runs"].as_array().unwrap() {
+        assert_eq!(run["flexor_flags"].as_array().unwrap().len(), 0, "{run}");
+        assert_eq!(run["extensor_flags"].as_array().unwrap().len(), 0, "{run}");
+    }
+}
 
 #[test]
 fn arm_json_2014_model_reaches_the_target_sooner_and_faster() {
@@ -690,7 +720,8 @@ fn params_preset_prints_one_section() {
 
 /// The columns of a sweep after the parameter columns.
 const SWEEP_COLUMNS: &str = "model,t_reach_s,omega_max_deg_s,t_omega_max_s,phi_max_deg,\
-                             phi_end_deg,rhs_evals,steps_accepted,steps_rejected,error";
+                             phi_end_deg,rhs_evals,steps_accepted,steps_rejected,\
+                             stage_retries,flexor_flags,extensor_flags,error";
 
 /// Return the default flexor path coefficients, read from `hill params`.
 fn default_flex_lmtc() -> [f64; 3] {
@@ -837,7 +868,7 @@ fn sweep_toml_grid_is_the_cartesian_product_and_each_run_equals_hill_arm() {
         let (header, rows) = csv_rows(&ok(&["sweep", "--grid", &grid, "--model", model]));
         assert_eq!(header, format!("I,q_flex,extensor.F_max,flexor.F_max,{SWEEP_COLUMNS}"));
         for (row, run) in rows.iter().zip(v["runs"].as_array().unwrap()) {
-            assert_eq!(row.len(), 14);
+            assert_eq!(row.len(), 17);
             for (i, key) in ["I", "q_flex", "extensor.F_max", "flexor.F_max"]
                 .into_iter()
                 .chain(SUMMARY_KEYS)
@@ -846,10 +877,14 @@ fn sweep_toml_grid_is_the_cartesian_product_and_each_run_equals_hill_arm() {
                 match &run[key] {
                     Value::String(s) => assert_eq!(&row[i], s),
                     Value::Null => assert_eq!(row[i], "", "{key}: never reached is empty"),
+                    Value::Array(names) => {
+                        let names: Vec<&str> = names.iter().map(|n| n.as_str().unwrap()).collect();
+                        assert_eq!(row[i], names.join("|"), "{key}: flag names");
+                    }
                     x => assert_eq!(row[i].parse::<f64>().unwrap(), x.as_f64().unwrap()),
                 }
             }
-            assert_eq!(row[13], "", "no error");
+            assert_eq!(row[16], "", "no error");
         }
     }
     std::fs::remove_dir_all(dir).unwrap();
@@ -921,13 +956,13 @@ fn sweep_invalid_value_fails_only_its_run() {
     assert_eq!(lines.len(), 4);
     assert_eq!(
         lines[2],
-        "3,0.66,haeufle2014,,,,,,,,,\"invalid parameter q_ext = 3: must be in [0.001, 1]\""
+        "3,0.66,haeufle2014,,,,,,,,,,,,\"invalid parameter q_ext = 3: must be in [0.001, 1]\""
     );
     for l in [lines[1], lines[3]] {
         let f: Vec<&str> = l.split(',').collect();
-        assert_eq!(f.len(), 12, "{l}");
+        assert_eq!(f.len(), 15, "{l}");
         assert!(f[4].parse::<f64>().unwrap() > 0.0, "omega_max_deg_s: {l}");
-        assert_eq!(f[11], "", "{l}");
+        assert_eq!(f[14], "", "{l}");
     }
 
     let v = json(&ok(&["sweep", "--grid", &grid, "--format", "json"]));

@@ -148,7 +148,8 @@ fn table(runs: &[Run]) -> String {
         "φ_max (°)",
         "φ(T) (°)",
         "rhs evals",
-        "steps acc/rej",
+        "steps acc/rej/retry",
+        "flags (flexor; extensor)",
     ];
     let rows: Vec<Vec<String>> = runs.iter().map(|r| table_row(&r.summary)).collect();
     let mut s = table::aligned(&header, rows);
@@ -169,14 +170,25 @@ fn table_row(s: &Summary) -> Vec<String> {
         format!("{:.2}", s.phi_max_deg),
         format!("{:.2}", s.phi_end_deg),
         s.rhs_evals.to_string(),
-        format!("{}/{}", s.steps_accepted, s.steps_rejected),
+        format!("{}/{}/{}", s.steps_accepted, s.steps_rejected, s.stage_retries),
+        flags_cell(s),
     ]
+}
+
+/// Return both muscles' flag unions for the table (`—` when none was met).
+fn flags_cell(s: &Summary) -> String {
+    if s.flexor_flags.is_empty() && s.extensor_flags.is_empty() {
+        return "—".into();
+    }
+    let name = |f: hill_core::Flags| if f.is_empty() { "—".to_owned() } else { f.to_string() };
+    format!("{}; {}", name(s.flexor_flags), name(s.extensor_flags))
 }
 
 fn summary_csv(runs: &[Run]) -> String {
     let mut s = String::from(
         "model,t_reach_s,paper_t_reach_s,omega_max_deg_s,paper_omega_max_deg_s,t_omega_max_s,\
-         phi_max_deg,phi_end_deg,rhs_evals,steps_accepted,steps_rejected\n",
+         phi_max_deg,phi_end_deg,rhs_evals,steps_accepted,steps_rejected,stage_retries,\
+         flexor_flags,extensor_flags\n",
     );
     for r in runs {
         let m = &r.summary;
@@ -184,7 +196,7 @@ fn summary_csv(runs: &[Run]) -> String {
             paper(m.model).map_or((String::new(), String::new()), |(t, w)| (num(t), num(w)));
         let _ = writeln!(
             s,
-            "{},{},{p_reach},{},{p_omega},{},{},{},{},{},{}",
+            "{},{},{p_reach},{},{p_omega},{},{},{},{},{},{},{},{},{}",
             m.model.name(),
             m.t_reach_s.map_or(String::new(), num),
             num(m.omega_max_deg_s),
@@ -193,7 +205,10 @@ fn summary_csv(runs: &[Run]) -> String {
             num(m.phi_end_deg),
             m.rhs_evals,
             m.steps_accepted,
-            m.steps_rejected
+            m.steps_rejected,
+            m.stage_retries,
+            m.flexor_flags,
+            m.extensor_flags
         );
     }
     s

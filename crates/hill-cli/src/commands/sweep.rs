@@ -117,7 +117,8 @@ fn csv(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> String {
                 s.push_str(",\n");
             }
             Err(e) => {
-                let _ = writeln!(s, ",,,,,,,,,{}", csv::field(e));
+                let empty = ",".repeat(Summary::KEYS.len() + 1);
+                let _ = writeln!(s, "{empty}{}", csv::field(e));
             }
         }
     }

@@ -1,5 +1,5 @@
 //! CSV cells: quoting a field that needs it (RFC 4180) and writing a summary metric
-//! (exact number, count, or an empty cell when missing).
+//! (exact number, count, flag names joined by `|`, or an empty cell when missing).
 
 use hill_core::arm::Metric;
 
@@ -20,6 +20,7 @@ pub fn metric_cell(m: Metric) -> String {
         Metric::Real(x) => num(x),
         Metric::Missing => String::new(),
         Metric::Count(n) => n.to_string(),
+        Metric::Flags(f) => f.to_string(),
     }
 }
 

@@ -28,6 +28,7 @@ impl Json {
             hill_core::arm::Metric::Real(x) => Json::Num(x),
             hill_core::arm::Metric::Missing => Json::Null,
             hill_core::arm::Metric::Count(n) => Json::Int(n),
+            hill_core::arm::Metric::Flags(f) => Json::strs(f.names()),
         }
     }
 
@@ -41,7 +42,8 @@ impl Json {
         Json::Arr(xs.into_iter().map(|s| Json::Str(s.into())).collect())
     }
 
-    /// Return the value indented with two spaces, containers of scalars on one line.
+    /// Return the value indented with two spaces, containers of scalars on one line (and
+    /// objects whose values are scalars or short arrays of scalars).
     pub fn render(&self) -> String {
         let mut s = String::new();
         self.write(&mut s, 0);
@@ -51,6 +53,15 @@ impl Json {
 
     fn is_scalar(&self) -> bool {
         !matches!(self, Json::Arr(_) | Json::Obj(_))
+    }
+
+    /// A scalar or a short array of scalars (e.g. a list of flag names): an object of
+    /// these is still written on one line (one line per sweep run).
+    fn is_inline(&self) -> bool {
+        match self {
+            Json::Arr(items) => items.len() <= 8 && items.iter().all(Json::is_scalar),
+            other => other.is_scalar(),
+        }
     }
 
     fn write(&self, s: &mut String, indent: usize) {
@@ -65,7 +76,7 @@ impl Json {
                 container(s, indent, ('[', ']'), one_line, items.iter().map(|v| (None, v)));
             }
             Json::Obj(fields) => {
-                let one_line = fields.iter().all(|(_, v)| v.is_scalar());
+                let one_line = fields.iter().all(|(_, v)| v.is_inline());
                 let entries = fields.iter().map(|(k, v)| (Some(k.as_str()), v));
                 container(s, indent, ('{', '}'), one_line, entries);
             }
