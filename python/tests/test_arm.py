@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,8 +15,9 @@ solve_ivp = pytest.importorskip("scipy.integrate").solve_ivp
 RTOL, ATOL = 1e-6, 1e-9
 SUMMARY_KEYS = {
     "model", "t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg",
-    "rhs_evals", "steps_accepted", "steps_rejected",
+    "rhs_evals", "steps_accepted", "steps_rejected", "stage_retries", "flexor_flags", "extensor_flags",
 }  # fmt: skip
+REFERENCE = Path(__file__).resolve().parents[2] / "tests" / "scipy_reference" / "arm.csv"
 DEG = 180.0 / np.pi
 
 
@@ -32,11 +34,7 @@ def test_result_layout(run: hill.ArmResult) -> None:
     assert set(run.summary) == SUMMARY_KEYS
     assert run.summary["model"] == run.model
     assert run.status == 0 and run.success and isinstance(run.message, str)
-    assert run.nfev == run.summary["rhs_evals"] > 0
-    np.testing.assert_array_equal(run.phi, run.y[0])
-    np.testing.assert_array_equal(run.omega, run.y[1])
-    np.testing.assert_array_equal(run.flexor_l_ce, run.y[2])
-    np.testing.assert_array_equal(run.extensor_l_ce, run.y[3])
+    assert run.nfev > 0
     np.testing.assert_allclose(run.phi_deg, np.degrees(run.phi), rtol=1e-15)
     np.testing.assert_allclose(run.omega_deg_s, np.degrees(run.omega), rtol=1e-15)
     for prefix in ("flexor", "extensor"):
@@ -47,6 +45,48 @@ def test_result_layout(run: hill.ArmResult) -> None:
     assert run.summary["phi_end_deg"] == pytest.approx(run.phi_deg[-1], rel=1e-12)
     assert run.summary["phi_max_deg"] >= run.phi_deg.max() - 1e-9
     assert run.summary["omega_max_deg_s"] >= run.omega_deg_s.max() - 1e-9
+
+
+def scipy_reference() -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """tests/scipy_reference/arm.csv: SciPy's RK45 (rtol 1e-10) on an independent model."""
+    out: dict[str, list[list[float]]] = {}
+    summaries: dict[str, np.ndarray] = {}
+    for line in REFERENCE.read_text().splitlines():
+        if line.startswith("#") or line.startswith("model,"):
+            continue
+        model, kind, *values = line.split(",")
+        if kind == "state":
+            out.setdefault(model, []).append([float(v) for v in values])
+        else:
+            summaries[model] = np.array([float(v) for v in values])
+    return {m: (np.array(r)[:, 0], np.array(r)[:, 1:].T, summaries[m]) for m, r in out.items()}
+
+
+@pytest.mark.parametrize("model", hill.MODELS)
+def test_states_and_summary_agree_with_the_scipy_reference(model: str) -> None:
+    t, y, summary = scipy_reference()[model]
+    run = hill.simulate_arm(model, t_eval=t, rtol=1e-10, atol=1e-12)
+    np.testing.assert_array_equal(run.t, t)
+    scale = np.array([1e-3, 1.0, 1e-3, 1e-3])[:, None]
+    assert np.all(np.abs(run.y - y) <= 1e-7 * np.maximum(np.abs(y), scale))
+    # The named series are the state rows, in the documented order.
+    for name, row in (("phi", 0), ("omega", 1), ("flexor_l_ce", 2), ("extensor_l_ce", 3)):
+        assert np.all(np.abs(getattr(run, name) - y[row]) <= 1e-7 * np.maximum(np.abs(y[row]), scale[row]))
+    keys = ("t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg")
+    for key, want in zip(keys, summary):
+        assert run.summary[key] == pytest.approx(want, rel=1e-7), key
+    assert run.nfev == run.summary["rhs_evals"]
+
+
+def test_the_summary_lists_the_flags_the_muscles_met() -> None:
+    # A relaxed extensor: the flexor tendon goes slack while its CE pushes (F_CE < 0).
+    run = hill.simulate_arm(q_ext=0.001)
+    assert {"see_slack", "negative_force"} <= set(run.summary["flexor_flags"])
+    assert np.any(run.flexor_f_ce < 0)
+    default = hill.simulate_arm()
+    assert default.summary["flexor_flags"] == [] and default.summary["extensor_flags"] == []
+    assert default.summary["stage_retries"] == 0
+    assert hill.flag_names(hill.FLAG_NEGATIVE_FORCE | hill.FLAG_SEE_SLACK) == ["negative_force", "see_slack"]
 
 
 def test_series_are_the_muscle_model_at_the_states(run: hill.ArmResult) -> None:

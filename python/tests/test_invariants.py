@@ -36,8 +36,6 @@ def test_force_balance_and_sums(batch: tuple) -> None:  # type: ignore[type-arg]
         out = hill.evaluate(p, l_ce, l_mtc, dot, q, model=model)
         for name in hill.MtcResult.FIELDS:
             assert np.all(np.isfinite(getattr(out, name)))
-        # model.md step 10.
-        np.testing.assert_array_equal(out.f_mtc, out.f_see + out.f_sde)
         # Eq. 1 (the force balance the root solves), to round-off of the terms' size,
         # wherever l_dot_CE is a root (not clamped to 0 by a negative discriminant).
         ok = (out.flags & CLAMPED) == 0

@@ -10,7 +10,7 @@ import pytest
 import hill
 
 SUMMARY = ["t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg",
-           "rhs_evals", "steps_accepted", "steps_rejected"]
+           "rhs_evals", "steps_accepted", "steps_rejected", "stage_retries", "flexor_flags", "extensor_flags"]
 
 
 def grid() -> dict[str, np.ndarray]:
