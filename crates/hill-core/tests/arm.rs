@@ -137,6 +137,9 @@ fn a_muscle_failure_mid_run_reports_its_time() {
     let ArmError::Model { t, error } = err else { panic!("{err:?}") };
     assert!(t > 0.0 && t < 1.0);
     assert!(matches!(error, HillError::InvalidInput { .. }));
+    // Stage states left the domain first (recoverable: retried at quarter steps) until
+    // the trajectory itself did.
+    assert!(error.is_recoverable(), "{error:?}");
     assert!(err.to_string().starts_with("muscle model failed at t = "), "{err}");
 }
 

@@ -151,15 +151,3 @@ fn the_summary_names_its_new_metrics() {
     assert_eq!(s.metrics()[9].1, Metric::Flags(s.flexor_flags));
     assert_eq!(s.metrics()[8].1, Metric::Count(s.stage_retries));
 }
-
-#[test]
-fn a_failure_mid_run_still_names_the_model_error() {
-    // The flexor path shortens through l_CE: stage states leave the domain (recoverable,
-    // retried at quarter steps) until the trajectory itself does.
-    let mut s = ArmScenario::default();
-    s.arm.flex_lmtc = [0.45, -0.2, 0.0];
-    let err =
-        s.model(ModelVariant::Haeufle2014).unwrap().run(Tolerances::default(), None).unwrap_err();
-    let ArmError::Model { error, .. } = err else { panic!("{err:?}") };
-    assert!(error.is_recoverable(), "{error:?}");
-}

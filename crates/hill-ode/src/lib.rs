@@ -38,7 +38,9 @@
 //! **Cost accounting** ([`Stats::nfev`]): one right-hand-side call at `t0`, one more
 //! for the automatic initial step, six per attempted step (accepted or rejected), and
 //! one to refresh the FSAL derivative after [`Stepper::system_mut`] or after a
-//! terminal event when integration continues. Event functions are not counted.
+//! terminal event when integration continues; a stage retry adds the calls its failed
+//! attempt made (one to six) and a retried initial-step probe one each. Event
+//! functions are not counted.
 //!
 //! ```
 //! use core::convert::Infallible;
