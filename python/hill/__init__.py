@@ -358,6 +358,14 @@ class ArmResult:
         )
 
 
+def _flag_lists(rows: list[list[str]]) -> NDArray[Any]:
+    """Return one list of flag names per run as an object array (runs differ in length)."""
+    arr = np.empty(len(rows), dtype=object)
+    for i, names in enumerate(rows):
+        arr[i] = names
+    return arr
+
+
 def simulate_arm(
     model: str = "haeufle2014",
     *,
@@ -475,5 +483,5 @@ def sweep_arm(
     out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, int(threads), rtol, atol, params)
     result: dict[str, NDArray[Any]] = {k: cols[k] for k in names}
     for k in (*SUMMARY_KEYS, "error"):
-        result[k] = np.asarray(out[k])
+        result[k] = _flag_lists(out[k]) if k.endswith("_flags") else np.asarray(out[k])
     return result
