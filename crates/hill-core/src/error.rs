@@ -132,7 +132,7 @@ impl HillError {
     /// For [`Self::SingularContraction`], name what vanished: `"C_2"` or `"C_2 and C_1"`.
     pub fn vanished(&self) -> Option<&'static str> {
         match *self {
-            HillError::SingularContraction { c1, .. } if c1 == 0.0 => Some("C_2 and C_1"),
+            HillError::SingularContraction { c1: 0.0, .. } => Some("C_2 and C_1"),
             HillError::SingularContraction { .. } => Some("C_2"),
             _ => None,
         }
@@ -148,7 +148,7 @@ impl fmt::Display for HillError {
             HillError::InvalidInput { name, value, allowed } => {
                 write!(f, "invalid input {name} = {value}: {allowed}")
             }
-            HillError::SingularContraction { l_ce, l_mtc, c2, c1 } if c1 == 0.0 => write!(
+            HillError::SingularContraction { l_ce, l_mtc, c2, c1: c1 @ 0.0 } => write!(
                 f,
                 "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
                  C_2 = {c2} and C_1 = {c1} of Eq. 16 both vanish, so dot_l_CE is not determined"

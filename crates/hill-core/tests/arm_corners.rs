@@ -2,7 +2,7 @@
 //! flags reaching the summary, non-physical forces, events at the start, up-front
 //! validation of the Hatze constants, pure relative tolerance, summary-only runs.
 
-use hill_core::arm::{ArmError, SampleTimes};
+use hill_core::arm::SampleTimes;
 use hill_core::{
     ActivationModel, ArmScenario, Flags, HillError, ModelVariant, MtcInput, MuscleParams, Summary,
     Tolerances,
