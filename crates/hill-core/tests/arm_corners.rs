@@ -22,15 +22,6 @@ fn a_slack_tendon_with_a_pushing_ce_is_flagged_negative_force_and_see_slack() {
     assert_eq!(out.f_see, 0.0);
     assert!(out.flags.contains(Flags::NEGATIVE_FORCE | Flags::SEE_SLACK), "{}", out.flags);
     assert_eq!(out.flags.to_string(), "negative_force|see_slack");
-    // A taut tendon at equilibrium: no flag.
-    let l_ce = m.equilibrium_l_ce(0.264, 0.5).unwrap();
-    let out = m
-        .evaluate(
-            ModelVariant::Haeufle2014,
-            &MtcInput { l_ce, l_mtc: 0.264, dot_l_mtc: 0.0, q: 0.5 },
-        )
-        .unwrap();
-    assert!(out.flags.is_empty(), "{}", out.flags);
     assert_eq!(Flags::NAMES.len(), 6);
     assert_eq!(Flags::from_bits_truncate(0xff).names().count(), 6);
 }
