@@ -43,6 +43,8 @@ from ._hill import (
     FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_ROOT_NEGATIVE,
+    FLAG_NEGATIVE_FORCE,
+    FLAG_SEE_SLACK,
     MODELS,
     PAPER,
     SUMMARY_KEYS,
@@ -63,6 +65,8 @@ __all__ = [
     "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "FLAG_NEGATIVE_FORCE",
+    "FLAG_SEE_SLACK",
     "MODELS",
     "PAPER",
     "SUMMARY_KEYS",
@@ -268,9 +272,13 @@ class ArmResult:
             names q, l_mtc (m), lever_arm (m), l_ce (m), dot_l_ce (m/s), f_mtc,
             f_see, f_pee, f_ce, f_sde (N), f_isom (1), branch (uint8: 0
             concentric, 1 eccentric) and flags (uint8, FLAG_* bits).
-        summary: dict with model, t_reach_s (None if never reached),
-            omega_max_deg_s, t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals,
-            steps_accepted, steps_rejected.
+        summary: dict with model, t_reach_s (None if never reached, 0.0 if
+            the arm starts at or past the target), omega_max_deg_s,
+            t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals, steps_accepted,
+            steps_rejected, stage_retries (steps retried at a quarter size after
+            a stage left the muscle model's domain), flexor_flags and
+            extensor_flags (lists of flag names: the union over every muscle
+            evaluation of the integration, Runge-Kutta stages included).
         model: the model name. nfev: right-hand-side evaluations.
         status: 0; message: the solver's message; success: True (failures raise
             IntegrationError instead).
@@ -348,6 +356,14 @@ class ArmResult:
             f"omega_max={s['omega_max_deg_s']:.1f} deg/s, phi_end={s['phi_end_deg']:.2f} deg, "
             f"nfev={self.nfev})"
         )
+
+
+def _flag_lists(rows: list[list[str]]) -> NDArray[Any]:
+    """Return one list of flag names per run as an object array (runs differ in length)."""
+    arr = np.empty(len(rows), dtype=object)
+    for i, names in enumerate(rows):
+        arr[i] = names
+    return arr
 
 
 def simulate_arm(
@@ -446,7 +462,9 @@ def sweep_arm(
     Returns:
         A dict of 1-d arrays in input order: one per varied parameter, one per
         summary key of simulate_arm(...).summary (t_reach_s is NaN where the
-        target was never reached; metrics are NaN / -1 where a run failed), and
+        target was never reached; metrics are NaN / -1 where a run failed;
+        flexor_flags / extensor_flags are lists of flag-name lists, empty where
+        a run failed), and
         "error" (the run's error message, "" where it succeeded). Each row equals
         simulate_arm for that run exactly.
 
@@ -465,5 +483,5 @@ def sweep_arm(
     out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, int(threads), rtol, atol, params)
     result: dict[str, NDArray[Any]] = {k: cols[k] for k in names}
     for k in (*SUMMARY_KEYS, "error"):
-        result[k] = np.asarray(out[k])
+        result[k] = _flag_lists(out[k]) if k.endswith("_flags") else np.asarray(out[k])
     return result

@@ -323,6 +323,13 @@ pub(crate) fn evaluate<const L: usize>(
     if error.any() || !finite.all() {
         return None;
     }
+    if flags {
+        // Physical corner cases, as the scalar path flags them (contraction/evaluation.rs).
+        let negative = f_ce.lt(zero) | f_mtc.lt(zero);
+        let slack = (x.l_mtc - x.l_ce).abs().le(m.l_see0);
+        bits = or(bits, negative.bits(Flags::NEGATIVE_FORCE.bits()));
+        bits = or(bits, slack.bits(Flags::SEE_SLACK.bits()));
+    }
     Some(LaneOutput {
         dot_l_ce,
         f_mtc,
