@@ -51,6 +51,7 @@ extern crate std;
 extern crate alloc;
 
 mod numeric;
+mod slopes;
 
 pub mod activation;
 pub mod arm;
@@ -59,6 +60,7 @@ pub mod contraction;
 pub mod elements;
 pub mod equilibrium;
 pub mod error;
+pub mod jacobian;
 #[cfg(feature = "parallel")]
 mod parallel;
 pub mod params;

@@ -323,6 +323,30 @@ impl Muscle {
     pub(crate) fn pow_see(&self, x: f64) -> f64 {
         self.pow_see.of(x)
     }
+
+    /// `d(x^ν_CE,des)/dx = ν x^(ν−1)` (Eq. 2), finite at `x = 0` for `ν ≥ 1`.
+    #[inline(always)]
+    pub(crate) fn d_pow_ce_des(&self, x: f64) -> f64 {
+        self.pow_ce_des.slope(x)
+    }
+
+    /// `d(x^ν_CE,asc)/dx` (Eq. 2).
+    #[inline(always)]
+    pub(crate) fn d_pow_ce_asc(&self, x: f64) -> f64 {
+        self.pow_ce_asc.slope(x)
+    }
+
+    /// `d(x^ν_PEE)/dx` (Eq. 12).
+    #[inline(always)]
+    pub(crate) fn d_pow_pee(&self, x: f64) -> f64 {
+        self.pow_pee.slope(x)
+    }
+
+    /// `d(x^ν_SEE)/dx` (Eq. 14).
+    #[inline(always)]
+    pub(crate) fn d_pow_see(&self, x: f64) -> f64 {
+        self.pow_see.slope(x)
+    }
 }
 
 impl TryFrom<MuscleParams> for Muscle {
