@@ -29,7 +29,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -43,8 +43,16 @@ from ._hill import (
     FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_ROOT_NEGATIVE,
+    JACOBIAN_WRT,
+    KINK_BRANCH_SWITCH,
+    KINK_LIMB_SWITCH,
+    KINK_PEE_SLACK,
+    KINK_SEE_LINEAR,
+    KINK_SEE_SLACK,
+    KINK_TOLERANCE,
     MODELS,
     PAPER,
+    RESIDUAL_WRT,
     SUMMARY_KEYS,
     ArmModel,
     ArmScenario,
@@ -53,6 +61,7 @@ from ._hill import (
     Params,
     __version__,
     flag_names,
+    kink_names,
 )
 
 __all__ = [
@@ -63,8 +72,16 @@ __all__ = [
     "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "JACOBIAN_WRT",
+    "KINK_BRANCH_SWITCH",
+    "KINK_LIMB_SWITCH",
+    "KINK_PEE_SLACK",
+    "KINK_SEE_LINEAR",
+    "KINK_SEE_SLACK",
+    "KINK_TOLERANCE",
     "MODELS",
     "PAPER",
+    "RESIDUAL_WRT",
     "SUMMARY_KEYS",
     "ArmModel",
     "ArmResult",
@@ -77,6 +94,8 @@ __all__ = [
     "equilibrium_l_ce",
     "evaluate",
     "flag_names",
+    "kink_names",
+    "residual",
     "simulate_arm",
     "sweep_arm",
 ]
@@ -142,6 +161,12 @@ class MtcResult:
     f_sde (N, Eq. 13) as float64; branch as uint8 (BRANCH_CONCENTRIC = 0,
     BRANCH_ECCENTRIC = 1); flags as uint8 bit sets of the FLAG_* constants
     (numerical corner cases, see flag_names); model, the model name.
+
+    With evaluate(..., jacobian=True) also d_dot_l_ce, d_f_mtc, d_f_see, d_f_ce:
+    float64 arrays of shape (..., 4), the exact partial derivatives with respect
+    to (l_ce, l_mtc, dot_l_mtc, q) (JACOBIAN_WRT); and kinks, uint8 bit sets of
+    the KINK_* constants (within KINK_TOLERANCE of a non-smooth point, where the
+    partials are one-sided, on the side the value uses). None otherwise.
     """
 
     dot_l_ce: FloatArray
@@ -154,8 +179,14 @@ class MtcResult:
     branch: UInt8Array
     flags: UInt8Array
     model: str
+    d_dot_l_ce: FloatArray | None = None
+    d_f_mtc: FloatArray | None = None
+    d_f_see: FloatArray | None = None
+    d_f_ce: FloatArray | None = None
+    kinks: UInt8Array | None = None
 
     FIELDS = ("dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde", "branch", "flags")
+    JACOBIAN_FIELDS = ("d_dot_l_ce", "d_f_mtc", "d_f_see", "d_f_ce", "kinks")
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -163,8 +194,9 @@ class MtcResult:
         return self.f_mtc.shape
 
     def to_dict(self) -> dict[str, NDArray[Any]]:
-        """Return {name: array} for every output array."""
-        return {name: getattr(self, name) for name in self.FIELDS}
+        """Return {name: array} for every output array (with the Jacobian's when computed)."""
+        names = self.FIELDS + (self.JACOBIAN_FIELDS if self.d_f_mtc is not None else ())
+        return {name: getattr(self, name) for name in names}
 
     def __repr__(self) -> str:
         if self.f_mtc.ndim == 0:
@@ -182,6 +214,7 @@ def evaluate(
     *,
     model: str = "haeufle2014",
     threads: int | None = None,
+    jacobian: bool = False,
 ) -> MtcResult:
     """Evaluate the MTC (model.md steps 1-10) at every broadcast state.
 
@@ -195,6 +228,9 @@ def evaluate(
             (the concentric hyperbola for every velocity, Guenther et al. 2007).
         threads: None or 1 evaluates in the calling thread, n > 1 on n threads;
             the results are identical.
+        jacobian: also return the exact derivatives (d_dot_l_ce, d_f_mtc,
+            d_f_see, d_f_ce of shape (..., 4), kinks; see MtcResult), from the
+            implicit differentiation of Eq. 16 in the core (one thread).
 
     The inputs are scalars or arrays of any real dtype and memory layout that
     broadcast together; the GIL is released while computing.
@@ -213,6 +249,8 @@ def evaluate(
     shape, (l_ce_, l_mtc_, dot_l_mtc_, q_) = _broadcast(
         {"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}
     )
+    if jacobian:
+        return _evaluate_jacobian(params, shape, (l_ce_, l_mtc_, dot_l_mtc_, q_), model)
     try:
         out = _hill.evaluate_flat(params, l_ce_, l_mtc_, dot_l_mtc_, q_, model, threads)
     except HillError as err:
@@ -230,6 +268,89 @@ def evaluate(
         flags=flags.reshape(shape),
         model=model,
     )
+
+
+def _evaluate_jacobian(
+    params: Params, shape: tuple[int, ...], flat: Sequence[FloatArray], model: str
+) -> MtcResult:
+    """evaluate(..., jacobian=True): values and the rows of 4 partials, reshaped."""
+    try:
+        out = _hill.evaluate_jacobian_flat(params, *flat, model)
+    except HillError as err:
+        raise _located(err, shape) from None
+    values = [a.reshape(shape) for a in out[:9]]
+    rows = [a.reshape(shape + (4,)) for a in out[9:13]]
+    return MtcResult(*values, model, *rows, out[13].reshape(shape))  # type: ignore[arg-type]
+
+
+@overload
+def residual(
+    params: Params,
+    l_ce: ArrayLike,
+    dot_l_ce: ArrayLike,
+    l_mtc: ArrayLike,
+    dot_l_mtc: ArrayLike,
+    q: ArrayLike,
+    *,
+    model: str = ...,
+    jacobian: Literal[False] = ...,
+) -> FloatArray: ...
+@overload
+def residual(
+    params: Params,
+    l_ce: ArrayLike,
+    dot_l_ce: ArrayLike,
+    l_mtc: ArrayLike,
+    dot_l_mtc: ArrayLike,
+    q: ArrayLike,
+    *,
+    model: str = ...,
+    jacobian: Literal[True],
+) -> tuple[FloatArray, FloatArray]: ...
+def residual(
+    params: Params,
+    l_ce: ArrayLike,
+    dot_l_ce: ArrayLike,
+    l_mtc: ArrayLike,
+    dot_l_mtc: ArrayLike,
+    q: ArrayLike,
+    *,
+    model: str = "haeufle2014",
+    jacobian: bool = False,
+) -> FloatArray | tuple[FloatArray, FloatArray]:
+    """Return the force-balance residual R = F_SEE + F_SDE - F_CE - F_PEE (N).
+
+    The implicit form of the contraction dynamics (Eq. 1) for collocation solvers
+    that treat dl_CE/dt as a variable: R = 0 exactly at the dot_l_ce that
+    evaluate returns. F_CE is on the eccentric hyperbola for dot_l_ce > 0 in
+    "haeufle2014", on the concentric one otherwise.
+
+    Args:
+        params: the muscle (hill.Params).
+        l_ce, dot_l_ce, l_mtc, dot_l_mtc, q: CE length (m), CE velocity (m/s),
+            MTC length (m), MTC velocity (m/s), activity; broadcast together.
+        model: "haeufle2014" or "previous".
+        jacobian: also return the gradient, shape (..., 5), with respect to
+            (l_ce, dot_l_ce, l_mtc, dot_l_mtc, q) (RESIDUAL_WRT).
+
+    Returns:
+        R with the broadcast shape, or (R, gradient) with jacobian=True.
+
+    Raises:
+        HillError: an invalid state (as evaluate; also a non-finite dot_l_ce, or
+            dot_l_ce on the hyperbola's pole), with the index as in evaluate.
+    """
+    params = _check_params(params)
+    shape, flat = _broadcast(
+        {"l_CE": l_ce, "dot_l_CE": dot_l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}
+    )
+    try:
+        value, gradient, _branch, _kinks = _hill.residual_flat(params, *flat, model)
+    except HillError as err:
+        raise _located(err, shape) from None
+    if jacobian:
+        return value.reshape(shape), gradient.reshape(shape + (5,))
+    return value.reshape(shape)
 
 
 def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArray:

@@ -31,6 +31,17 @@ __all__ = [
     "MUSCLE_SERIES",
     "ACTIVATIONS",
     "__version__",
+    "evaluate_jacobian_flat",
+    "residual_flat",
+    "kink_names",
+    "KINK_BRANCH_SWITCH",
+    "KINK_LIMB_SWITCH",
+    "KINK_PEE_SLACK",
+    "KINK_SEE_SLACK",
+    "KINK_SEE_LINEAR",
+    "KINK_TOLERANCE",
+    "JACOBIAN_WRT",
+    "RESIDUAL_WRT",
 ]
 
 __version__: str
@@ -248,3 +259,35 @@ def sweep_arm_flat(
     atol: float,
     params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
 ) -> dict[str, Any]: ...
+
+# Exact derivatives (crates/hill-py/src/jacobian.rs).
+KINK_BRANCH_SWITCH: int
+KINK_LIMB_SWITCH: int
+KINK_PEE_SLACK: int
+KINK_SEE_SLACK: int
+KINK_SEE_LINEAR: int
+KINK_TOLERANCE: float
+"""Relative distance to a non-smooth point below which a KINK_* bit is set."""
+JACOBIAN_WRT: tuple[str, ...]
+"""The inputs of the last axis of evaluate(..., jacobian=True)'s d_* arrays, in order."""
+RESIDUAL_WRT: tuple[str, ...]
+"""The inputs of the last axis of residual(..., jacobian=True)'s gradient, in order."""
+
+def kink_names(bits: int) -> list[str]: ...
+def evaluate_jacobian_flat(
+    params: Params,
+    l_ce: NDArray[np.float64],
+    l_mtc: NDArray[np.float64],
+    dot_l_mtc: NDArray[np.float64],
+    q: NDArray[np.float64],
+    model: str = "haeufle2014",
+) -> tuple[NDArray[Any], ...]: ...
+def residual_flat(
+    params: Params,
+    l_ce: NDArray[np.float64],
+    dot_l_ce: NDArray[np.float64],
+    l_mtc: NDArray[np.float64],
+    dot_l_mtc: NDArray[np.float64],
+    q: NDArray[np.float64],
+    model: str = "haeufle2014",
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.uint8], NDArray[np.uint8]]: ...

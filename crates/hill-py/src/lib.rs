@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 mod arm;
 mod batch;
 mod errors;
+mod jacobian;
 mod params;
 mod scenario;
 mod sweep;
@@ -35,6 +36,7 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_arm_flat, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::read_grid, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
+    jacobian::register(m)?;
     for bit in [1u8, 2, 4, 8] {
         if let Some(name) = Flags::from_bits_truncate(bit).names().next() {
             m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), bit)?;

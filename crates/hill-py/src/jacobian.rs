@@ -1,0 +1,191 @@
+//! Exact derivatives for Python: `hill.evaluate(..., jacobian=True)`, `hill.residual` and
+//! the `KINK_*` constants. Translation only: flat float64 columns → hill-core's
+//! `Muscle::evaluate_with_jacobian` / `Muscle::residual` → new arrays (rows of 4 or 5
+//! partials, C order), with the GIL released while computing.
+
+use hill_core::contraction::{Branch, MtcOutput};
+use hill_core::jacobian::{Kinks, MtcJacobian, ResidualInput};
+use hill_core::{HillError, Muscle, MtcInput};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::batch::variant;
+use crate::errors::{hill_error, state_error};
+use crate::params::Params;
+
+/// Borrow equally long 1-D contiguous columns; `names` label them in errors.
+fn columns<'a, const N: usize>(
+    names: [&str; N],
+    arrays: [&'a PyReadonlyArray1<'_, f64>; N],
+) -> PyResult<([&'a [f64]; N], usize)> {
+    let mut out = [&[][..]; N];
+    for (k, (name, a)) in names.into_iter().zip(arrays).enumerate() {
+        out[k] = a.as_slice().map_err(|_| {
+            hill_error(format!("{name} must be a C-contiguous 1-D float64 array"))
+        })?;
+        if out[k].len() != out[0].len() {
+            let (len, n) = (out[k].len(), out[0].len());
+            return Err(hill_error(format!("column {name} has {len} entries, expected {n}")));
+        }
+    }
+    Ok((out, out[0].len()))
+}
+
+/// Values and Jacobian rows of `n` states, filled by the core.
+struct Filled {
+    real: [Vec<f64>; 7],
+    branch: Vec<u8>,
+    flags: Vec<u8>,
+    rows: [Vec<f64>; 4],
+    kinks: Vec<u8>,
+}
+
+impl Filled {
+    fn new(n: usize) -> Self {
+        Filled {
+            real: core::array::from_fn(|_| vec![0.0; n]),
+            branch: vec![0; n],
+            flags: vec![0; n],
+            rows: core::array::from_fn(|_| vec![0.0; 4 * n]),
+            kinks: vec![0; n],
+        }
+    }
+
+    fn set(&mut self, i: usize, o: &MtcOutput, j: &MtcJacobian) {
+        let values = [o.dot_l_ce, o.f_mtc, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
+        for (col, v) in self.real.iter_mut().zip(values) {
+            col[i] = v;
+        }
+        self.branch[i] = u8::from(o.branch == Branch::Eccentric);
+        self.flags[i] = o.flags.bits();
+        for (col, row) in self.rows.iter_mut().zip([j.d_dot_l_ce, j.d_f_mtc, j.d_f_see, j.d_f_ce]) {
+            col[4 * i..4 * i + 4].copy_from_slice(&row);
+        }
+        self.kinks[i] = j.kinks.bits();
+    }
+}
+
+fn matrix(py: Python<'_>, data: Vec<f64>, width: usize) -> PyResult<Bound<'_, PyAny>> {
+    let n = data.len() / width;
+    let a = Array2::from_shape_vec((n, width), data).map_err(hill_error)?;
+    Ok(a.into_pyarray(py).into_any())
+}
+
+/// Evaluate and differentiate the MTC at flat, equally long float64 arrays (use
+/// hill.evaluate(..., jacobian=True) instead).
+///
+/// Returns (dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags, d_dot_l_ce,
+/// d_f_mtc, d_f_see, d_f_ce, kinks): the values as evaluate_flat, then four (n, 4) float64
+/// arrays of partials with respect to (l_ce, l_mtc, dot_l_mtc, q) and the uint8 KINK_* bits.
+#[pyfunction]
+#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014"))]
+pub fn evaluate_jacobian_flat<'py>(
+    py: Python<'py>,
+    params: PyRef<'py, Params>,
+    l_ce: PyReadonlyArray1<'py, f64>,
+    l_mtc: PyReadonlyArray1<'py, f64>,
+    dot_l_mtc: PyReadonlyArray1<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    model: &str,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let variant = variant(model)?;
+    let names = ["l_ce", "l_mtc", "dot_l_mtc", "q"];
+    let ([l_ce, l_mtc, dot_l_mtc, q], n) = columns(names, [&l_ce, &l_mtc, &dot_l_mtc, &q])?;
+    let m: Muscle = *params.muscle();
+    let mut f = Filled::new(n);
+    py.detach(|| -> Result<(), (usize, HillError)> {
+        for i in 0..n {
+            let input = MtcInput { l_ce: l_ce[i], l_mtc: l_mtc[i], dot_l_mtc: dot_l_mtc[i], q: q[i] };
+            let (o, j) = m.evaluate_with_jacobian(variant, &input).map_err(|e| (i, e))?;
+            f.set(i, &o, &j);
+        }
+        Ok(())
+    })
+    .map_err(|(i, e)| state_error(py, i, e))?;
+    let Filled { real, branch, flags, rows, kinks } = f;
+    let mut items: Vec<Bound<'py, PyAny>> =
+        real.into_iter().map(|c| PyArray1::from_vec(py, c).into_any()).collect();
+    items.push(PyArray1::from_vec(py, branch).into_any());
+    items.push(PyArray1::from_vec(py, flags).into_any());
+    for row in rows {
+        items.push(matrix(py, row, 4)?);
+    }
+    items.push(PyArray1::from_vec(py, kinks).into_any());
+    PyTuple::new(py, items)
+}
+
+/// Evaluate the force-balance residual R = F_SEE + F_SDE - F_CE - F_PEE (N) at flat,
+/// equally long float64 arrays (use hill.residual instead).
+///
+/// Returns (value (n,), gradient (n, 5) with respect to (l_ce, dot_l_ce, l_mtc,
+/// dot_l_mtc, q), branch (uint8), kinks (uint8)).
+#[pyfunction]
+#[pyo3(signature = (params, l_ce, dot_l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014"))]
+#[allow(clippy::too_many_arguments)]
+pub fn residual_flat<'py>(
+    py: Python<'py>,
+    params: PyRef<'py, Params>,
+    l_ce: PyReadonlyArray1<'py, f64>,
+    dot_l_ce: PyReadonlyArray1<'py, f64>,
+    l_mtc: PyReadonlyArray1<'py, f64>,
+    dot_l_mtc: PyReadonlyArray1<'py, f64>,
+    q: PyReadonlyArray1<'py, f64>,
+    model: &str,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let variant = variant(model)?;
+    let names = ["l_ce", "dot_l_ce", "l_mtc", "dot_l_mtc", "q"];
+    let ([l_ce, v, l_mtc, dot_l_mtc, q], n) =
+        columns(names, [&l_ce, &dot_l_ce, &l_mtc, &dot_l_mtc, &q])?;
+    let m: Muscle = *params.muscle();
+    let (mut value, mut grad) = (vec![0.0; n], vec![0.0; 5 * n]);
+    let (mut branch, mut kinks) = (vec![0u8; n], vec![0u8; n]);
+    py.detach(|| -> Result<(), (usize, HillError)> {
+        for i in 0..n {
+            let input = ResidualInput {
+                l_ce: l_ce[i],
+                dot_l_ce: v[i],
+                l_mtc: l_mtc[i],
+                dot_l_mtc: dot_l_mtc[i],
+                q: q[i],
+            };
+            let r = m.residual(variant, &input).map_err(|e| (i, e))?;
+            value[i] = r.value;
+            grad[5 * i..5 * i + 5].copy_from_slice(&r.gradient);
+            branch[i] = u8::from(r.branch == Branch::Eccentric);
+            kinks[i] = r.kinks.bits();
+        }
+        Ok(())
+    })
+    .map_err(|(i, e)| state_error(py, i, e))?;
+    let items = [
+        PyArray1::from_vec(py, value).into_any(),
+        matrix(py, grad, 5)?,
+        PyArray1::from_vec(py, branch).into_any(),
+        PyArray1::from_vec(py, kinks).into_any(),
+    ];
+    PyTuple::new(py, items)
+}
+
+/// Return the names of the kinks set in `bits` (see the KINK_* constants).
+#[pyfunction]
+pub fn kink_names(bits: u8) -> Vec<&'static str> {
+    Kinks::from_bits_truncate(bits).names().collect()
+}
+
+/// Add this file's functions and the `KINK_*` constants (and `KINK_TOLERANCE`) to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(evaluate_jacobian_flat, m)?)?;
+    m.add_function(wrap_pyfunction!(residual_flat, m)?)?;
+    m.add_function(wrap_pyfunction!(kink_names, m)?)?;
+    for bit in [1u8, 2, 4, 8, 16] {
+        if let Some(name) = Kinks::from_bits_truncate(bit).names().next() {
+            m.add(format!("KINK_{}", name.to_uppercase()).as_str(), bit)?;
+        }
+    }
+    m.add("KINK_TOLERANCE", hill_core::jacobian::KINK_TOLERANCE)?;
+    m.add("JACOBIAN_WRT", PyTuple::new(m.py(), MtcJacobian::WRT)?)?;
+    m.add("RESIDUAL_WRT", PyTuple::new(m.py(), hill_core::jacobian::Residual::WRT)?)?;
+    Ok(())
+}
