@@ -51,7 +51,6 @@ extern crate std;
 extern crate alloc;
 
 mod numeric;
-mod slopes;
 
 pub mod activation;
 pub mod arm;
@@ -60,7 +59,6 @@ pub mod contraction;
 pub mod elements;
 pub mod equilibrium;
 pub mod error;
-pub mod jacobian;
 #[cfg(feature = "parallel")]
 mod parallel;
 pub mod params;
@@ -72,6 +70,8 @@ pub use hill_ode as dopri5;
 
 pub use activation::ActivationModel;
 pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};
+pub use contraction::jacobian::{KINK_TOLERANCE, Kinks, MtcJacobian};
+pub use contraction::residual::{Residual, ResidualInput};
 pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
 pub use elements::{
     force_length, force_velocity, parallel_elastic, serial_damping, serial_elastic,

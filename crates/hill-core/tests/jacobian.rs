@@ -3,8 +3,8 @@
 //! textbook copy of the evaluation written from model.md; one-sided differences at the
 //! non-smooth points; central differences for the residual.
 
-use hill_core::jacobian::{KINK_TOLERANCE, Kinks, ResidualInput};
 use hill_core::{Branch, HillError, ModelVariant, MtcInput, MuscleParams};
+use hill_core::{KINK_TOLERANCE, Kinks, ResidualInput};
 
 mod dual {
     //! A 30-line forward-mode dual number with 4 tangent directions.
@@ -288,7 +288,11 @@ fn check_one_sided(p: MuscleParams, input: MtcInput, wrt: usize, h: f64, kink: K
     assert!(jac.kinks.contains(kink), "{:?}", jac.kinks);
     let at = |x: f64| {
         let mut i = input;
-        if wrt == 0 { i.l_ce = x } else { i.l_mtc = x }
+        if wrt == 0 {
+            i.l_ce = x
+        } else {
+            i.l_mtc = x
+        }
         m.evaluate(v, &i).unwrap()
     };
     let x0 = if wrt == 0 { input.l_ce } else { input.l_mtc };
@@ -356,7 +360,8 @@ fn zero_stretch_gives_finite_slopes_not_zero_times_infinity() {
     }
     // ν < 1 at zero stretch: the slope is infinite, an error naming it (not a NaN).
     let soft = MuscleParams { nu_pee: 0.5, ..p }.validate().unwrap();
-    let input = MtcInput { l_ce: soft.l_pee0(), l_mtc: soft.l_pee0() + 0.18, dot_l_mtc: 0.0, q: 0.3 };
+    let input =
+        MtcInput { l_ce: soft.l_pee0(), l_mtc: soft.l_pee0() + 0.18, dot_l_mtc: 0.0, q: 0.3 };
     let err = soft.evaluate_with_jacobian(ModelVariant::Haeufle2014, &input).unwrap_err();
     assert!(matches!(err, HillError::NonFiniteOutput { name: "d_dot_l_CE", .. }), "{err:?}");
 }
@@ -416,7 +421,12 @@ fn residual_vanishes_at_the_evaluated_velocity_and_its_gradient_matches_differen
                     let h = 1e-6 * sc[k];
                     let fd = (at(k, h) - at(k, -h)) / (2.0 * h);
                     let err = (fd - r.gradient[k]).abs() * sc[k];
-                    assert!(err <= 1e-6 * row_max, "∂R/∂{} {} vs {fd} at {x:?}", hill_core::jacobian::Residual::WRT[k], r.gradient[k]);
+                    assert!(
+                        err <= 1e-6 * row_max,
+                        "∂R/∂{} {} vs {fd} at {x:?}",
+                        hill_core::Residual::WRT[k],
+                        r.gradient[k]
+                    );
                 }
                 checked += 1;
             }

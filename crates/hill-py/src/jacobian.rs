@@ -4,8 +4,8 @@
 //! partials, C order), with the GIL released while computing.
 
 use hill_core::contraction::{Branch, MtcOutput};
-use hill_core::jacobian::{Kinks, MtcJacobian, ResidualInput};
-use hill_core::{HillError, Muscle, MtcInput};
+use hill_core::{HillError, MtcInput, Muscle};
+use hill_core::{Kinks, MtcJacobian, ResidualInput};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -22,9 +22,9 @@ fn columns<'a, const N: usize>(
 ) -> PyResult<([&'a [f64]; N], usize)> {
     let mut out = [&[][..]; N];
     for (k, (name, a)) in names.into_iter().zip(arrays).enumerate() {
-        out[k] = a.as_slice().map_err(|_| {
-            hill_error(format!("{name} must be a C-contiguous 1-D float64 array"))
-        })?;
+        out[k] = a
+            .as_slice()
+            .map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))?;
         if out[k].len() != out[0].len() {
             let (len, n) = (out[k].len(), out[0].len());
             return Err(hill_error(format!("column {name} has {len} entries, expected {n}")));
@@ -97,7 +97,8 @@ pub fn evaluate_jacobian_flat<'py>(
     let mut f = Filled::new(n);
     py.detach(|| -> Result<(), (usize, HillError)> {
         for i in 0..n {
-            let input = MtcInput { l_ce: l_ce[i], l_mtc: l_mtc[i], dot_l_mtc: dot_l_mtc[i], q: q[i] };
+            let input =
+                MtcInput { l_ce: l_ce[i], l_mtc: l_mtc[i], dot_l_mtc: dot_l_mtc[i], q: q[i] };
             let (o, j) = m.evaluate_with_jacobian(variant, &input).map_err(|e| (i, e))?;
             f.set(i, &o, &j);
         }
@@ -184,8 +185,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
             m.add(format!("KINK_{}", name.to_uppercase()).as_str(), bit)?;
         }
     }
-    m.add("KINK_TOLERANCE", hill_core::jacobian::KINK_TOLERANCE)?;
+    m.add("KINK_TOLERANCE", hill_core::KINK_TOLERANCE)?;
     m.add("JACOBIAN_WRT", PyTuple::new(m.py(), MtcJacobian::WRT)?)?;
-    m.add("RESIDUAL_WRT", PyTuple::new(m.py(), hill_core::jacobian::Residual::WRT)?)?;
+    m.add("RESIDUAL_WRT", PyTuple::new(m.py(), hill_core::Residual::WRT)?)?;
     Ok(())
 }

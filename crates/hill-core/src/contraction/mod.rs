@@ -4,11 +4,14 @@
 //! concentric (Eq. 3) or eccentric (Eq. 8) hyperbola. This module holds the types of one
 //! evaluation — [`ModelVariant`], [`MtcInput`], [`MtcOutput`], [`Branch`], [`Flags`] —;
 //! `evaluation` is [`Muscle::evaluate`](crate::Muscle::evaluate) itself, `quadratic`
-//! the coefficients and the cancellation-free root, `flags` the corner-case bit set.
+//! the coefficients and the cancellation-free root, `flags` the corner-case bit set;
+//! `jacobian` the exact derivatives of one evaluation and `residual` the implicit form.
 
 mod evaluation;
 mod flags;
+pub mod jacobian;
 mod quadratic;
+pub mod residual;
 
 pub use flags::Flags;
 

@@ -32,3 +32,25 @@ pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
     };
     math::exp(-power)
 }
+
+/// Return the slope `dF_isom/dl_CE` (1/m) of Eq. 2, given `f_isom = F_isom(l_CE)`.
+///
+/// ```text
+/// dF_isom/dl_CE = −F_isom · ν z^(ν−1) · dz/dl_CE,   z = |l_CE/l_CE,opt − 1|/ΔW_limb
+/// dz/dl_CE = +1/(ΔW_des l_CE,opt) on the descending limb (l_CE ≥ l_CE,opt),
+///            −1/(ΔW_asc l_CE,opt) on the ascending limb
+/// ```
+/// At `l_CE = l_CE,opt` the value uses the descending limb, and so does the slope (one-sided;
+/// both sides are 0 for `ν > 1`).
+#[inline]
+pub fn slope(m: &Muscle, l_ce: f64, f_isom: f64) -> f64 {
+    let p = m.params();
+    let stretch = l_ce * m.inv_l_ce_opt() - 1.0;
+    let (inv_des, inv_asc) = m.inv_widths();
+    let dz = if l_ce >= p.l_ce_opt {
+        m.d_pow_ce_des(math::abs(stretch * inv_des)) * inv_des
+    } else {
+        -m.d_pow_ce_asc(math::abs(stretch * inv_asc)) * inv_asc
+    };
+    -f_isom * dz * m.inv_l_ce_opt()
+}

@@ -51,6 +51,22 @@ impl Power {
     }
 }
 
+impl Power {
+    /// Return `d(x^ν)/dx = ν x^(ν−1)` for `x ≥ 0` in closed form (`1.5 √x` for `x √x`), so
+    /// that `x = 0` gives `0` for `ν > 1`, `1` for `ν = 1` and `+∞` for `ν < 1` — never `0 · ∞`.
+    #[inline(always)]
+    pub(crate) fn slope(self, x: f64) -> f64 {
+        match self {
+            Power::One => 1.0,
+            Power::ThreeHalves => 1.5 * math::sqrt(x),
+            Power::Two => 2.0 * x,
+            Power::FiveHalves => 2.5 * x * math::sqrt(x),
+            Power::Three => 3.0 * x * x,
+            Power::General(nu) => nu * math::powf(x, nu - 1.0),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,7 +12,8 @@
 //! those of Eq. 17–18). At a root `R = 0`, so the implicit derivative of the quadratic,
 //! `∂v = −(∂C_2 v² + ∂C_1 v + ∂C_0)/(2 C_2 v + C_1)`, equals `∂v = −∂_x R / ∂_v R`
 //! exactly. That second form is the one evaluated: it needs only the element slopes at
-//! fixed `v` (each beside its element's equation), which [`Muscle::residual`] shares.
+//! fixed `v` (each beside its element's equation), which [`Muscle::residual`] shares
+//! (`residual.rs`).
 //! The slopes run through every element and both branches, including the eccentric
 //! parameters `A_rel,e`, `B_rel,e` of Eq. 10–11 that depend on `F_isom(l_CE)` and `q`.
 //!
@@ -24,12 +25,13 @@
 
 use core::fmt;
 
-use crate::contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
-use crate::error::{Allowed, HillError};
-use crate::force_velocity::{self, HillParameters};
-use crate::slopes::{self, HillSlopes};
+use crate::elements::force_velocity::{self, HillParameters, HillSlopes};
+use crate::elements::{force_length, parallel_elastic, serial_damping, serial_elastic};
+use crate::error::HillError;
+use crate::numeric::math;
 use crate::params::Muscle;
-use crate::{force_length, math, parallel_elastic, serial_damping, serial_elastic};
+
+use super::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
 
 /// Relative distance to a non-smooth point below which [`Kinks`] flags it.
 ///
@@ -152,54 +154,21 @@ impl MtcJacobian {
     pub const WRT: [&'static str; 4] = ["l_ce", "l_mtc", "dot_l_mtc", "q"];
 }
 
-/// The inputs of the implicit residual form: the MTC inputs plus `l̇_CE` as a free variable.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ResidualInput {
-    /// CE length `l_CE` (m).
-    pub l_ce: f64,
-    /// CE velocity `l̇_CE` (m/s), the collocation variable.
-    pub dot_l_ce: f64,
-    /// MTC length `l_MTC` (m).
-    pub l_mtc: f64,
-    /// MTC velocity `l̇_MTC` (m/s).
-    pub dot_l_mtc: f64,
-    /// Activity `q` (1), in `[q_0, 1]`.
-    pub q: f64,
-}
-
-/// The force-balance residual `R = F_SEE + F_SDE − F_CE − F_PEE` (N) and its gradient.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Residual {
-    /// `R` (N): zero where `l̇_CE` solves Eq. 1.
-    pub value: f64,
-    /// `[∂R/∂l_CE, ∂R/∂l̇_CE, ∂R/∂l_MTC, ∂R/∂l̇_MTC, ∂R/∂q]` ([`Residual::WRT`]).
-    pub gradient: [f64; 5],
-    /// The hyperbola of `F_CE`: eccentric for `l̇_CE > 0` in [`ModelVariant::Haeufle2014`].
-    pub branch: Branch,
-    /// Non-smooth points within [`KINK_TOLERANCE`]: the gradient is one-sided there.
-    pub kinks: Kinks,
-}
-
-impl Residual {
-    /// Names of the inputs, in the order of [`Residual::gradient`].
-    pub const WRT: [&'static str; 5] = ["l_ce", "dot_l_ce", "l_mtc", "dot_l_mtc", "q"];
-}
-
 /// Element forces of one state and their partials at fixed `l̇_CE`.
 ///
 /// Rows are over `(l_CE, l_MTC, l̇_MTC, q, l̇_CE)`; the elastic forces do not depend on the
 /// last entry.
-struct Partials {
-    f_see: [f64; 4],
-    f_pee: [f64; 4],
-    f_ce: [f64; 5],
-    f_sde: [f64; 5],
+pub(super) struct Partials {
+    pub(super) f_see: [f64; 4],
+    pub(super) f_pee: [f64; 4],
+    pub(super) f_ce: [f64; 5],
+    pub(super) f_sde: [f64; 5],
 }
 
 impl Partials {
     /// `∂R/∂x_k` for `k < 4` and `∂R/∂l̇_CE` at `k = 4`.
     #[inline(always)]
-    fn residual(&self, k: usize) -> f64 {
+    pub(super) fn residual(&self, k: usize) -> f64 {
         let elastic = if k < 4 { self.f_see[k] - self.f_pee[k] } else { 0.0 };
         elastic + self.f_sde[k] - self.f_ce[k]
     }
@@ -207,37 +176,37 @@ impl Partials {
 
 /// The forces of one state at a given `l̇_CE` (N), and the hyperbola used.
 #[derive(Debug, Clone, Copy)]
-struct Forces {
-    f_isom: f64,
-    f_pee: f64,
-    f_see: f64,
-    f_ce: f64,
-    branch: Branch,
+pub(super) struct Forces {
+    pub(super) f_isom: f64,
+    pub(super) f_pee: f64,
+    pub(super) f_see: f64,
+    pub(super) f_ce: f64,
+    pub(super) branch: Branch,
 }
 
 impl Muscle {
     /// The element partials at fixed `dot_l_ce` (every input checked by the caller).
     #[inline]
-    fn partials(&self, input: &MtcInput, forces: &Forces, dot_l_ce: f64) -> Partials {
+    pub(super) fn partials(&self, input: &MtcInput, forces: &Forces, dot_l_ce: f64) -> Partials {
         let MtcInput { l_ce, l_mtc, dot_l_mtc, q } = *input;
         let Forces { f_isom, f_pee, f_ce, branch, .. } = *forces;
-        let d_f_isom = slopes::slope(self, l_ce, f_isom);
-        let k_pee = slopes::pee_stiffness(self, l_ce);
+        let d_f_isom = force_length::slope(self, l_ce, f_isom);
+        let k_pee = parallel_elastic::stiffness(self, l_ce);
         // l_SEE = |l_MTC − l_CE| = l_MTC − l_CE for valid inputs (l_CE < l_MTC).
-        let k_see = slopes::see_stiffness(self, l_mtc - l_ce);
+        let k_see = serial_elastic::stiffness(self, l_mtc - l_ce);
         let conc = force_velocity::concentric(self, l_ce, f_isom, q);
-        let conc_slopes = slopes::concentric_slopes(self, l_ce, f_isom, d_f_isom, q);
+        let conc_slopes = force_velocity::concentric_slopes(self, l_ce, f_isom, d_f_isom, q);
         let (hill, slopes): (HillParameters, HillSlopes) = match branch {
             Branch::Concentric => (conc, conc_slopes),
             Branch::Eccentric => (
                 force_velocity::eccentric(self, conc, f_isom, q),
-                slopes::eccentric_slopes(self, conc, conc_slopes, f_isom, d_f_isom, q),
+                force_velocity::eccentric_slopes(self, conc, conc_slopes, f_isom, d_f_isom, q),
             ),
         };
         let [ce_l, ce_q, ce_v] =
-            slopes::force_slopes(self, hill, slopes, f_isom, d_f_isom, q, dot_l_ce);
+            force_velocity::force_slopes(self, hill, slopes, f_isom, d_f_isom, q, dot_l_ce);
         let [sde_f, sde_mtc, sde_v] =
-            slopes::sde_slopes(self, f_ce, f_pee, dot_l_mtc, dot_l_ce);
+            serial_damping::slopes(self, f_ce, f_pee, dot_l_mtc, dot_l_ce);
         Partials {
             f_see: [-k_see, k_see, 0.0, 0.0],
             f_pee: [k_pee, 0.0, 0.0, 0.0],
@@ -291,7 +260,8 @@ impl Muscle {
         };
         let v = out.dot_l_ce;
         let p = self.partials(input, &forces, v);
-        let clamped = Flags::CONCENTRIC_DISCRIMINANT_CLAMPED | Flags::ECCENTRIC_DISCRIMINANT_CLAMPED;
+        let clamped =
+            Flags::CONCENTRIC_DISCRIMINANT_CLAMPED | Flags::ECCENTRIC_DISCRIMINANT_CLAMPED;
         let r_v = p.residual(4);
         let mut jac = MtcJacobian {
             d_dot_l_ce: [0.0; 4],
@@ -323,72 +293,6 @@ impl Muscle {
         } else {
             let MtcInput { l_ce, l_mtc, dot_l_mtc, q } = *input;
             Err(HillError::NonFiniteOutput { name: "d_dot_l_CE", l_ce, l_mtc, dot_l_mtc, q })
-        }
-    }
-
-    /// Return the force-balance residual `R = F_SEE + F_SDE − F_CE − F_PEE` (N) at a given
-    /// `l̇_CE`, with its gradient: the implicit form of the contraction dynamics (Eq. 1)
-    /// for collocation solvers that treat `l̇_CE` as a variable.
-    ///
-    /// `F_CE` is on the eccentric hyperbola (Eq. 8, 10–11) for `l̇_CE > 0` in
-    /// [`ModelVariant::Haeufle2014`], on the concentric one (Eq. 3) otherwise; `F_SDE` is
-    /// Eq. 13 at this `l̇_CE`. `R = 0` exactly at the `l̇_CE` of [`Muscle::evaluate`].
-    ///
-    /// # Errors
-    /// [`HillError::InvalidInput`] as [`Muscle::check_input`], or naming `dot_l_CE` when it is
-    /// not finite; [`HillError::NonFiniteOutput`] naming `R` on the hyperbola's pole
-    /// `l̇_CE = l_CE,opt B` (or a non-finite slope there).
-    ///
-    /// # Examples
-    /// ```
-    /// use hill_core::jacobian::ResidualInput;
-    /// use hill_core::{ModelVariant, MtcInput, MuscleParams};
-    /// let m = MuscleParams::flexor_2014().validate()?;
-    /// let input = MtcInput { l_ce: 0.09, l_mtc: 0.27, dot_l_mtc: -0.2, q: 0.5 };
-    /// let v = m.evaluate(ModelVariant::Haeufle2014, &input)?.dot_l_ce;
-    /// let r = m.residual(ModelVariant::Haeufle2014, &ResidualInput {
-    ///     l_ce: 0.09, dot_l_ce: v, l_mtc: 0.27, dot_l_mtc: -0.2, q: 0.5,
-    /// })?;
-    /// assert!(r.value.abs() < 1e-9);
-    /// # Ok::<(), hill_core::HillError>(())
-    /// ```
-    pub fn residual(
-        &self,
-        variant: ModelVariant,
-        input: &ResidualInput,
-    ) -> Result<Residual, HillError> {
-        let ResidualInput { l_ce, dot_l_ce: v, l_mtc, dot_l_mtc, q } = *input;
-        let mtc = MtcInput { l_ce, l_mtc, dot_l_mtc, q };
-        self.check_input(&mtc)?;
-        HillError::check_input("dot_l_CE", v, Allowed::Finite)?;
-        let branch = if variant == ModelVariant::Haeufle2014 && v > 0.0 {
-            Branch::Eccentric
-        } else {
-            Branch::Concentric
-        };
-        let f_isom = force_length::f_isom(self, l_ce);
-        let conc = force_velocity::concentric(self, l_ce, f_isom, q);
-        let hill = match branch {
-            Branch::Concentric => conc,
-            Branch::Eccentric => force_velocity::eccentric(self, conc, f_isom, q),
-        };
-        let forces = Forces {
-            f_isom,
-            f_pee: parallel_elastic::force(self, l_ce),
-            f_see: serial_elastic::force(self, l_mtc - l_ce),
-            f_ce: force_velocity::force(self, hill, f_isom, q, v),
-            branch,
-        };
-        let f_sde = serial_damping::force(self, forces.f_ce, forces.f_pee, dot_l_mtc, v);
-        let value = forces.f_see + f_sde - forces.f_ce - forces.f_pee;
-        let p = self.partials(&mtc, &forces, v);
-        let r = |k| p.residual(k);
-        let gradient = [r(0), r(4), r(1), r(2), r(3)];
-        if value.is_finite() && gradient.iter().all(|g| g.is_finite()) {
-            let kinks = Kinks::near(self, variant, l_ce, l_mtc - l_ce, v);
-            Ok(Residual { value, gradient, branch, kinks })
-        } else {
-            Err(HillError::NonFiniteOutput { name: "R", l_ce, l_mtc, dot_l_mtc, q })
         }
     }
 }
