@@ -63,6 +63,17 @@ impl FirstOrder {
     pub fn activity(&self, q: f64, q_0: f64) -> f64 {
         q.clamp(q_0, 1.0)
     }
+
+    /// Return `d(activity)/dq` (1): 1 inside `[q_0, 1]` (the closed interval, one-sided at
+    /// its ends like the clamp's value there), 0 outside.
+    pub fn activity_slope(&self, q: f64, q_0: f64) -> f64 {
+        if (q_0..=1.0).contains(&q) { 1.0 } else { 0.0 }
+    }
+
+    /// Return `∂q̇/∂q = −1/τ` and `∂q̇/∂u = 1/τ` (1/s).
+    pub fn rate_slopes(&self) -> (f64, f64) {
+        (-1.0 / self.tau, 1.0 / self.tau)
+    }
 }
 
 /// Hatze (1977) activation as used by Kistemaker et al. (2006).
@@ -124,6 +135,35 @@ impl Hatze {
         let rho = self.c * self.eta * (self.k - 1.0) / (self.k - l_rel) * l_rel;
         let x = math::powf(math::abs(rho * gamma), self.nu);
         Ok((self.q0 + x) / (1.0 + x))
+    }
+
+    /// Return `(∂q/∂γ, ∂q/∂l_rel)` (1) of [`Hatze::activity`].
+    ///
+    /// ```text
+    /// ∂q/∂x = (1 − q_0)/(1 + x)²,  x = |ργ|^ν,  ∂x/∂(ργ) = ν |ργ|^(ν−1) sgn(ργ)
+    /// ∂ρ/∂l_rel = c η (k − 1) k/(k − l_rel)²
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Hatze::activity`].
+    pub fn activity_slopes(&self, gamma: f64, l_rel: f64) -> Result<(f64, f64), HillError> {
+        HillError::check_input("l_CE/l_CEopt", l_rel, Allowed::Above(0.0))?;
+        HillError::check_input("l_CE/l_CEopt", l_rel, Allowed::Below(self.k))?;
+        let cek = self.c * self.eta * (self.k - 1.0);
+        let rho = cek / (self.k - l_rel) * l_rel;
+        let d_rho = cek * self.k / ((self.k - l_rel) * (self.k - l_rel));
+        let w = rho * gamma;
+        let x = math::powf(math::abs(w), self.nu);
+        // ν|w|^(ν−1) in closed form at w = 0: 0 for ν > 1 (no 0·∞).
+        let dx_dw =
+            self.nu * math::powf(math::abs(w), self.nu - 1.0) * if w < 0.0 { -1.0 } else { 1.0 };
+        let dq_dw = (1.0 - self.q0) / ((1.0 + x) * (1.0 + x)) * dx_dw;
+        Ok((dq_dw * rho, dq_dw * gamma * d_rho))
+    }
+
+    /// Return `∂γ̇/∂γ = −m` and `∂γ̇/∂u = m` (1/s).
+    pub fn rate_slopes(&self) -> (f64, f64) {
+        (-self.m, self.m)
     }
 }
 

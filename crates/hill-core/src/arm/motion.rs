@@ -15,15 +15,15 @@ use super::params::{ArmParams, ArmScenario, state};
 
 /// One muscle of the arm: validated parameters, path polynomial and stimulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct ArmMuscle {
-    muscle: Muscle,
-    lmtc: [f64; 3],
-    u: f64,
+pub(super) struct ArmMuscle {
+    pub(super) muscle: Muscle,
+    pub(super) lmtc: [f64; 3],
+    pub(super) u: f64,
 }
 
 impl ArmMuscle {
     /// `l_MTC(φ)` (m) and `dl_MTC/dφ` (m/rad); the lever arm is `r = −dl_MTC/dφ`.
-    fn path(&self, phi: f64) -> (f64, f64) {
+    pub(super) fn path(&self, phi: f64) -> (f64, f64) {
         let [c0, c1, c2] = self.lmtc;
         (c0 + c1 * phi + c2 * phi * phi, c1 + 2.0 * c2 * phi)
     }
@@ -153,7 +153,7 @@ impl ArmModel {
     }
 
     /// Return the activity seen by muscle `m` for activation state `act` at CE length `l_ce`.
-    fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
+    pub(super) fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
         match self.arm.activation {
             ActivationModel::None => Ok(m.u),
             ActivationModel::FirstOrder => {
@@ -208,14 +208,14 @@ impl ArmModel {
         Ok(())
     }
 
-    fn muscles(&self) -> [(&ArmMuscle, usize, usize); 2] {
+    pub(super) fn muscles(&self) -> [(&ArmMuscle, usize, usize); 2] {
         [
             (&self.flexor, state::L_CE_FLEX, state::ACT_FLEX),
             (&self.extensor, state::L_CE_EXT, state::ACT_EXT),
         ]
     }
 
-    fn check_len(&self, len: usize) -> Result<(), HillError> {
+    pub(super) fn check_len(&self, len: usize) -> Result<(), HillError> {
         let dim = self.dim() as f64;
         HillError::check_input("state length", len as f64, Allowed::Closed(dim, dim))?;
         Ok(())
