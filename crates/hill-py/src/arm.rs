@@ -118,6 +118,29 @@ impl ArmModel {
         Ok(PyArray1::from_vec(py, dy))
     }
 
+    /// Return the exact Jacobian d(rhs)/dy at (t, y) as a new (dim, dim) float64 array.
+    ///
+    /// Usable as scipy.integrate.solve_ivp's jac (Radau, BDF, LSODA). Raises HillError as rhs.
+    fn jac<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        y: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        crate::jacobian::arm_jacobian(py, &self.model, t, &state(&y))
+    }
+
+    /// Return d(rhs)/du at (t, y), shape (dim, 2): the sensitivities to the flexor and
+    /// extensor stimulations (q_flex, q_ext), for gradients of a run by forward sensitivities.
+    fn jac_u<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        y: PyArrayLike1<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        crate::jacobian::arm_stimulation_jacobian(py, &self.model, t, &state(&y))
+    }
+
     /// Return both muscles' state at y as a dict of floats.
     ///
     /// Keys flexor_<name> and extensor_<name> for the names q, l_mtc, lever_arm, l_ce,

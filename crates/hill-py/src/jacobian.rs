@@ -7,7 +7,7 @@ use hill_core::contraction::{Branch, MtcOutput};
 use hill_core::{HillError, MtcInput, Muscle};
 use hill_core::{Kinks, MtcJacobian, ResidualInput};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -167,6 +167,34 @@ pub fn residual_flat<'py>(
         PyArray1::from_vec(py, kinks).into_any(),
     ];
     PyTuple::new(py, items)
+}
+
+/// `ArmModel.jac`: the (dim, dim) Jacobian of the arm's right-hand side.
+pub fn arm_jacobian<'py>(
+    py: Python<'py>,
+    model: &hill_core::ArmModel,
+    t: f64,
+    y: &[f64],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let dim = model.dim();
+    let mut jac = vec![0.0; dim * dim];
+    model.jacobian(t, y, &mut jac).map_err(|e| hill_error(format!("jac at t = {t} s: {e}")))?;
+    Ok(Array2::from_shape_vec((dim, dim), jac).map_err(hill_error)?.into_pyarray(py))
+}
+
+/// `ArmModel.jac_u`: the (dim, 2) sensitivities of the right-hand side to the stimulations.
+pub fn arm_stimulation_jacobian<'py>(
+    py: Python<'py>,
+    model: &hill_core::ArmModel,
+    t: f64,
+    y: &[f64],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let dim = model.dim();
+    let mut out = vec![0.0; 2 * dim];
+    model
+        .stimulation_jacobian(t, y, &mut out)
+        .map_err(|e| hill_error(format!("jac_u at t = {t} s: {e}")))?;
+    Ok(Array2::from_shape_vec((dim, 2), out).map_err(hill_error)?.into_pyarray(py))
 }
 
 /// Return the names of the kinks set in `bits` (see the KINK_* constants).

@@ -1,0 +1,201 @@
+"""Exact derivatives from Python: evaluate(..., jacobian=True), residual, ArmModel.jac.
+
+References are central differences of the value paths (independent of the analytic
+code), the residual's defining property (zero at the l_CE-velocity evaluate returns),
+and simulate_arm's own summary for the stiff-solver run.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import hill
+
+FLEXOR = hill.Params.flexor_2014()
+RNG = np.random.default_rng(14)
+
+
+def random_states(n: int) -> tuple[np.ndarray, ...]:
+    l_opt, l_see0 = FLEXOR.l_CEopt, FLEXOR.l_SEE0
+    l_ce = l_opt * RNG.uniform(0.6, 1.5, n)
+    l_mtc = l_ce + l_see0 * RNG.uniform(1.002, 1.07, n)
+    dot_l_mtc = RNG.uniform(-1.0, 1.0, n)
+    q = RNG.uniform(0.01, 1.0, n)
+    return l_ce, l_mtc, dot_l_mtc, q
+
+
+SCALES = np.array([FLEXOR.l_CEopt, FLEXOR.l_SEE0, 0.2, 1.0])
+
+
+@pytest.mark.parametrize("model", hill.MODELS)
+def test_evaluate_jacobian_matches_central_differences(model: str) -> None:
+    x = random_states(400)
+    out = hill.evaluate(FLEXOR, *x, model=model, jacobian=True)
+    plain = hill.evaluate(FLEXOR, *x, model=model)
+    np.testing.assert_array_equal(out.f_mtc, plain.f_mtc)
+    assert out.d_dot_l_ce is not None and out.d_f_mtc is not None and out.kinks is not None
+    assert out.d_dot_l_ce.shape == (400, 4) and out.d_f_mtc.shape == (400, 4)
+    assert out.kinks.dtype == np.uint8
+    # Keep states away from the non-smooth points (central differences straddle them).
+    ok = (np.abs(plain.dot_l_ce) > 1e-3) & (out.kinks == 0)
+    for j in range(4):
+        h = 1e-6 * SCALES[j]
+        up, down = list(x), list(x)
+        up[j], down[j] = x[j] + h, x[j] - h
+        hi, lo = hill.evaluate(FLEXOR, *up, model=model), hill.evaluate(FLEXOR, *down, model=model)
+        for name in ("dot_l_ce", "f_mtc", "f_see", "f_ce"):
+            fd = (getattr(hi, name) - getattr(lo, name)) / (2 * h)
+            row = getattr(out, "d_" + name)
+            scale = np.max(np.abs(row * SCALES), axis=1)
+            err = np.abs(row[:, j] - fd) * SCALES[j]
+            assert np.all(err[ok] <= 1e-6 * scale[ok] + 1e-12), (name, j, np.max(err[ok]))
+    assert ok.sum() > 300
+
+
+def test_jacobian_broadcasts_and_to_dict_lists_it() -> None:
+    l_ce = np.full((2, 3), 0.09)
+    out = hill.evaluate(FLEXOR, l_ce, 0.27, [[-0.1], [0.1]], 0.5, jacobian=True)
+    assert out.d_f_mtc is not None and out.d_f_mtc.shape == (2, 3, 4)
+    assert "d_f_ce" in out.to_dict() and "kinks" in out.to_dict()
+    assert "d_f_ce" not in hill.evaluate(FLEXOR, 0.09, 0.27, 0.0, 0.5).to_dict()
+    assert hill.JACOBIAN_WRT == ("l_ce", "l_mtc", "dot_l_mtc", "q")
+
+
+def test_branch_switch_is_flagged_at_rest() -> None:
+    l_ce = hill.equilibrium_l_ce(FLEXOR, 0.264, 0.5)
+    out = hill.evaluate(FLEXOR, l_ce, 0.264, 0.0, 0.5, jacobian=True)
+    assert out.kinks is not None
+    assert int(out.kinks) & hill.KINK_BRANCH_SWITCH
+    assert hill.kink_names(int(out.kinks)) == ["branch_switch"]
+
+
+def test_jacobian_errors_carry_the_index() -> None:
+    with pytest.raises(hill.HillError, match="q") as info:
+        hill.evaluate(FLEXOR, [0.09, 0.09], 0.27, 0.0, [0.5, 2.0], jacobian=True)
+    assert info.value.index == 1  # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize("model", hill.MODELS)
+def test_residual_vanishes_at_evaluate_and_its_gradient_matches_differences(model: str) -> None:
+    l_ce, l_mtc, dot_l_mtc, q = random_states(300)
+    v = hill.evaluate(FLEXOR, l_ce, l_mtc, dot_l_mtc, q, model=model).dot_l_ce
+    r, grad = hill.residual(FLEXOR, l_ce, v, l_mtc, dot_l_mtc, q, model=model, jacobian=True)
+    assert grad.shape == (300, 5)
+    assert np.max(np.abs(r)) <= 1e-9 * FLEXOR.F_max
+    x = [l_ce, v, l_mtc, dot_l_mtc, q]
+    scales = np.array([FLEXOR.l_CEopt, 0.2, FLEXOR.l_SEE0, 0.2, 1.0])
+    ok = np.abs(v) > 1e-3
+    for j in range(5):
+        h = 1e-6 * scales[j]
+        up, down = list(x), list(x)
+        up[j], down[j] = x[j] + h, x[j] - h
+        fd = (hill.residual(FLEXOR, *up, model=model) - hill.residual(FLEXOR, *down, model=model)) / (
+            2 * h
+        )
+        scale = np.max(np.abs(grad * scales), axis=1)
+        err = np.abs(grad[:, j] - fd) * scales[j]
+        assert np.all(err[ok] <= 1e-6 * scale[ok]), (j, np.max(err[ok]))
+    assert hill.RESIDUAL_WRT == ("l_ce", "dot_l_ce", "l_mtc", "dot_l_mtc", "q")
+
+
+def test_residual_rejects_a_non_finite_velocity() -> None:
+    with pytest.raises(hill.HillError, match="dot_l_CE"):
+        hill.residual(FLEXOR, 0.09, np.nan, 0.27, 0.0, 0.5)
+
+
+@pytest.mark.parametrize("activation", hill.ACTIVATIONS)
+def test_arm_jac_matches_central_differences(activation: str) -> None:
+    model = hill.ArmModel("haeufle2014", activation=activation)
+    run = hill.simulate_arm("haeufle2014", activation=activation, t_eval=np.linspace(0.01, 0.3, 15))
+    scale = np.array([1.0, 10.0, 0.09, 0.09, 1.0, 1.0])[: model.dim]
+    for k in range(run.t.size):
+        y = run.y[:, k]
+        if abs(run.flexor_dot_l_ce[k]) < 2e-3 or abs(run.extensor_dot_l_ce[k]) < 2e-3:
+            continue
+        jac = model.jac(0.0, y)
+        assert jac.shape == (model.dim, model.dim)
+        for j in range(model.dim):
+            h = 1e-7 * scale[j]
+            e = np.zeros(model.dim)
+            e[j] = h
+            fd = (model.rhs(0.0, y + e) - model.rhs(0.0, y - e)) / (2 * h)
+            rows = np.max(np.abs(jac * scale), axis=1)
+            assert np.all(np.abs(jac[:, j] - fd) * scale[j] <= 1e-6 * rows + 1e-12), (j, jac[:, j], fd)
+
+
+def test_arm_jac_rejects_a_wrong_state_length() -> None:
+    with pytest.raises(hill.HillError, match="state length"):
+        hill.ArmModel().jac(0.0, [0.0, 0.0, 0.1])
+
+
+def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int, int]:
+    """t_reach (s) and omega_max (deg/s) from a Radau run, with its nfev and njev."""
+    phi_target = np.radians(135.0 - 1.0)
+
+    def reach(t: float, y: np.ndarray) -> float:
+        return float(y[0] - phi_target)
+
+    reach.direction = 1  # type: ignore[attr-defined]
+    sol = solve_ivp(
+        model.rhs,
+        (0.0, 1.0),
+        model.y0,
+        method="Radau",
+        jac=jac,
+        rtol=1e-9,
+        atol=1e-11,
+        events=reach,
+        dense_output=True,
+    )
+    assert sol.success, sol.message
+    t = np.linspace(0.0, 1.0, 100_001)
+    omega = sol.sol(t)[1]
+    return float(sol.t_events[0][0]), float(np.degrees(omega.max())), sol.nfev, sol.njev
+
+
+def test_radau_with_the_exact_jacobian_reproduces_simulate_arm() -> None:
+    model = hill.ArmModel("haeufle2014")
+    ref = hill.simulate_arm("haeufle2014").summary
+    t_reach, omega_max, nfev, njev = _radau_summary(model, model.jac)
+    assert abs(t_reach - ref["t_reach_s"]) <= 1e-3
+    assert abs(omega_max - ref["omega_max_deg_s"]) <= 5e-3 * ref["omega_max_deg_s"]
+    _, _, nfev_fd, njev_fd = _radau_summary(model, None)
+    # The exact Jacobian keeps Newton converging longer: fewer Jacobian evaluations than
+    # with scipy's finite differences (36 vs 38 here, scipy 1.17; rhs calls ~equal).
+    assert njev < njev_fd, (nfev, njev, nfev_fd, njev_fd)
+    print(f"Radau: jac=model.jac nfev={nfev} njev={njev}; finite differences nfev={nfev_fd} njev={njev_fd}")
+
+
+@pytest.mark.parametrize("method", ["BDF", "LSODA"])
+def test_other_stiff_solvers_accept_the_jacobian(method: str) -> None:
+    model = hill.ArmModel("haeufle2014")
+    sol = solve_ivp(model.rhs, (0.0, 0.5), model.y0, method=method, jac=model.jac, rtol=1e-7, atol=1e-9)
+    assert sol.success and sol.njev > 0
+    ref = hill.simulate_arm("haeufle2014", t_eval=[0.5])
+    assert abs(sol.y[0, -1] - ref.phi[-1]) <= 1e-3 * abs(ref.phi[-1])
+
+
+def test_optimal_elbow_example_finds_a_better_control_with_exact_gradients(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    script = Path(__file__).resolve().parents[2] / "examples" / "optimal_elbow.py"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    result = subprocess.run(
+        [sys.executable, str(script), str(tmp_path)], capture_output=True, text=True, env=env, cwd=tmp_path
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    png = tmp_path / "optimal_elbow.png"
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # The exact gradient agrees with central differences of the cost ...
+    exact, fd = re.findall(r"\[([^\]]+)\]", result.stdout.splitlines()[0])
+    np.testing.assert_allclose(np.array(exact.split(), float), np.array(fd.split(), float), rtol=1e-5)
+    # ... and the optimiser lowers the cost below the scenario's default activities.
+    costs = [float(m) for m in re.findall(r"J = ([0-9.]+) rad", result.stdout)]
+    assert len(costs) == 2 and costs[1] < costs[0]
