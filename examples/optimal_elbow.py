@@ -112,11 +112,16 @@ def main() -> Path:
     u_opt = result.x
     j_opt, _, sol_opt = cost_and_gradient(u_opt)
     _, _, sol0 = cost_and_gradient(u0)
-    print(f"default  q_flex = {u0[0]:.4f}, q_ext = {u0[1]:.4f}: J = {j0:.5f} rad^2")
-    print(f"optimum  q_flex = {u_opt[0]:.4f}, q_ext = {u_opt[1]:.4f}: J = {j_opt:.5f} rad^2")
+    t = np.linspace(0.0, T_END, 6001)
+    for label, u, j, sol in [("default", u0, j0, sol0), ("optimum", u_opt, j_opt, sol_opt)]:
+        phi = np.degrees(sol.sol(t)[0])
+        t_reach = t[np.argmax(phi >= 134.0)]  # the scenario's reach tolerance of 1 deg
+        print(
+            f"{label:8s} q_flex = {u[0]:.4f}, q_ext = {u[1]:.4f}: J = {j:.5f} rad^2, "
+            f"t_reach = {t_reach * 1e3:.1f} ms, overshoot = {phi.max() - 135.0:.1f} deg"
+        )
     print(f"({result.nit} iterations, {result.nfev} cost+gradient evaluations, {result.message})")
 
-    t = np.linspace(0.0, T_END, 600)
     fig, ax = plt.subplots(figsize=(7, 4))
     for sol, label, style in [
         (sol0, f"default q = ({u0[0]:.2f}, {u0[1]:.2f})", "--"),
