@@ -8,6 +8,8 @@ use hill_core::{KINK_TOLERANCE, Kinks, ResidualInput};
 
 mod dual {
     //! A 30-line forward-mode dual number with 4 tangent directions.
+    // The product and quotient rules mix operators inside `Mul` / `Div` by definition.
+    #![allow(clippy::suspicious_arithmetic_impl)]
     use core::ops::{Add, Div, Mul, Neg, Sub};
 
     #[derive(Debug, Clone, Copy)]
@@ -296,7 +298,8 @@ fn check_one_sided(p: MuscleParams, input: MtcInput, wrt: usize, h: f64, kink: K
         m.evaluate(v, &i).unwrap()
     };
     let x0 = if wrt == 0 { input.l_ce } else { input.l_mtc };
-    let outputs: [(&str, fn(&hill_core::MtcOutput) -> f64, [f64; 4]); 4] = [
+    type Output = (&'static str, fn(&hill_core::MtcOutput) -> f64, [f64; 4]);
+    let outputs: [Output; 4] = [
         ("dot_l_ce", |o| o.dot_l_ce, jac.d_dot_l_ce),
         ("f_mtc", |o| o.f_mtc, jac.d_f_mtc),
         ("f_see", |o| o.f_see, jac.d_f_see),
@@ -417,10 +420,10 @@ fn residual_vanishes_at_the_evaluated_velocity_and_its_gradient_matches_differen
                         .value
                 };
                 let row_max = (0..5).map(|k| (r.gradient[k] * sc[k]).abs()).fold(0.0, f64::max);
-                for k in 0..5 {
-                    let h = 1e-6 * sc[k];
+                for (k, &scale) in sc.iter().enumerate() {
+                    let h = 1e-6 * scale;
                     let fd = (at(k, h) - at(k, -h)) / (2.0 * h);
-                    let err = (fd - r.gradient[k]).abs() * sc[k];
+                    let err = (fd - r.gradient[k]).abs() * scale;
                     assert!(
                         err <= 1e-6 * row_max,
                         "∂R/∂{} {} vs {fd} at {x:?}",
