@@ -1058,3 +1058,47 @@ fn sweep_with_invalid_tolerances_exits_2_before_running() {
     assert!(e.contains("invalid parameter rtol = -1: must be finite and >= 0"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+// ---------------------------------------------------------------- eval --jacobian
+
+#[test]
+fn eval_jacobian_columns_match_central_differences_of_eval() {
+    // Rows: a state x, then x ± h e_j for each input j (h relative to the input's scale).
+    let x = [0.088, 0.27, -0.15, 0.6];
+    let scale = [0.092, 0.172, 0.2, 1.0];
+    let mut input = String::from("l_CE,l_MTC,dot_l_MTC,q\n");
+    let row = |v: [f64; 4]| format!("{},{},{},{}\n", v[0], v[1], v[2], v[3]);
+    input += &row(x);
+    for j in 0..4 {
+        for sign in [1.0, -1.0] {
+            let mut v = x;
+            v[j] += sign * 1e-6 * scale[j];
+            input += &row(v);
+        }
+    }
+    let out = ok_with(&["eval", "--jacobian"], Some(&input));
+    let lines: Vec<Vec<&str>> = out.lines().map(|l| l.split(',').collect()).collect();
+    let header = &lines[0];
+    assert_eq!(header.len(), 4 + 9 + 17);
+    assert_eq!(header[13], "d_dot_l_CE/d_l_CE");
+    assert_eq!(header[29], "kinks");
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let value = |r: usize, name: &str| lines[r][col(name)].parse::<f64>().unwrap();
+    for out_name in ["dot_l_CE", "F_MTC", "F_SEE", "F_CE"] {
+        for (j, in_name) in ["l_CE", "l_MTC", "dot_l_MTC", "q"].into_iter().enumerate() {
+            let h = 1e-6 * scale[j];
+            let fd = (value(2 + 2 * j, out_name) - value(3 + 2 * j, out_name)) / (2.0 * h);
+            let d = value(1, &format!("d_{out_name}/d_{in_name}"));
+            assert!(close(d, fd, 1e-5, 1e-6), "d_{out_name}/d_{in_name}: {d} vs {fd}");
+        }
+    }
+    assert_eq!(lines[1][29], "", "no kink at this state");
+    // JSON carries the same fields; at rest the branch switch is named.
+    let rest = "l_CE,l_MTC,dot_l_MTC,q\n0.0840122266,0.264,0,0.5\n";
+    let v = json(&ok_with(&["eval", "--jacobian", "--format", "json"], Some(rest)));
+    let r = &v["rows"][0];
+    assert_eq!(r["kinks"], "branch_switch");
+    assert!(r["d_F_MTC/d_l_MTC"].as_f64().unwrap() > 0.0);
+    // Without the flag the columns are absent.
+    assert!(!ok_with(&["eval"], Some(rest)).contains("d_F_MTC"));
+}

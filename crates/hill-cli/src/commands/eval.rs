@@ -12,6 +12,8 @@ use crate::args::{DataFormat, EvalArgs};
 use crate::error::{CliError, finite};
 use crate::render::{Json, emit, num};
 
+mod jacobian;
+
 /// The input columns every file must have.
 const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
 /// The optional muscle column.
@@ -29,7 +31,10 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let s = super::load_scenario(args.params.as_deref())?;
     let muscles = [s.flexor.validate()?, s.extensor.validate()?];
     let variant = args.model.into();
-    let table = evaluate(&text, &muscles, variant, args.threads as usize)?;
+    let mut table = evaluate(&text, &muscles, variant, args.threads as usize)?;
+    if args.jacobian {
+        table.jacobian = Some(jacobian::partials(&table.rows, &muscles, variant)?);
+    }
     let rendered = match args.format {
         DataFormat::Csv => table.csv(),
         DataFormat::Json => table.json(variant).render(),
@@ -70,6 +75,8 @@ struct Row {
 struct Table {
     header: Header,
     rows: Vec<Row>,
+    /// With `--jacobian`: each row's partial derivatives.
+    jacobian: Option<Vec<jacobian::Partials>>,
 }
 
 fn csv_error(line: usize, message: String) -> CliError {
@@ -128,7 +135,7 @@ fn evaluate(
     if let Some(e) = failed.or(unparsable) {
         return Err(e);
     }
-    Ok(Table { header, rows })
+    Ok(Table { header, rows, jacobian: None })
 }
 
 /// The muscle column's values, in `muscles` order.
@@ -234,17 +241,20 @@ fn numbers(o: &MtcOutput) -> [f64; 7] {
 
 impl Table {
     fn csv(&self) -> String {
-        let mut s = format!("{},{}\n", self.header.names.join(","), OUTPUTS.join(","));
-        for r in &self.rows {
+        let jac = self.jacobian.as_deref();
+        let (names, outputs) = (self.header.names.join(","), OUTPUTS.join(","));
+        let mut s = format!("{names},{outputs}{}\n", jacobian::csv_header(jac));
+        for (i, r) in self.rows.iter().enumerate() {
             let values: Vec<String> = numbers(&r.out).into_iter().map(num).collect();
             let (branch, flags) = (r.out.branch.name(), r.out.flags);
-            let _ = writeln!(s, "{},{},{branch},{flags}", r.fields.join(","), values.join(","));
+            let d = jacobian::csv_fields(jac, i);
+            let _ = writeln!(s, "{},{},{branch},{flags}{d}", r.fields.join(","), values.join(","));
         }
         s
     }
 
     fn json(&self, variant: ModelVariant) -> Json {
-        let rows = self.rows.iter().map(|r| {
+        let rows = self.rows.iter().enumerate().map(|(row, r)| {
             let i = &r.input;
             let inputs = INPUTS.iter().zip([i.l_ce, i.l_mtc, i.dot_l_mtc, i.q]);
             let outputs = OUTPUTS.iter().zip(numbers(&r.out));
@@ -253,6 +263,7 @@ impl Table {
             fields.extend(inputs.chain(outputs).map(|(k, x)| ((*k).to_owned(), Json::Num(x))));
             fields.push(("branch".into(), Json::Str(r.out.branch.name().into())));
             fields.push(("flags".into(), Json::Str(r.out.flags.to_string())));
+            fields.extend(jacobian::json_fields(self.jacobian.as_deref(), row));
             Json::Obj(fields)
         });
         Json::Obj(vec![
