@@ -6,7 +6,6 @@
 //! path polynomial `l_MTC(φ)`, its lever arm `r = −dl_MTC/dφ` and the activation.
 
 use crate::activation::{ActivationModel, FirstOrder};
-use crate::contraction::MtcInput;
 use crate::contraction::jacobian::{Kinks, MtcJacobian};
 use crate::error::{Allowed, HillError};
 
@@ -53,9 +52,8 @@ impl ArmModel {
         (m, l_idx, a_idx): (&ArmMuscle, usize, usize),
         y: &[f64],
     ) -> Result<Linear, HillError> {
-        let l_ce = y[l_idx];
-        let act = if y.len() == 6 { y[a_idx] } else { m.u };
-        let q = self.activity(m, act, l_ce)?;
+        let (input, act, dl_dphi) = self.muscle_input((m, l_idx, a_idx), y)?;
+        let l_ce = input.l_ce;
         let a = self.arm();
         let q_0 = m.muscle.params().q_0;
         let (dq_dact, dq_dl, rate) = match a.activation {
@@ -70,11 +68,8 @@ impl ArmModel {
                 (dg, dl / l_opt, a.hatze.rate_slopes())
             }
         };
-        let phi = y[state::PHI];
         let omega = y[state::OMEGA];
-        let (l_mtc, dl_dphi) = m.path(phi);
         let c2 = m.lmtc[2];
-        let input = MtcInput { l_ce, l_mtc, dot_l_mtc: dl_dphi * omega, q };
         let (out, jac) = m.muscle.evaluate_with_jacobian(self.variant(), &input)?;
         Ok(Linear {
             f_mtc: out.f_mtc,
@@ -112,7 +107,7 @@ impl ArmModel {
         let mut kinks = Kinks::NONE;
         for muscle @ (_, l_idx, a_idx) in self.muscles() {
             let lin = self.linear(muscle, y)?;
-            kinks = Kinks::from_bits_truncate(kinks.bits() | lin.jac.kinks.bits());
+            kinks |= lin.jac.kinks;
             let d_f = lin.chain(lin.jac.d_f_mtc, l_idx, a_idx, dim);
             let d_v = lin.chain(lin.jac.d_dot_l_ce, l_idx, a_idx, dim);
             for j in 0..dim {

@@ -23,7 +23,7 @@ pub(super) struct ArmMuscle {
 
 impl ArmMuscle {
     /// `l_MTC(φ)` (m) and `dl_MTC/dφ` (m/rad); the lever arm is `r = −dl_MTC/dφ`.
-    pub(super) fn path(&self, phi: f64) -> (f64, f64) {
+    fn path(&self, phi: f64) -> (f64, f64) {
         let [c0, c1, c2] = self.lmtc;
         (c0 + c1 * phi + c2 * phi * phi, c1 + 2.0 * c2 * phi)
     }
@@ -221,19 +221,31 @@ impl ArmModel {
         Ok(())
     }
 
-    /// Evaluate one muscle at state `y` (of length [`Self::dim`], not checked here).
+    /// Return muscle `m`'s MTC input at state `y` (of length [`Self::dim`], not checked
+    /// here), its activation state and `dl_MTC/dφ` (m/rad).
     #[inline]
-    fn muscle_at(
+    pub(super) fn muscle_input(
         &self,
         (m, l_idx, a_idx): (&ArmMuscle, usize, usize),
         y: &[f64],
-    ) -> Result<MuscleSample, HillError> {
+    ) -> Result<(MtcInput, f64, f64), HillError> {
         let l_ce = y[l_idx];
         let act = if y.len() == 6 { y[a_idx] } else { m.u };
         let q = self.activity(m, act, l_ce)?;
         let (l_mtc, dl_dphi) = m.path(y[state::PHI]);
-        let input = MtcInput { l_ce, l_mtc, dot_l_mtc: dl_dphi * y[state::OMEGA], q };
-        let mtc = m.muscle.evaluate(self.variant, &input)?;
+        Ok((MtcInput { l_ce, l_mtc, dot_l_mtc: dl_dphi * y[state::OMEGA], q }, act, dl_dphi))
+    }
+
+    /// Evaluate one muscle at state `y` (of length [`Self::dim`], not checked here).
+    #[inline]
+    fn muscle_at(
+        &self,
+        muscle: (&ArmMuscle, usize, usize),
+        y: &[f64],
+    ) -> Result<MuscleSample, HillError> {
+        let (input, _, dl_dphi) = self.muscle_input(muscle, y)?;
+        let mtc = muscle.0.muscle.evaluate(self.variant, &input)?;
+        let MtcInput { l_ce, l_mtc, q, .. } = input;
         Ok(MuscleSample { q, l_mtc, lever_arm: -dl_dphi, l_ce, mtc })
     }
 

@@ -1,7 +1,67 @@
 //! [`Flags`]: the numerical corner cases one MTC evaluation met (clamped discriminants of
 //! Eq. 19, a vanishing `C_2` of Eq. 17, …), as a bit set with names for display.
 
-use core::fmt;
+/// Implement the bit-set methods (`bits`, `from_bits_truncate`, `contains`, `is_empty`,
+/// `names`), `|`, `|=` and `Display` (names joined by `|`) for a `struct T(u8)` with a
+/// `NAMED: [(T, &str); _]` table; `$mask` keeps the known bits. Shared by [`Flags`] and
+/// [`Kinks`](super::jacobian::Kinks).
+macro_rules! named_bits {
+    ($t:ident, $mask:expr, $what:literal) => {
+        impl $t {
+            /// Return the raw bits.
+            pub const fn bits(self) -> u8 {
+                self.0
+            }
+
+            /// Build from raw bits (unknown bits are dropped).
+            pub const fn from_bits_truncate(bits: u8) -> Self {
+                $t(bits & $mask)
+            }
+
+            #[doc = concat!("Return whether every ", $what, " of `other` is set.")]
+            pub const fn contains(self, other: $t) -> bool {
+                self.0 & other.0 == other.0
+            }
+
+            #[doc = concat!("Return whether no ", $what, " is set.")]
+            pub const fn is_empty(self) -> bool {
+                self.0 == 0
+            }
+
+            #[doc = concat!("Iterate over the names of the set ", $what, "s.")]
+            pub fn names(self) -> impl Iterator<Item = &'static str> {
+                Self::NAMED.into_iter().filter(move |(f, _)| self.contains(*f)).map(|(_, n)| n)
+            }
+        }
+
+        impl core::ops::BitOr for $t {
+            type Output = $t;
+            fn bitor(self, rhs: $t) -> $t {
+                $t(self.0 | rhs.0)
+            }
+        }
+
+        impl core::ops::BitOrAssign for $t {
+            fn bitor_assign(&mut self, rhs: $t) {
+                self.0 |= rhs.0;
+            }
+        }
+
+        impl core::fmt::Display for $t {
+            /// Write the set names joined by `|` (nothing when empty).
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                for (i, name) in self.names().enumerate() {
+                    if i > 0 {
+                        f.write_str("|")?;
+                    }
+                    f.write_str(name)?;
+                }
+                Ok(())
+            }
+        }
+    };
+}
+pub(crate) use named_bits;
 
 /// Numerical corner cases met during one evaluation (a bit set).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -26,55 +86,6 @@ impl Flags {
         (Flags::C2_NEAR_ZERO, "c2_near_zero"),
         (Flags::ECCENTRIC_ROOT_NEGATIVE, "eccentric_root_negative"),
     ];
-
-    /// Return the raw bits.
-    pub const fn bits(self) -> u8 {
-        self.0
-    }
-
-    /// Build from raw bits (unknown bits are dropped).
-    pub const fn from_bits_truncate(bits: u8) -> Self {
-        Flags(bits & 0x0f)
-    }
-
-    /// Return whether every flag of `other` is set.
-    pub const fn contains(self, other: Flags) -> bool {
-        self.0 & other.0 == other.0
-    }
-
-    /// Return whether no flag is set.
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// Iterate over the names of the set flags.
-    pub fn names(self) -> impl Iterator<Item = &'static str> {
-        Self::NAMED.into_iter().filter(move |(f, _)| self.contains(*f)).map(|(_, n)| n)
-    }
 }
 
-impl core::ops::BitOr for Flags {
-    type Output = Flags;
-    fn bitor(self, rhs: Flags) -> Flags {
-        Flags(self.0 | rhs.0)
-    }
-}
-
-impl core::ops::BitOrAssign for Flags {
-    fn bitor_assign(&mut self, rhs: Flags) {
-        self.0 |= rhs.0;
-    }
-}
-
-impl fmt::Display for Flags {
-    /// Write the set flags' names joined by `|` (nothing when empty).
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, name) in self.names().enumerate() {
-            if i > 0 {
-                f.write_str("|")?;
-            }
-            f.write_str(name)?;
-        }
-        Ok(())
-    }
-}
+named_bits!(Flags, 0x0f, "flag");

@@ -23,8 +23,6 @@
 //! a state within [`KINK_TOLERANCE`] of such a point. Powers are differentiated in closed
 //! form (`d(x√x)/dx = 1.5 √x`), so `x = 0` never gives `0 · ∞`.
 
-use core::fmt;
-
 use crate::elements::force_velocity::{self, HillParameters, HillSlopes};
 use crate::elements::{force_length, parallel_elastic, serial_damping, serial_elastic};
 use crate::error::HillError;
@@ -68,31 +66,6 @@ impl Kinks {
         (Kinks::SEE_LINEAR, "see_linear"),
     ];
 
-    /// Return the raw bits.
-    pub const fn bits(self) -> u8 {
-        self.0
-    }
-
-    /// Build from raw bits (unknown bits are dropped).
-    pub const fn from_bits_truncate(bits: u8) -> Self {
-        Kinks(bits & 0x1f)
-    }
-
-    /// Return whether every kink of `other` is set.
-    pub const fn contains(self, other: Kinks) -> bool {
-        self.0 & other.0 == other.0
-    }
-
-    /// Return whether no kink is set.
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// Iterate over the names of the set kinks.
-    pub fn names(self) -> impl Iterator<Item = &'static str> {
-        Self::NAMED.into_iter().filter(move |(k, _)| self.contains(*k)).map(|(_, n)| n)
-    }
-
     /// Flag the kinks of `m` within [`KINK_TOLERANCE`] of the state `(l_CE, l_SEE, l̇_CE)`.
     pub fn near(m: &Muscle, variant: ModelVariant, l_ce: f64, l_see: f64, dot_l_ce: f64) -> Self {
         let p = m.params();
@@ -100,36 +73,25 @@ impl Kinks {
         let mut k = Kinks::NONE;
         let v_scale = p.l_ce_opt * p.b_rel0;
         if variant == ModelVariant::Haeufle2014 && close(dot_l_ce, 0.0, v_scale) {
-            k.0 |= Kinks::BRANCH_SWITCH.0;
+            k |= Kinks::BRANCH_SWITCH;
         }
         if close(l_ce, p.l_ce_opt, p.l_ce_opt) {
-            k.0 |= Kinks::LIMB_SWITCH.0;
+            k |= Kinks::LIMB_SWITCH;
         }
         if close(l_ce, m.l_pee0(), m.l_pee0()) {
-            k.0 |= Kinks::PEE_SLACK.0;
+            k |= Kinks::PEE_SLACK;
         }
         if close(l_see, p.l_see0, p.l_see0) {
-            k.0 |= Kinks::SEE_SLACK.0;
+            k |= Kinks::SEE_SLACK;
         }
         if close(l_see, m.l_see_nll(), p.l_see0) {
-            k.0 |= Kinks::SEE_LINEAR.0;
+            k |= Kinks::SEE_LINEAR;
         }
         k
     }
 }
 
-impl fmt::Display for Kinks {
-    /// Write the set kinks' names joined by `|` (nothing when empty).
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, name) in self.names().enumerate() {
-            if i > 0 {
-                f.write_str("|")?;
-            }
-            f.write_str(name)?;
-        }
-        Ok(())
-    }
-}
+super::flags::named_bits!(Kinks, 0x1f, "kink");
 
 /// The partial derivatives of one evaluation: one row of 4 partials per output.
 ///
