@@ -142,8 +142,8 @@ pub struct EvalArgs {
     /// Evaluate on N threads (the output is identical for every N).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS))]
     pub threads: u32,
-    /// Add the exact partial derivatives: columns d_<out>/d_<in> for out in dot_l_CE, F_MTC,
-    /// F_SEE, F_CE and in in l_CE, l_MTC, dot_l_MTC, q, then kinks (non-smooth points where
+    /// Add the exact partial derivatives: columns d_OUT/d_IN for OUT in dot_l_CE, F_MTC,
+    /// F_SEE, F_CE and IN in l_CE, l_MTC, dot_l_MTC, q, then kinks (non-smooth points where
     /// the partials are one-sided).
     #[arg(long)]
     pub jacobian: bool,

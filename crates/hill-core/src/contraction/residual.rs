@@ -37,7 +37,7 @@ pub struct Residual {
     pub gradient: [f64; 5],
     /// The hyperbola of `F_CE`: eccentric for `l̇_CE > 0` in [`ModelVariant::Haeufle2014`].
     pub branch: Branch,
-    /// Non-smooth points within [`KINK_TOLERANCE`]: the gradient is one-sided there.
+    /// Non-smooth points within [`KINK_TOLERANCE`](super::jacobian::KINK_TOLERANCE): the gradient is one-sided there.
     pub kinks: Kinks,
 }
 
