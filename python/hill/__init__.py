@@ -274,13 +274,14 @@ def _evaluate_jacobian(
     params: Params, shape: tuple[int, ...], flat: Sequence[FloatArray], model: str
 ) -> MtcResult:
     """evaluate(..., jacobian=True): values and the rows of 4 partials, reshaped."""
+    l_ce, l_mtc, dot_l_mtc, q = flat
     try:
-        out = _hill.evaluate_jacobian_flat(params, *flat, model)
+        out = _hill.evaluate_jacobian_flat(params, l_ce, l_mtc, dot_l_mtc, q, model)
     except HillError as err:
         raise _located(err, shape) from None
-    values = [a.reshape(shape) for a in out[:9]]
-    rows = [a.reshape(shape + (4,)) for a in out[9:13]]
-    return MtcResult(*values, model, *rows, out[13].reshape(shape))  # type: ignore[arg-type]
+    values = {name: a.reshape(shape) for name, a in zip(MtcResult.FIELDS, out[:9])}
+    rows = {name: a.reshape(shape + (4,)) for name, a in zip(MtcResult.JACOBIAN_FIELDS, out[9:13])}
+    return MtcResult(**values, **rows, kinks=out[13].reshape(shape), model=model)
 
 
 @overload
@@ -345,7 +346,10 @@ def residual(
         {"l_CE": l_ce, "dot_l_CE": dot_l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}
     )
     try:
-        value, gradient, _branch, _kinks = _hill.residual_flat(params, *flat, model)
+        l_ce_, v_, l_mtc_, dot_l_mtc_, q_ = flat
+        value, gradient, _branch, _kinks = _hill.residual_flat(
+            params, l_ce_, v_, l_mtc_, dot_l_mtc_, q_, model
+        )
     except HillError as err:
         raise _located(err, shape) from None
     if jacobian:
