@@ -147,6 +147,12 @@ pub struct EvalArgs {
     /// (default: F_MTC,dot_l_CE,F_SEE,F_PEE,F_isom,F_CE,F_SDE,branch,flags).
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
     pub outputs: Option<Vec<String>>,
+
+    /// Add the exact partial derivatives: columns d_OUT/d_IN for OUT in dot_l_CE, F_MTC,
+    /// F_SEE, F_CE and IN in l_CE, l_MTC, dot_l_MTC, q, then kinks (non-smooth points where
+    /// the partials are one-sided).
+    #[arg(long)]
+    pub jacobian: bool,
 }
 
 /// Most threads `--threads` accepts.

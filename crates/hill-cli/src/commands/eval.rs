@@ -12,6 +12,8 @@ use crate::args::{DataFormat, EvalArgs};
 use crate::error::{CliError, finite};
 use crate::render::{Json, emit, num};
 
+mod jacobian;
+
 /// The input columns every file must have.
 const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
 /// The optional muscle column.
@@ -57,7 +59,10 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let muscles = [s.flexor.validate()?, s.extensor.validate()?];
     let variant = args.model.into();
     let columns = output_columns(args.outputs.as_deref())?;
-    let table = evaluate(&text, &muscles, variant, args.threads as usize, &columns)?;
+    let mut table = evaluate(&text, &muscles, variant, args.threads as usize, &columns)?;
+    if args.jacobian {
+        table.jacobian = Some(jacobian::partials(&table.rows, &muscles, variant)?);
+    }
     let rendered = match args.format {
         DataFormat::Csv => table.csv(),
         DataFormat::Json => table.json(variant).render(),
@@ -100,6 +105,8 @@ struct Table {
     rows: Vec<Row>,
     /// The output columns computed and written, in order.
     columns: Vec<Column>,
+    /// With `--jacobian`: each row's partial derivatives.
+    jacobian: Option<Vec<jacobian::Partials>>,
 }
 
 fn csv_error(line: usize, message: String) -> CliError {
@@ -161,7 +168,7 @@ fn evaluate(
     if let Some(e) = failed.or(unparsable) {
         return Err(e);
     }
-    Ok(Table { header, rows, columns: columns.to_vec() })
+    Ok(Table { header, rows, columns: columns.to_vec(), jacobian: None })
 }
 
 /// The muscle column's values, in `muscles` order.
@@ -302,17 +309,20 @@ fn text(o: &MtcOutput, c: Column) -> String {
 
 impl Table {
     fn csv(&self) -> String {
+        let jac = self.jacobian.as_deref();
         let names: Vec<&str> = self.columns.iter().map(|c| c.name()).collect();
-        let mut s = format!("{},{}\n", self.header.names.join(","), names.join(","));
-        for r in &self.rows {
+        let header = self.header.names.join(",");
+        let mut s = format!("{header},{}{}\n", names.join(","), jacobian::csv_header(jac));
+        for (i, r) in self.rows.iter().enumerate() {
             let values: Vec<String> = self.columns.iter().map(|&c| text(&r.out, c)).collect();
-            let _ = writeln!(s, "{},{}", r.fields.join(","), values.join(","));
+            let d = jacobian::csv_fields(jac, i);
+            let _ = writeln!(s, "{},{}{d}", r.fields.join(","), values.join(","));
         }
         s
     }
 
     fn json(&self, variant: ModelVariant) -> Json {
-        let rows = self.rows.iter().map(|r| {
+        let rows = self.rows.iter().enumerate().map(|(row, r)| {
             let i = &r.input;
             let inputs = INPUTS.iter().zip([i.l_ce, i.l_mtc, i.dot_l_mtc, i.q]);
             let mut fields = vec![("line".to_owned(), Json::Int(r.line as u64))];
@@ -322,6 +332,7 @@ impl Table {
                 let value = number(&r.out, c).map_or_else(|| Json::Str(text(&r.out, c)), Json::Num);
                 fields.push((c.name().to_owned(), value));
             }
+            fields.extend(jacobian::json_fields(self.jacobian.as_deref(), row));
             Json::Obj(fields)
         });
         Json::Obj(vec![

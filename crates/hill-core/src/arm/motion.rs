@@ -15,10 +15,10 @@ use super::params::{ArmParams, ArmScenario, state};
 
 /// One muscle of the arm: validated parameters, path polynomial and stimulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct ArmMuscle {
-    muscle: Muscle,
-    lmtc: [f64; 3],
-    u: f64,
+pub(super) struct ArmMuscle {
+    pub(super) muscle: Muscle,
+    pub(super) lmtc: [f64; 3],
+    pub(super) u: f64,
 }
 
 impl ArmMuscle {
@@ -159,7 +159,7 @@ impl ArmModel {
     }
 
     /// Return the activity seen by muscle `m` for activation state `act` at CE length `l_ce`.
-    fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
+    pub(super) fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
         match self.arm.activation {
             ActivationModel::None => Ok(m.u),
             ActivationModel::FirstOrder => {
@@ -211,32 +211,44 @@ impl ArmModel {
         Ok(())
     }
 
-    fn muscles(&self) -> [(&ArmMuscle, usize, usize); 2] {
+    pub(super) fn muscles(&self) -> [(&ArmMuscle, usize, usize); 2] {
         [
             (&self.flexor, state::L_CE_FLEX, state::ACT_FLEX),
             (&self.extensor, state::L_CE_EXT, state::ACT_EXT),
         ]
     }
 
-    fn check_len(&self, len: usize) -> Result<(), HillError> {
+    pub(super) fn check_len(&self, len: usize) -> Result<(), HillError> {
         let dim = self.dim() as f64;
         HillError::check_input("state length", len as f64, Allowed::Closed(dim, dim))?;
         Ok(())
+    }
+
+    /// Return muscle `m`'s MTC input at state `y` (of length [`Self::dim`], not checked
+    /// here), its activation state and `dl_MTC/dφ` (m/rad).
+    #[inline]
+    pub(super) fn muscle_input(
+        &self,
+        (m, l_idx, a_idx): (&ArmMuscle, usize, usize),
+        y: &[f64],
+    ) -> Result<(MtcInput, f64, f64), HillError> {
+        let l_ce = y[l_idx];
+        let act = if y.len() == 6 { y[a_idx] } else { m.u };
+        let q = self.activity(m, act, l_ce)?;
+        let (l_mtc, dl_dphi) = m.path(y[state::PHI]);
+        Ok((MtcInput { l_ce, l_mtc, dot_l_mtc: dl_dphi * y[state::OMEGA], q }, act, dl_dphi))
     }
 
     /// Evaluate one muscle at state `y` (of length [`Self::dim`], not checked here).
     #[inline]
     fn muscle_at(
         &self,
-        (m, l_idx, a_idx): (&ArmMuscle, usize, usize),
+        muscle: (&ArmMuscle, usize, usize),
         y: &[f64],
     ) -> Result<MuscleSample, HillError> {
-        let l_ce = y[l_idx];
-        let act = if y.len() == 6 { y[a_idx] } else { m.u };
-        let q = self.activity(m, act, l_ce)?;
-        let (l_mtc, dl_dphi) = m.path(y[state::PHI]);
-        let input = MtcInput { l_ce, l_mtc, dot_l_mtc: dl_dphi * y[state::OMEGA], q };
-        let mtc = m.muscle.evaluate(self.variant, &input)?;
+        let (input, _, dl_dphi) = self.muscle_input(muscle, y)?;
+        let mtc = muscle.0.muscle.evaluate(self.variant, &input)?;
+        let MtcInput { l_ce, l_mtc, q, .. } = input;
         Ok(MuscleSample { q, l_mtc, lever_arm: -dl_dphi, l_ce, mtc })
     }
 
