@@ -127,6 +127,44 @@ impl Hatze {
     }
 }
 
+/// First-order activation of Umberger et al. (2003) after He et al. (1991) (energy.md):
+///
+/// ```text
+/// ȧ = (u − a)(c₁ u + c₂)
+/// ```
+/// faster rising than falling; `a` drives the MTC as `q` directly.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Umberger {
+    /// `c₁` (1/s): stimulation-dependent part of the rate constant.
+    pub c1: f64,
+    /// `c₂` (1/s): rate constant at zero stimulation (deactivation).
+    pub c2: f64,
+}
+
+impl Umberger {
+    /// Return the constants for fast-twitch fraction `ft` ∈ [0, 1]:
+    /// `c₂ = 1/(0.090 − 0.056 FT)`, `c₁ = 1/(0.080 − 0.047 FT) − c₂` (1/s).
+    pub fn from_fast_twitch(ft: f64) -> Self {
+        let c2 = 1.0 / (0.090 - 0.056 * ft);
+        Umberger { c1: 1.0 / (0.080 - 0.047 * ft) - c2, c2 }
+    }
+
+    /// Check `c₂ > 0` and `c₁ + c₂ > 0` (the rate constant is positive for every `u` ∈ [0, 1]).
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `umberger_c2` or `umberger_c1`.
+    pub fn validate(&self) -> Result<(), HillError> {
+        HillError::check_parameter("umberger_c2", self.c2, Allowed::Above(0.0))?;
+        HillError::check_parameter("umberger_c1", self.c1, Allowed::Above(-self.c2))?;
+        Ok(())
+    }
+
+    /// Return `ȧ` (1/s) for stimulation `u` and activation `a`.
+    pub fn rate(&self, u: f64, a: f64) -> f64 {
+        (u - a) * (self.c1 * u + self.c2)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,5 +194,17 @@ mod tests {
         for m in ActivationModel::ALL {
             assert_eq!(ActivationModel::from_name(m.name()), Some(m));
         }
+    }
+    #[test]
+    fn umberger_constants_of_energy_md() {
+        // energy.md: FT = 0.45 gives c₂ = 1/0.0648 = 15.432 1/s, c₁ = 1/0.05885 − c₂ = 1.5603 1/s.
+        let m = Umberger::from_fast_twitch(0.45);
+        assert!((m.c2 - 15.432).abs() < 1e-3);
+        assert!((m.c1 - 1.5603).abs() < 1e-4);
+        // At u = 1, a = 0: rate c₁ + c₂ = 1/0.05885; at u = 0, a = 1: −c₂.
+        assert!((m.rate(1.0, 0.0) - 1.0 / 0.05885).abs() < 1e-9);
+        assert!((m.rate(0.0, 1.0) + 1.0 / 0.0648).abs() < 1e-9);
+        assert!(m.validate().is_ok());
+        assert!(Umberger { c1: 0.0, c2: -1.0 }.validate().is_err());
     }
 }

@@ -56,7 +56,9 @@ pub mod activation;
 pub mod arm;
 pub mod batch;
 pub mod contraction;
+pub mod driven;
 pub mod elements;
+pub mod energy;
 pub mod equilibrium;
 pub mod error;
 #[cfg(feature = "parallel")]

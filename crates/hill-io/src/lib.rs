@@ -34,6 +34,7 @@ mod grid;
 mod keys;
 mod parse;
 mod render;
+pub mod signals;
 
 pub use error::ParamsFileError;
 pub use grid::{

@@ -6,3 +6,16 @@
 compile_error!("hill-core needs one of the features `std` or `libm` for its float functions");
 
 pub(crate) use hill_ode::math::{abs, exp, powf, sqrt};
+
+/// `cos x` (x in rad), used for the pennation angle of the energy model's muscle mass.
+#[inline(always)]
+pub(crate) fn cos(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.cos()
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::cos(x)
+    }
+}

@@ -1,0 +1,9 @@
+//! Energy of the muscle–tendon complex (issue 13): the mechanical power and work of
+//! each element ([`mechanical`]) and the metabolic heat and work of the authors' 2020
+//! energy-expenditure model ([`metabolic`], energy.md).
+
+pub mod mechanical;
+pub mod metabolic;
+
+pub use mechanical::{ElementPowers, MechanicalWork};
+pub use metabolic::{EnergyModel, EnergyParams, EnergyTotals, HeatRates, MetabolicState};
