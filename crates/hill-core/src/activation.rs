@@ -16,19 +16,26 @@ pub enum ActivationModel {
     FirstOrder,
     /// Hatze (1977): `γ̇ = m (u − γ)` and a length-dependent `q(γ, l_CE)`.
     Hatze,
+    /// Umberger et al. (2003) after He et al. (1991): `ȧ = (u − a)(c₁ u + c₂)`, `q = a`.
+    Umberger,
 }
 
 impl ActivationModel {
     /// Every model, in declaration order.
-    pub const ALL: [ActivationModel; 3] =
-        [ActivationModel::None, ActivationModel::FirstOrder, ActivationModel::Hatze];
+    pub const ALL: [ActivationModel; 4] = [
+        ActivationModel::None,
+        ActivationModel::FirstOrder,
+        ActivationModel::Hatze,
+        ActivationModel::Umberger,
+    ];
 
-    /// Return the name used by files and front ends (`none`, `first-order`, `hatze`).
+    /// Return the name used by files and front ends (`none`, `first-order`, `hatze`, `umberger`).
     pub const fn name(self) -> &'static str {
         match self {
             ActivationModel::None => "none",
             ActivationModel::FirstOrder => "first-order",
             ActivationModel::Hatze => "hatze",
+            ActivationModel::Umberger => "umberger",
         }
     }
 

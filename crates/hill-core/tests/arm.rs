@@ -175,3 +175,46 @@ fn tolerances_are_checked_as_the_integrator_checks_them() {
     assert!(err.to_string().starts_with("invalid parameter rtol + atol = 0"), "{err}");
     assert!(Tolerances { rtol: f64::NAN, atol: 1e-9 }.validate().is_err());
 }
+
+/// Issue 13: along the arm runs of both models, the work done by the CEs equals the work
+/// done on the load plus the change of stored elastic energy plus the dissipated energy
+/// (OpenSim's muscle tests check the same balance), to ≤ 1e-6 of the total work.
+///
+/// At rtol = 1e-8: the work itself is integrated only to ≈ 1.5e-5 at the default 1e-6 (the
+/// 2014 model's stiff start; W_CE moves by that much between rtol 1e-6 and 1e-10), and the
+/// balance residual follows the integration error (1.5e-5, 1.4e-6, 2.7e-7 at 1e-6, 1e-7, 1e-8).
+#[test]
+fn mechanical_energy_balances_along_both_arm_runs() {
+    use hill_core::arm::SampleTimes;
+    let scenario = ArmScenario::default();
+    for variant in ModelVariant::ALL {
+        let model = scenario.model(variant).unwrap();
+        let tol = Tolerances { rtol: 1e-8, atol: 1e-11 };
+        let (summary, work) = model.simulate_with_work(tol, SampleTimes::Steps, &mut |_| {}).unwrap();
+        // The ledger does not change the integration.
+        assert_eq!(summary, model.simulate(tol, SampleTimes::Steps, &mut |_| {}).unwrap());
+        for w in work {
+            let total = w.ce.abs().max(w.mtc.abs());
+            assert!(total > 0.1, "{variant:?}: {w:?}");
+            assert!(w.residual().abs() <= 1e-6 * total, "{variant:?}: residual {} of {total}", w.residual());
+            assert!(w.sde >= 0.0);
+        }
+    }
+}
+
+/// The Umberger/He activation as a third activation model: the arm runs with it and its
+/// activation states rise from q_0 towards the stimulations.
+#[test]
+fn umberger_activation_drives_the_arm() {
+    let mut scenario = ArmScenario::default();
+    scenario.arm.activation = ActivationModel::Umberger;
+    let model = scenario.model(ModelVariant::Haeufle2014).unwrap();
+    let run = model.run(Tolerances::default(), None).unwrap();
+    let last = run.samples.last().unwrap();
+    // ȧ = (u − a)(c₁u + c₂) > 0 while a < u: the flexor's activation ends between q_0 and u.
+    let a = last.y[hill_core::arm::state::ACT_FLEX];
+    assert!(a > 0.5 && a < scenario.arm.q_flex, "{a}");
+    let mut bad = scenario;
+    bad.arm.umberger.c2 = -1.0;
+    assert!(bad.model(ModelVariant::Haeufle2014).unwrap_err().to_string().contains("umberger_c2"));
+}

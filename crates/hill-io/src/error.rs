@@ -65,7 +65,7 @@ pub enum ParamsFileError {
         /// What the file has.
         found: String,
     },
-    /// An `activation` name other than `none`, `first-order`, `hatze`.
+    /// An `activation` name other than `none`, `first-order`, `hatze`, `umberger`.
     UnknownActivation {
         /// The name given.
         name: String,
@@ -145,7 +145,7 @@ impl fmt::Display for ParamsFileError {
             }
             E::UnknownActivation { name, line } => write!(
                 f,
-                "line {line}: unknown activation `{name}` in [arm]; expected \"none\", \"first-order\" or \"hatze\""
+                "line {line}: unknown activation `{name}` in [arm]; expected \"none\", \"first-order\", \"hatze\" or \"umberger\""
             ),
             E::Invalid { section, line, error } => {
                 if let Some(line) = line {

@@ -31,7 +31,7 @@ pub const MUSCLE_KEYS: [(&str, &str); 20] = [
 ///
 /// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` is a string;
 /// every other key is a number.
-pub const ARM_KEYS: [(&str, &str); 17] = [
+pub const ARM_KEYS: [(&str, &str); 19] = [
     ("I", "I (kg·m²): forearm and hand inertia about the elbow"),
     ("q_flex", "q_flex (1): flexor activity (stimulation u with dynamics)"),
     ("q_ext", "q_ext (1): extensor activity (stimulation u with dynamics)"),
@@ -41,7 +41,7 @@ pub const ARM_KEYS: [(&str, &str); 17] = [
     ("t_end", "T (s): simulated time"),
     ("flex_lmtc", "(m): flexor l_MTC = c0 + c1 φ + c2 φ², φ in rad"),
     ("ext_lmtc", "(m): extensor l_MTC = c0 + c1 φ + c2 φ², φ in rad"),
-    ("activation", "activation dynamics: \"none\", \"first-order\" or \"hatze\""),
+    ("activation", "activation dynamics: \"none\", \"first-order\", \"hatze\" or \"umberger\""),
     ("tau_act", "τ (s): first-order activation time constant"),
     ("hatze_m", "m (1/s): Hatze rate constant"),
     ("hatze_c", "c (mol/l): Hatze constant"),
@@ -49,6 +49,8 @@ pub const ARM_KEYS: [(&str, &str); 17] = [
     ("hatze_k", "k (1): Hatze length-dependence constant"),
     ("hatze_q0", "q_0 (1): Hatze activity at zero calcium"),
     ("hatze_nu", "ν (1): Hatze exponent"),
+    ("umberger_c1", "c₁ (1/s): Umberger/He activation, stimulation-dependent rate"),
+    ("umberger_c2", "c₂ (1/s): Umberger/He activation, deactivation rate"),
 ];
 
 /// Return the valid keys of `section` (one of [`SECTIONS`]).

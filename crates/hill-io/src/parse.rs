@@ -196,7 +196,7 @@ impl Reader<'_> {
     fn activation(&self, v: &Spanned<DeValue<'_>>) -> Result<ActivationModel, E> {
         let line = self.line(v);
         let DeValue::String(name) = v.get_ref() else {
-            let expected = "a string (\"none\", \"first-order\" or \"hatze\")";
+            let expected = "a string (\"none\", \"first-order\", \"hatze\" or \"umberger\")";
             return Err(wrong_type("arm", "activation", line, expected, v));
         };
         ActivationModel::from_name(name)

@@ -13,6 +13,7 @@ use super::DEG;
 use super::motion::{ArmModel, MuscleSample};
 use super::params::state;
 use super::summary::{ArmError, Summary};
+use super::work::WorkQuadrature;
 
 /// When the observer of [`ArmModel::simulate`] is called.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,12 +56,23 @@ impl ArmModel {
         times: SampleTimes<'_>,
         observer: &mut dyn FnMut(&Sample),
     ) -> Result<Summary, ArmError> {
+        self.simulate_observed(tol, times, observer, None)
+    }
+
+    /// [`Self::simulate`], with the work ledger (if any) shown every accepted step.
+    pub(super) fn simulate_observed(
+        &self,
+        tol: Tolerances,
+        times: SampleTimes<'_>,
+        observer: &mut dyn FnMut(&Sample),
+        ledger: Option<&mut WorkQuadrature<'_>>,
+    ) -> Result<Summary, ArmError> {
         if let SampleTimes::At(t_eval) = times {
             self.check_times(t_eval)?;
         }
         match self.dim() {
-            4 => self.simulate_n::<4>(tol, times, observer),
-            _ => self.simulate_n::<6>(tol, times, observer),
+            4 => self.simulate_n::<4>(tol, times, observer, ledger),
+            _ => self.simulate_n::<6>(tol, times, observer, ledger),
         }
     }
 
@@ -92,6 +104,7 @@ impl ArmModel {
         tol: Tolerances,
         times: SampleTimes<'_>,
         observer: &mut dyn FnMut(&Sample),
+        mut ledger: Option<&mut WorkQuadrature<'_>>,
     ) -> Result<Summary, ArmError> {
         let mut y0 = SVector::<f64, N>::zeros();
         self.initial_state(y0.as_mut_slice())?;
@@ -112,6 +125,9 @@ impl ArmModel {
                     Observation::Step(step) => {
                         peaks.step(step);
                         sampler.step(step);
+                        if let Some(l) = ledger.as_deref_mut() {
+                            l.step(step);
+                        }
                     }
                 }
             })

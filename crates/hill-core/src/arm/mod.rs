@@ -1,13 +1,15 @@
 //! The elbow-arm scenario of the paper's section 3 (arm-scenario.md): one flexor and one
 //! extensor MTC drive a single-joint elbow, Eq. 20. `params` holds the scenario's numbers
 //! and names, `motion` the equations of motion, `driver` the integration with event
-//! location and sampling, `summary` what a run reports and how it fails. The solver
+//! location and sampling, `summary` what a run reports and how it fails, `work` the muscles' mechanical work
+//! along a run. The solver
 //! tolerances are the integrator's [`Tolerances`] (re-exported from `hill_ode`).
 
 mod driver;
 mod motion;
 mod params;
 mod summary;
+mod work;
 
 pub use crate::dopri5::Tolerances;
 #[cfg(feature = "alloc")]

@@ -1,7 +1,7 @@
 //! The arm's equations of motion (paper section 3, Eq. 20): the elbow angle driven by the
 //! torques `r(φ) F_MTC` of a flexor and an extensor, each MTC's `l̇_CE` from the
-//! contraction dynamics (Eq. 16–19) and, optionally, activation dynamics (first order or
-//! Hatze). [`ArmScenario::model`] validates a scenario into an [`ArmModel`], whose
+//! contraction dynamics (Eq. 16–19) and, optionally, activation dynamics (first order,
+//! Hatze or Umberger/He). [`ArmScenario::model`] validates a scenario into an [`ArmModel`], whose
 //! [`ArmModel::rhs`] is the ODE right-hand side and [`ArmModel::initial_state`] the
 //! static equilibrium start.
 
@@ -115,6 +115,7 @@ impl ArmScenario {
             ActivationModel::None => {}
             ActivationModel::FirstOrder => FirstOrder { tau: a.tau_act }.validate()?,
             ActivationModel::Hatze => a.hatze.validate()?,
+            ActivationModel::Umberger => a.umberger.validate()?,
         }
         Ok(ArmModel {
             flexor: ArmMuscle { muscle: flexor, lmtc: a.flex_lmtc, u: a.q_flex },
@@ -132,6 +133,11 @@ impl ArmModel {
             ActivationModel::None => 4,
             _ => 6,
         }
+    }
+
+    /// Return the validated muscle `index` (0 flexor, 1 extensor).
+    pub(super) fn muscle(&self, index: usize) -> Muscle {
+        if index == 0 { self.flexor.muscle } else { self.extensor.muscle }
     }
 
     /// Return the model variant.
@@ -162,6 +168,8 @@ impl ArmModel {
             ActivationModel::Hatze => {
                 self.arm.hatze.activity(act, l_ce / m.muscle.params().l_ce_opt)
             }
+            // q = a, kept in the model's domain [q_0, 1] as the first-order model does.
+            ActivationModel::Umberger => Ok(act.clamp(m.muscle.params().q_0, 1.0)),
         }
     }
 
@@ -171,6 +179,7 @@ impl ArmModel {
             ActivationModel::None => 0.0,
             ActivationModel::FirstOrder => FirstOrder { tau: self.arm.tau_act }.rate(m.u, act),
             ActivationModel::Hatze => self.arm.hatze.rate(m.u, act),
+            ActivationModel::Umberger => self.arm.umberger.rate(m.u, act),
         }
     }
 

@@ -3,7 +3,7 @@
 //! time, activation dynamics), the full [`ArmScenario`] with both muscles' parameters,
 //! and the index of each component of the state vector ([`state`]).
 
-use crate::activation::{ActivationModel, Hatze};
+use crate::activation::{ActivationModel, Hatze, Umberger};
 use crate::params::MuscleParams;
 
 /// The scenario's numbers (arm-scenario.md "Field names"); every one a default that may be overridden.
@@ -33,6 +33,9 @@ pub struct ArmParams {
     pub tau_act: f64,
     /// Hatze constants `hatze_m`, `hatze_c`, `hatze_eta`, `hatze_k`, `hatze_q0`, `hatze_nu`.
     pub hatze: Hatze,
+    /// Umberger/He constants `umberger_c1`, `umberger_c2` (1/s); default: energy.md's
+    /// values for 45 % fast-twitch fibres.
+    pub umberger: Umberger,
 }
 
 impl Default for ArmParams {
@@ -50,6 +53,7 @@ impl Default for ArmParams {
             activation: ActivationModel::None,
             tau_act: 0.01,
             hatze: Hatze::KISTEMAKER_2006,
+            umberger: Umberger::from_fast_twitch(0.45),
         }
     }
 }
@@ -58,7 +62,7 @@ impl ArmParams {
     /// The arm-scenario.md field names, in its order: as keys of the `[arm]` section of
     /// a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are 3-element
     /// polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
-    pub const KEYS: [&'static str; 17] = [
+    pub const KEYS: [&'static str; 19] = [
         "I",
         "q_flex",
         "q_ext",
@@ -76,11 +80,13 @@ impl ArmParams {
         "hatze_k",
         "hatze_q0",
         "hatze_nu",
+        "umberger_c1",
+        "umberger_c2",
     ];
 
     /// Names of the scalar fields reachable by [`Self::get_mut`]: the scalar [`Self::KEYS`]
     /// and the polynomial coefficients `flex_lmtc[0]` … `ext_lmtc[2]`.
-    pub const NAMES: [&'static str; 20] = [
+    pub const NAMES: [&'static str; 22] = [
         "I",
         "q_flex",
         "q_ext",
@@ -101,6 +107,8 @@ impl ArmParams {
         "hatze_k",
         "hatze_q0",
         "hatze_nu",
+        "umberger_c1",
+        "umberger_c2",
     ];
 
     /// Return a mutable reference to the scalar field named `name` (one of [`Self::NAMES`]).
@@ -126,6 +134,8 @@ impl ArmParams {
             "hatze_k" => &mut self.hatze.k,
             "hatze_q0" => &mut self.hatze.q0,
             "hatze_nu" => &mut self.hatze.nu,
+            "umberger_c1" => &mut self.umberger.c1,
+            "umberger_c2" => &mut self.umberger.c2,
             _ => return None,
         })
     }
