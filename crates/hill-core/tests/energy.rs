@@ -147,3 +147,14 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn spec_mass_from_f_max_matches_the_gm_volume() {
+    // energy.md: m = ρ · volume · cos(27°) = 0.35869 kg for the GM; F_max = 0.25e6 · PCSA, so
+    // ρ · (F_max / tension) · l_CE,opt is the same mass.
+    let gm = hill_core::driven::plantarflexion::gm_params();
+    let p = hill_core::energy::EnergySpec::default().params(gm.f_max, gm.l_ce_opt).unwrap();
+    assert!((p.mass - 0.35869).abs() < 5e-6, "{}", p.mass);
+    assert!((gm.f_max - 1474.0).abs() < 0.5, "{}", gm.f_max);
+    assert!((hill_core::driven::plantarflexion::gm_mass() - p.mass).abs() < 1e-12);
+}

@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 mod arm;
 mod batch;
+mod energy;
 mod errors;
 mod params;
 mod scenario;
@@ -35,6 +36,8 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep_arm_flat, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::read_grid, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
+    m.add_function(wrap_pyfunction!(energy::simulate_driven_flat, m)?)?;
+    m.add_function(wrap_pyfunction!(energy::simulate_plantarflexion_flat, m)?)?;
     for bit in [1u8, 2, 4, 8] {
         if let Some(name) = Flags::from_bits_truncate(bit).names().next() {
             m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), bit)?;
@@ -56,6 +59,9 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let series: Vec<&str> =
         hill_core::arm::MuscleSample::SERIES.into_iter().chain(["branch", "flags"]).collect();
     m.add("MUSCLE_SERIES", pyo3::types::PyTuple::new(py, series)?)?;
+    let energies: Vec<&str> =
+        hill_core::energy::EnergyModel::ALL.iter().map(|e| e.name()).collect();
+    m.add("ENERGY_MODELS", pyo3::types::PyTuple::new(py, energies)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

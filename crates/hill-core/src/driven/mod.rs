@@ -85,6 +85,20 @@ impl DrivenActivation {
             DrivenActivation::Umberger(_) => "umberger",
         }
     }
+
+    /// Every name accepted by [`Self::from_name`].
+    pub const NAMES: [&'static str; 3] = ["none", "first-order", "umberger"];
+
+    /// Return the model named `name` with time constant `tau` (s, first order) or the
+    /// constants `umberger`; `None` for an unknown name.
+    pub fn from_name(name: &str, tau: f64, umberger: Umberger) -> Option<Self> {
+        match name {
+            "none" => Some(DrivenActivation::None),
+            "first-order" => Some(DrivenActivation::FirstOrder(FirstOrder { tau })),
+            "umberger" => Some(DrivenActivation::Umberger(umberger)),
+            _ => None,
+        }
+    }
 }
 
 /// How the piecewise-linear inputs are handed to the integrator (see the module text).
@@ -95,6 +109,21 @@ pub enum SampleHandling {
     Intervals,
     /// One integration over the whole input; the error control meets the kinks.
     Continuous,
+}
+
+impl SampleHandling {
+    /// Return the name used by front ends (`intervals`, `continuous`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            SampleHandling::Intervals => "intervals",
+            SampleHandling::Continuous => "continuous",
+        }
+    }
+
+    /// Parse a name as returned by [`Self::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        [SampleHandling::Intervals, SampleHandling::Continuous].into_iter().find(|h| h.name() == name)
+    }
 }
 
 /// Sampled inputs: times (s, strictly increasing), `l_MTC` (m) and raw stimulation `u` (1).
@@ -180,6 +209,57 @@ pub struct DrivenSample {
     pub work: MechanicalWork,
     /// Energy `E` (J/kg) of the chosen variant (0 without an energy model).
     pub energy: f64,
+}
+
+impl DrivenSample {
+    /// Names of the real-valued series, in [`DrivenSample::values`] order.
+    pub const SERIES: [&'static str; 28] = [
+        "t", "l_mtc", "dot_l_mtc", "u", "activation", "l_ce", "dot_l_ce", "f_mtc", "f_ce",
+        "f_pee", "f_see", "f_sde", "f_isom", "heat_am", "heat_sl", "heat", "work", "energy",
+        "p_ce", "p_pee", "p_see", "p_sde", "p_mtc", "w_ce", "w_mtc", "d_sde", "e_see", "e_pee",
+    ];
+
+    /// Units of [`Self::SERIES`] as suffixes of file column names (`t_s`, `energy_J_kg`;
+    /// empty for dimensionless series).
+    pub const UNITS: [&'static str; 28] = [
+        "s", "m", "m_s", "", "", "m", "m_s", "N", "N", "N", "N", "N", "", "J_kg", "J_kg", "J_kg",
+        "J_kg", "J_kg", "W", "W", "W", "W", "W", "J", "J", "J", "J", "J",
+    ];
+
+    /// Return the real-valued quantities in [`Self::SERIES`] order.
+    pub fn values(&self) -> [f64; 28] {
+        let (m, p, w, e) = (&self.mtc, &self.powers, &self.work, &self.totals);
+        [
+            self.t,
+            self.l_mtc,
+            self.dot_l_mtc,
+            self.u,
+            self.a,
+            self.l_ce,
+            m.dot_l_ce,
+            m.f_mtc,
+            m.f_ce,
+            m.f_pee,
+            m.f_see,
+            m.f_sde,
+            m.f_isom,
+            e.heat_am,
+            e.heat_sl,
+            e.heat(),
+            e.work,
+            self.energy,
+            p.ce,
+            p.pee,
+            p.see,
+            p.sde,
+            p.mtc,
+            w.ce,
+            w.mtc,
+            w.sde,
+            w.e_see_end,
+            w.e_pee_end,
+        ]
+    }
 }
 
 /// Extremes, flags and cost of a driven run.

@@ -215,6 +215,72 @@ impl EnergyParams {
     }
 }
 
+/// How to build [`EnergyParams`] for a muscle: the variant, its fibre composition and the
+/// constants that give the mass (energy.md, "Quantities" and "Parameter values").
+///
+/// The mass is `m = ρ · PCSA · l_CE,opt` with `PCSA = F_max / tension`, the relation the
+/// authors' parameter files use in reverse (`F_max = tension · PCSA`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergySpec {
+    /// The variant.
+    pub model: EnergyModel,
+    /// Fast-twitch fibre fraction `FT` (1), in `[0, 1]`.
+    pub ft: f64,
+    /// Muscle density `ρ` (kg/m³).
+    pub rho: f64,
+    /// Muscle tension `F_max / PCSA` (N/m²).
+    pub tension: f64,
+    /// Slow-twitch maximal velocity (`l_CE,opt`/s), used by `umberger2003` only.
+    pub v_max_st: f64,
+}
+
+impl Default for EnergySpec {
+    /// `haeufle2020` with the GM's values: FT = 0.45, ρ = 1059.7 kg/m³, 0.25 MN/m², `v_max,ST` = 4.8.
+    fn default() -> Self {
+        EnergySpec {
+            model: EnergyModel::Haeufle2020,
+            ft: 0.45,
+            rho: 1059.7,
+            tension: 0.25e6,
+            v_max_st: 12.0 / 2.5,
+        }
+    }
+}
+
+impl EnergySpec {
+    /// Code names of the numeric fields (TOML `[energy]` keys, Python keywords).
+    pub const NAMES: [&'static str; 4] = ["FT", "rho", "tension", "v_max_ST"];
+
+    /// Return a mutable reference to the numeric field `name` (see [`Self::NAMES`]).
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+        Some(match name {
+            "FT" => &mut self.ft,
+            "rho" => &mut self.rho,
+            "tension" => &mut self.tension,
+            "v_max_ST" => &mut self.v_max_st,
+            _ => return None,
+        })
+    }
+
+    /// Return the heat-model parameters for a muscle of maximum force `f_max` (N) and
+    /// optimal length `l_ce_opt` (m); `S` = 1 in both variants (set the field for 1.5).
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `FT`, `rho`, `tension` or `v_max_ST`.
+    pub fn params(&self, f_max: f64, l_ce_opt: f64) -> Result<EnergyParams, HillError> {
+        let check = HillError::check_parameter;
+        check("FT", self.ft, Allowed::Closed(0.0, 1.0))?;
+        check("rho", self.rho, Allowed::Above(0.0))?;
+        check("tension", self.tension, Allowed::Above(0.0))?;
+        check("v_max_ST", self.v_max_st, Allowed::Above(0.0))?;
+        let mass = self.rho * f_max / self.tension * l_ce_opt;
+        Ok(match self.model {
+            EnergyModel::Haeufle2020 => EnergyParams::haeufle2020(self.ft, mass),
+            EnergyModel::Umberger2003 => EnergyParams::umberger2003(self.ft, self.v_max_st, 1.0, mass),
+        })
+    }
+}
+
 /// The state the heat rates depend on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MetabolicState {

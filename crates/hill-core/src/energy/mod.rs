@@ -6,4 +6,6 @@ pub mod mechanical;
 pub mod metabolic;
 
 pub use mechanical::{ElementPowers, MechanicalWork};
-pub use metabolic::{EnergyModel, EnergyParams, EnergyTotals, HeatRates, MetabolicState};
+pub use metabolic::{
+    EnergyModel, EnergyParams, EnergySpec, EnergyTotals, HeatRates, MetabolicState,
+};
