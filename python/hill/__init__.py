@@ -20,6 +20,10 @@ Main entry points:
 - simulate_arm(model, ...): the paper's elbow-arm scenario (an ArmResult).
 - ArmModel(model, ...): the arm's equations of motion for scipy.integrate.solve_ivp.
 - ArmScenario: the scenario's parameters, readable from / writable to TOML files.
+- simulate_driven(params, t, l_mtc=..., u=...): one muscle driven by sampled
+  inputs, with activation, element powers and metabolic energy (a DrivenResult).
+- simulate_plantarflexion(energy=...): the in-vivo experiment of Haeufle et al.
+  (2020) on the shipped data, with the comparison table.
 - HillError (a ValueError): every invalid parameter, input or scenario;
   IntegrationError (a HillError) when an arm simulation fails, with the time.
 """
@@ -54,6 +58,8 @@ from ._hill import (
     __version__,
     flag_names,
 )
+from ._hill import ENERGY_MODELS
+from .energy import DrivenResult, PlantarflexionResult, simulate_driven, simulate_plantarflexion
 
 __all__ = [
     "ACTIVATIONS",
@@ -79,6 +85,11 @@ __all__ = [
     "flag_names",
     "simulate_arm",
     "sweep_arm",
+    "ENERGY_MODELS",
+    "DrivenResult",
+    "PlantarflexionResult",
+    "simulate_driven",
+    "simulate_plantarflexion",
 ]
 
 FloatArray = NDArray[np.float64]

@@ -30,6 +30,9 @@ __all__ = [
     "SUMMARY_KEYS",
     "MUSCLE_SERIES",
     "ACTIVATIONS",
+    "ENERGY_MODELS",
+    "simulate_driven_flat",
+    "simulate_plantarflexion_flat",
     "__version__",
 ]
 
@@ -49,6 +52,8 @@ SUMMARY_KEYS: tuple[str, ...]
 PAPER: dict[str, tuple[float, float]]
 """The paper's section-3 figures per model: (t_reach in s, omega_max in deg/s)."""
 ACTIVATIONS: tuple[str, ...]
+ENERGY_MODELS: tuple[str, ...]
+"""The metabolic energy models: ("haeufle2020", "umberger2003")."""
 
 class HillError(ValueError): ...
 class IntegrationError(HillError): ...
@@ -247,4 +252,25 @@ def sweep_arm_flat(
     rtol: float,
     atol: float,
     params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
+) -> dict[str, Any]: ...
+def simulate_driven_flat(
+    params: Params,
+    t: NDArray[np.float64],
+    l_mtc: NDArray[np.float64],
+    u: NDArray[np.float64],
+    *,
+    model: str,
+    activation: str,
+    tau_act: float,
+    umberger_c1: float | None,
+    umberger_c2: float | None,
+    energy: str | None,
+    energy_params: Mapping[str, float] | None = None,
+    rtol: float,
+    atol: float,
+    every: int,
+    sample_handling: str,
+) -> dict[str, Any]: ...
+def simulate_plantarflexion_flat(
+    energy: str, *, rtol: float, atol: float, sample_handling: str
 ) -> dict[str, Any]: ...
