@@ -48,6 +48,20 @@ pub enum Command {
     /// Every section and key is optional in a file; missing ones keep their defaults.
     /// With --preset, only that muscle's section of the 2014 parameter set is printed.
     Params(ParamsArgs),
+    /// Drive one muscle with sampled l_MTC(t) (or a joint angle) and stimulation u(t).
+    ///
+    /// The input is a CSV file (plain or gzip) with a header line; the inputs are linearly
+    /// interpolated between samples, u is saturated to [q_0, 1], a(0) = u(0) and l_CE(0) is
+    /// the static equilibrium. Integrated sample interval by sample interval with DOPRI5.
+    /// The output has one row per output time with the element forces and powers, the
+    /// activation and the metabolic energy (columns named with their units: t_s,
+    /// energy_J_kg, f_mtc_N, p_ce_W, …).
+    Drive(DriveArgs),
+    /// Run the plantarflexion experiment of Haeufle et al. (2020) on the shipped data.
+    ///
+    /// The GM muscle of energy.md driven for 60 s by the measured ankle angle and EMG,
+    /// compared with the ³¹P-MRS energies (raw and relative to 1.96 s).
+    Plantarflexion(PlantarflexionArgs),
 }
 
 /// The long help of `hill sweep`.
@@ -118,6 +132,88 @@ pub struct ArmArgs {
     /// Activation dynamics; default activation of the parameters (none).
     #[arg(long, value_enum)]
     pub activation: Option<Activation>,
+}
+
+/// Options of `hill drive`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct DriveArgs {
+    /// Input CSV file (plain or .gz) of the sampled signals.
+    #[arg(long, short, value_name = "FILE")]
+    pub input: PathBuf,
+    /// Column of the sample times (s).
+    #[arg(long, default_value = "t")]
+    pub time_column: String,
+    /// Column of the MTC length (m) (unless --angle-column is given).
+    #[arg(long, default_value = "l_mtc")]
+    pub l_mtc_column: String,
+    /// Column of the stimulation u (1).
+    #[arg(long, default_value = "u")]
+    pub u_column: String,
+    /// Column of a joint angle (deg) instead of l_MTC: l_MTC = l_mtc_ref + lever_arm · angle (rad).
+    #[arg(long, requires_all = ["lever_arm", "l_mtc_ref"])]
+    pub angle_column: Option<String>,
+    /// Lever arm (m) for --angle-column (negative when a larger angle shortens the MTC).
+    #[arg(long, value_name = "M")]
+    pub lever_arm: Option<f64>,
+    /// Reference MTC length (m) at angle 0, for --angle-column.
+    #[arg(long, value_name = "M")]
+    pub l_mtc_ref: Option<f64>,
+    /// Metabolic energy model.
+    #[arg(long, value_enum, default_value_t = EnergyChoice::Haeufle2020)]
+    pub energy: EnergyChoice,
+    /// Activation dynamics.
+    #[arg(long, value_enum, default_value_t = DriveActivation::Umberger)]
+    pub activation: DriveActivation,
+    /// First-order activation time constant (s).
+    #[arg(long, default_value = "0.01")]
+    pub tau_act: f64,
+    /// Muscle parameter file: [muscle] (the keys of `hill params --preset flexor`) and
+    /// [energy] (model, FT, rho, tension, v_max_ST, h_AM, S, alpha_ST, alpha_FT, alpha_L,
+    /// f_FT, mass); default: the GM of the plantarflexion experiment.
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+    /// Model variant.
+    #[arg(long, value_enum, default_value_t = Variant::Haeufle2014)]
+    pub model: Variant,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = DataFormat::Csv)]
+    pub format: DataFormat,
+    /// Write the output to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Output spacing (s), rounded to a whole number of input samples; default every sample.
+    #[arg(long, value_name = "DT")]
+    pub dt: Option<f64>,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value = "1e-6")]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value = "1e-9")]
+    pub atol: f64,
+}
+
+/// Options of `hill plantarflexion`.
+#[derive(Debug, Args)]
+pub struct PlantarflexionArgs {
+    /// Metabolic energy model.
+    #[arg(long, value_enum, default_value_t = PlantarflexionEnergy::Haeufle2020)]
+    pub energy: PlantarflexionEnergy,
+    /// Output format: the comparison table, or the time series (every 10 ms) as CSV/JSON.
+    #[arg(long, value_enum, default_value_t = ArmFormat::Table)]
+    pub format: ArmFormat,
+    /// Write the output to FILE instead of stdout.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Also plot E(t) with the measurements (±10 % bars) and a(t), F_MTC(t) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Relative tolerance of the integrator.
+    #[arg(long, default_value = "1e-6")]
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    #[arg(long, default_value = "1e-9")]
+    pub atol: f64,
 }
 
 /// Options of `hill eval`.
@@ -306,6 +402,59 @@ pub enum Activation {
     FirstOrder,
     /// Hatze (1977), length dependent.
     Hatze,
+    /// Umberger/He: a' = (u − a)(c₁ u + c₂), constants umberger_c1, umberger_c2.
+    Umberger,
+}
+
+/// Metabolic energy model of `hill drive`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum EnergyChoice {
+    /// The authors' Simulink model of Haeufle et al. (2020), unit conventions included.
+    Haeufle2020,
+    /// The same heat terms in the units of Umberger et al. (2003).
+    Umberger2003,
+    /// No heat model (the element works are still integrated).
+    None,
+}
+
+/// Metabolic energy model of `hill plantarflexion`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlantarflexionEnergy {
+    /// The authors' Simulink model of Haeufle et al. (2020), unit conventions included.
+    Haeufle2020,
+    /// The same heat terms in the units of Umberger et al. (2003).
+    Umberger2003,
+}
+
+impl From<PlantarflexionEnergy> for hill_core::energy::EnergyModel {
+    fn from(e: PlantarflexionEnergy) -> Self {
+        match e {
+            PlantarflexionEnergy::Haeufle2020 => Self::Haeufle2020,
+            PlantarflexionEnergy::Umberger2003 => Self::Umberger2003,
+        }
+    }
+}
+
+impl EnergyChoice {
+    /// Return the core's model, `None` for no heat model.
+    pub fn model(self) -> Option<hill_core::energy::EnergyModel> {
+        match self {
+            EnergyChoice::Haeufle2020 => Some(hill_core::energy::EnergyModel::Haeufle2020),
+            EnergyChoice::Umberger2003 => Some(hill_core::energy::EnergyModel::Umberger2003),
+            EnergyChoice::None => None,
+        }
+    }
+}
+
+/// Activation dynamics of `hill drive`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DriveActivation {
+    /// Umberger/He: a' = (u − a)(c₁ u + c₂), constants from the fast-twitch fraction FT.
+    Umberger,
+    /// First order, a' = (u − a)/tau_act.
+    FirstOrder,
+    /// None: q = u(t).
+    None,
 }
 
 impl From<Activation> for ActivationModel {
@@ -314,6 +463,7 @@ impl From<Activation> for ActivationModel {
             Activation::None => ActivationModel::None,
             Activation::FirstOrder => ActivationModel::FirstOrder,
             Activation::Hatze => ActivationModel::Hatze,
+            Activation::Umberger => ActivationModel::Umberger,
         }
     }
 }

@@ -123,6 +123,17 @@ impl From<GridFileError> for CliError {
     }
 }
 
+impl From<hill_io::signals::SignalsError> for CliError {
+    fn from(e: hill_io::signals::SignalsError) -> Self {
+        match e {
+            hill_io::signals::SignalsError::Read { path, source } => {
+                CliError::Read { path: Some(path), source }
+            }
+            other => CliError::Usage(other.to_string()),
+        }
+    }
+}
+
 impl From<HillError> for CliError {
     fn from(e: HillError) -> Self {
         CliError::Model(e)

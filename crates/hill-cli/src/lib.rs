@@ -15,7 +15,7 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use crate::args::{Cli, Command};
-use crate::commands::{arm, curves, equilibrium, eval, params, sweep};
+use crate::commands::{arm, curves, drive, equilibrium, eval, params, plantarflexion, sweep};
 use crate::error::CliError;
 
 /// Run one command; on failure write `error: …` to `err` and return its exit code.
@@ -42,5 +42,7 @@ pub fn dispatch(command: &Command, out: &mut dyn Write) -> Result<(), CliError> 
         Command::Curves(a) => curves::run(a, out),
         Command::Equilibrium(a) => equilibrium::run(a, out),
         Command::Params(a) => params::run(a, out),
+        Command::Drive(a) => drive::run(a, out),
+        Command::Plantarflexion(a) => plantarflexion::run(a, out),
     }
 }

@@ -53,9 +53,30 @@ pub const ARM_KEYS: [(&str, &str); 19] = [
     ("umberger_c2", "c₂ (1/s): Umberger/He activation, deactivation rate"),
 ];
 
-/// Return the valid keys of `section` (one of [`SECTIONS`]).
+/// Keys of `[energy]` of a driven-muscle file (`hill drive --params`), with descriptions:
+/// the variant, the values its defaults are built from, then single-value overrides.
+pub const ENERGY_KEYS: [(&str, &str); 12] = [
+    ("model", "energy model: \"haeufle2020\" (default) or \"umberger2003\""),
+    ("FT", "FT (1): fast-twitch fibre fraction, default 0.45"),
+    ("rho", "ρ (kg/m³): muscle density, default 1059.7"),
+    ("tension", "(N/m²): F_max / PCSA, default 0.25e6; mass = ρ F_max / tension · l_CEopt"),
+    ("v_max_ST", "(l_CEopt/s): slow-twitch maximal velocity (umberger2003), default 4.8"),
+    ("h_AM", "h_AM (W/kg): activation-maintenance heat rate (override)"),
+    ("S", "S (1): heat scaling, 1.0 anaerobic or 1.5 aerobic (override)"),
+    ("alpha_ST", "α_ST (W/kg per l_CEopt/s): slow-twitch shortening heat (override)"),
+    ("alpha_FT", "α_FT (W/kg per l_CEopt/s): fast-twitch shortening heat (override)"),
+    ("alpha_L", "α_L (W/kg per l_CEopt/s): lengthening heat (override)"),
+    ("f_FT", "f_FT (1): fast-twitch weight of the shortening heat (override)"),
+    ("mass", "m (kg): muscle mass (override)"),
+];
+
+/// Return the valid keys of `section` (one of [`SECTIONS`], `muscle` or `energy`).
 pub(crate) fn keys_of(section: &str) -> impl Iterator<Item = &'static str> {
-    let table: &'static [(&str, &str)] = if section == "arm" { &ARM_KEYS } else { &MUSCLE_KEYS };
+    let table: &'static [(&str, &str)] = match section {
+        "arm" => &ARM_KEYS,
+        "energy" => &ENERGY_KEYS,
+        _ => &MUSCLE_KEYS,
+    };
     table.iter().map(|(k, _)| *k)
 }
 

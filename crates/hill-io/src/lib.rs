@@ -29,6 +29,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod driven;
 mod error;
 mod grid;
 mod keys;
@@ -36,11 +37,12 @@ mod parse;
 mod render;
 pub mod signals;
 
+pub use driven::{DrivenParamsFile, load_driven_params, parse_driven_params};
 pub use error::ParamsFileError;
 pub use grid::{
     Grid, GridError, GridFileError, MAX_RUNS, load_grid, parse_grid_csv, parse_grid_toml,
     unknown_parameter,
 };
-pub use keys::{ARM_KEYS, MUSCLE_KEYS, SECTIONS, closest};
+pub use keys::{ARM_KEYS, ENERGY_KEYS, MUSCLE_KEYS, SECTIONS, closest};
 pub use parse::{load_params, parse_params};
 pub use render::{render_muscle, render_params};

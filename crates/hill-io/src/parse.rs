@@ -69,16 +69,16 @@ pub fn load_params(path: impl AsRef<Path>) -> Result<ArmScenario, E> {
         .map_err(|e| E::InFile { path: path.to_path_buf(), error: Box::new(e) })
 }
 
-type Entry<'a, 'i> = (&'a Spanned<std::borrow::Cow<'i, str>>, &'a Spanned<DeValue<'i>>);
+pub(crate) type Entry<'a, 'i> = (&'a Spanned<std::borrow::Cow<'i, str>>, &'a Spanned<DeValue<'i>>);
 
 /// Return the entries of `table` in the order they appear in the file.
-fn in_file_order<'a, 'i>(table: &'a DeTable<'i>) -> Vec<Entry<'a, 'i>> {
+pub(crate) fn in_file_order<'a, 'i>(table: &'a DeTable<'i>) -> Vec<Entry<'a, 'i>> {
     let mut entries: Vec<_> = table.iter().collect();
     entries.sort_by_key(|(k, _)| k.span().start);
     entries
 }
 
-fn syntax(text: &str, e: &toml::de::Error) -> E {
+pub(crate) fn syntax(text: &str, e: &toml::de::Error) -> E {
     let (line, column) = line_column(text, e.span().map_or(0, |s| s.start));
     E::Syntax { line, column, message: e.message().trim().to_owned() }
 }
@@ -102,7 +102,7 @@ fn describe(v: &DeValue<'_>) -> String {
     }
 }
 
-fn wrong_type(
+pub(crate) fn wrong_type(
     section: &'static str,
     key: &str,
     line: usize,
@@ -113,13 +113,13 @@ fn wrong_type(
 }
 
 /// Parsing state: the text (for line numbers) and which keys the file set, where.
-struct Reader<'t> {
-    text: &'t str,
-    set: Vec<(&'static str, String, usize)>,
+pub(crate) struct Reader<'t> {
+    pub(crate) text: &'t str,
+    pub(crate) set: Vec<(&'static str, String, usize)>,
 }
 
 impl Reader<'_> {
-    fn line<T>(&self, spanned: &Spanned<T>) -> usize {
+    pub(crate) fn line<T>(&self, spanned: &Spanned<T>) -> usize {
         line_column(self.text, spanned.span().start).0
     }
 
@@ -132,7 +132,7 @@ impl Reader<'_> {
         }
     }
 
-    fn number(&self, section: &'static str, key: &str, v: &Spanned<DeValue<'_>>) -> Result<f64, E> {
+    pub(crate) fn number(&self, section: &'static str, key: &str, v: &Spanned<DeValue<'_>>) -> Result<f64, E> {
         let x = match v.get_ref() {
             DeValue::Float(x) => x.as_str().parse().ok(),
             DeValue::Integer(i) if i.radix() == 10 => i.as_str().parse().ok(),
@@ -144,7 +144,7 @@ impl Reader<'_> {
         x.ok_or_else(|| wrong_type(section, key, self.line(v), "a number", v))
     }
 
-    fn muscle(
+    pub(crate) fn muscle(
         &mut self,
         section: &'static str,
         table: &DeTable<'_>,
@@ -211,7 +211,7 @@ impl Reader<'_> {
         s.model(ModelVariant::default()).map(|_| ()).map_err(|e| self.invalid("arm", e))
     }
 
-    fn invalid(&self, section: &'static str, error: HillError) -> E {
+    pub(crate) fn invalid(&self, section: &'static str, error: HillError) -> E {
         let name = match error {
             HillError::InvalidParameter { name, .. } => Some(name),
             _ => None,

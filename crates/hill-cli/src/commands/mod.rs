@@ -1,7 +1,8 @@
 //! One file per subcommand: `arm` (simulate the elbow-arm scenario, paper section 3),
 //! `eval` (MTC evaluations of a CSV of states, Eq. 16–19), `curves` (the element
 //! characteristics, Eq. 2–14), `equilibrium` (section 2.6), `params` (parameter files)
-//! and `sweep` (many arm runs from a grid file). Each parses nothing itself (see
+//! `sweep` (many arm runs from a grid file), `drive` (one muscle driven by sampled inputs,
+//! with energy) and `plantarflexion` (the in-vivo experiment of Haeufle et al. 2020). Each parses nothing itself (see
 //! [`crate::args`]), calls hill-core and hands its rows to [`crate::render`].
 
 use std::path::Path;
@@ -12,9 +13,11 @@ use crate::error::CliError;
 
 pub mod arm;
 pub mod curves;
+pub mod drive;
 pub mod equilibrium;
 pub mod eval;
 pub mod params;
+pub mod plantarflexion;
 pub mod sweep;
 
 /// Return the default scenario with the parameter file at `path` applied, if any.
