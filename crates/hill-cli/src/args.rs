@@ -195,6 +195,7 @@ pub struct DriveArgs {
 
 /// Options of `hill plantarflexion`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct PlantarflexionArgs {
     /// Metabolic energy model.
     #[arg(long, value_enum, default_value_t = PlantarflexionEnergy::Haeufle2020)]

@@ -190,13 +190,18 @@ fn mechanical_energy_balances_along_both_arm_runs() {
     for variant in ModelVariant::ALL {
         let model = scenario.model(variant).unwrap();
         let tol = Tolerances { rtol: 1e-8, atol: 1e-11 };
-        let (summary, work) = model.simulate_with_work(tol, SampleTimes::Steps, &mut |_| {}).unwrap();
+        let (summary, work) =
+            model.simulate_with_work(tol, SampleTimes::Steps, &mut |_| {}).unwrap();
         // The ledger does not change the integration.
         assert_eq!(summary, model.simulate(tol, SampleTimes::Steps, &mut |_| {}).unwrap());
         for w in work {
             let total = w.ce.abs().max(w.mtc.abs());
             assert!(total > 0.1, "{variant:?}: {w:?}");
-            assert!(w.residual().abs() <= 1e-6 * total, "{variant:?}: residual {} of {total}", w.residual());
+            assert!(
+                w.residual().abs() <= 1e-6 * total,
+                "{variant:?}: residual {} of {total}",
+                w.residual()
+            );
             assert!(w.sde >= 0.0);
         }
     }

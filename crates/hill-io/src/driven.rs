@@ -14,9 +14,9 @@
 
 use std::path::Path;
 
+use hill_core::MuscleParams;
 use hill_core::driven::plantarflexion;
 use hill_core::energy::{EnergyModel, EnergyParams, EnergySpec};
-use hill_core::MuscleParams;
 use toml::de::{DeTable, DeValue};
 
 use crate::ParamsFileError as E;
@@ -87,8 +87,8 @@ fn energy(reader: &mut Reader<'_>, table: &DeTable<'_>, f: &mut DrivenParamsFile
                 DeValue::String(s) => EnergyModel::from_name(s),
                 _ => None,
             };
-            f.energy.model =
-                model.ok_or_else(|| wrong_type("energy", name, reader.line(value), expected, value))?;
+            f.energy.model = model
+                .ok_or_else(|| wrong_type("energy", name, reader.line(value), expected, value))?;
         } else if let Some(slot) = f.energy.get_mut(name) {
             *slot = reader.number("energy", name, value)?;
         } else if let Some(&code) = EnergyParams::NAMES.iter().find(|n| **n == name) {
@@ -115,7 +115,8 @@ pub fn load_driven_params(path: impl AsRef<Path>) -> Result<DrivenParamsFile, E>
     let path = path.as_ref();
     let text = std::fs::read_to_string(path)
         .map_err(|source| E::Read { path: path.to_path_buf(), source })?;
-    parse_driven_params(&text).map_err(|e| E::InFile { path: path.to_path_buf(), error: Box::new(e) })
+    parse_driven_params(&text)
+        .map_err(|e| E::InFile { path: path.to_path_buf(), error: Box::new(e) })
 }
 
 #[cfg(test)]

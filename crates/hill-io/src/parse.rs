@@ -132,7 +132,12 @@ impl Reader<'_> {
         }
     }
 
-    pub(crate) fn number(&self, section: &'static str, key: &str, v: &Spanned<DeValue<'_>>) -> Result<f64, E> {
+    pub(crate) fn number(
+        &self,
+        section: &'static str,
+        key: &str,
+        v: &Spanned<DeValue<'_>>,
+    ) -> Result<f64, E> {
         let x = match v.get_ref() {
             DeValue::Float(x) => x.as_str().parse().ok(),
             DeValue::Integer(i) if i.radix() == 10 => i.as_str().parse().ok(),

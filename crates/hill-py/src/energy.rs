@@ -20,14 +20,18 @@ use crate::params::{Params, extract_number, unknown_keyword};
 /// Return the energy model named `name`.
 fn energy_model(name: &str) -> PyResult<EnergyModel> {
     EnergyModel::from_name(name).ok_or_else(|| {
-        hill_error(format!("unknown energy model '{name}': expected 'haeufle2020' or 'umberger2003'"))
+        hill_error(format!(
+            "unknown energy model '{name}': expected 'haeufle2020' or 'umberger2003'"
+        ))
     })
 }
 
 /// Return the sample handling named `name`.
 fn handling(name: &str) -> PyResult<SampleHandling> {
     SampleHandling::from_name(name).ok_or_else(|| {
-        hill_error(format!("unknown sample_handling '{name}': expected 'intervals' or 'continuous'"))
+        hill_error(format!(
+            "unknown sample_handling '{name}': expected 'intervals' or 'continuous'"
+        ))
     })
 }
 
@@ -64,16 +68,16 @@ fn build_energy(
     Ok((p, spec.ft))
 }
 
-fn column<'py>(
-    py: Python<'py>,
-    samples: &[DrivenSample],
-    i: usize,
-) -> Bound<'py, PyArray1<f64>> {
+fn column<'py>(py: Python<'py>, samples: &[DrivenSample], i: usize) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_vec(py, samples.iter().map(|s| s.values()[i]).collect())
 }
 
 /// Turn a run into a dict of arrays (DrivenSample::SERIES names) plus a summary dict.
-fn run_dict<'py>(py: Python<'py>, run: &DrivenRun, model: &DrivenModel) -> PyResult<Bound<'py, PyDict>> {
+fn run_dict<'py>(
+    py: Python<'py>,
+    run: &DrivenRun,
+    model: &DrivenModel,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (i, name) in DrivenSample::SERIES.into_iter().enumerate() {
         d.set_item(name, column(py, &run.samples, i))?;
@@ -135,8 +139,7 @@ pub fn simulate_driven_flat<'py>(
             "unknown activation '{activation}': expected 'none', 'first-order' or 'umberger'"
         ))
     })?;
-    let driven =
-        DrivenModel { muscle, variant, activation: act, energy: energy.map(|_| ep) };
+    let driven = DrivenModel { muscle, variant, activation: act, energy: energy.map(|_| ep) };
     let handling = handling(sample_handling)?;
     let (t, l, u) = (t.as_array(), l_mtc.as_array(), u.as_array());
     let (t, l, u): (Vec<f64>, Vec<f64>, Vec<f64>) =
@@ -168,7 +171,8 @@ pub fn simulate_plantarflexion_flat<'py>(
     let (run, measured) = py
         .detach(|| -> Result<_, String> {
             let (t, l, u) = hill_io::signals::plantarflexion_inputs().map_err(|e| e.to_string())?;
-            let measured = hill_io::signals::plantarflexion::measured().map_err(|e| e.to_string())?;
+            let measured =
+                hill_io::signals::plantarflexion::measured().map_err(|e| e.to_string())?;
             let inputs = Inputs { t: &t, l_mtc: &l, u: &u };
             let run = model.run(&inputs, tol, handling, plantarflexion::OUTPUT_EVERY);
             Ok((run, measured))

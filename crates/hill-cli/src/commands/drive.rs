@@ -5,7 +5,9 @@ use std::io::Write;
 
 use hill_core::Tolerances;
 use hill_core::activation::Umberger;
-use hill_core::driven::{DrivenActivation, DrivenModel, DrivenRun, DrivenSample, Inputs, SampleHandling};
+use hill_core::driven::{
+    DrivenActivation, DrivenModel, DrivenRun, DrivenSample, Inputs, SampleHandling,
+};
 use hill_core::driven::{mtc_length_from_angle, plantarflexion};
 use hill_core::energy::EnergySpec;
 use hill_io::signals::Signals;
@@ -24,7 +26,8 @@ pub fn run(args: &DriveArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let t = signals.column(&args.time_column)?.to_vec();
     let l_mtc: Vec<f64> = match &args.angle_column {
         Some(name) => {
-            let (r, l_ref) = (args.lever_arm.unwrap_or(f64::NAN), args.l_mtc_ref.unwrap_or(f64::NAN));
+            let (r, l_ref) =
+                (args.lever_arm.unwrap_or(f64::NAN), args.l_mtc_ref.unwrap_or(f64::NAN));
             let angle = signals.column(name)?;
             angle.iter().map(|&a| mtc_length_from_angle(l_ref, r, a.to_radians())).collect()
         }
@@ -55,7 +58,8 @@ fn model(args: &DriveArgs) -> Result<DrivenModel, CliError> {
     let muscle = muscle.validate()?;
     let energy = match args.energy.model() {
         Some(m) => {
-            let mut e = EnergySpec { model: m, ..spec }.params(muscle.params().f_max, muscle.params().l_ce_opt)?;
+            let mut e = EnergySpec { model: m, ..spec }
+                .params(muscle.params().f_max, muscle.params().l_ce_opt)?;
             for (name, x) in overrides {
                 if let Some(slot) = e.get_mut(name) {
                     *slot = x;
@@ -69,7 +73,8 @@ fn model(args: &DriveArgs) -> Result<DrivenModel, CliError> {
     let activation = match args.activation {
         DriveActivation::Umberger => DrivenActivation::Umberger(umberger),
         DriveActivation::FirstOrder => {
-            DrivenActivation::from_name("first-order", args.tau_act, umberger).unwrap_or(DrivenActivation::None)
+            DrivenActivation::from_name("first-order", args.tau_act, umberger)
+                .unwrap_or(DrivenActivation::None)
         }
         DriveActivation::None => DrivenActivation::None,
     };
@@ -103,10 +108,8 @@ pub(crate) fn column_name(name: &str) -> String {
 
 /// Return the CSV of `samples`, one row per sample, the series `names` as columns.
 pub(crate) fn series_csv(samples: &[DrivenSample], names: &[&str]) -> String {
-    let idx: Vec<usize> = names
-        .iter()
-        .filter_map(|n| DrivenSample::SERIES.iter().position(|s| s == n))
-        .collect();
+    let idx: Vec<usize> =
+        names.iter().filter_map(|n| DrivenSample::SERIES.iter().position(|s| s == n)).collect();
     let header: Vec<String> = names.iter().map(|n| field(&column_name(n))).collect();
     let mut s = header.join(",");
     s.push('\n');

@@ -73,7 +73,13 @@ fn report(run: &DrivenRun, rows: &[ComparisonRow], model: &DrivenModel) -> Strin
         })
         .collect();
     s.push_str(&table::aligned(
-        &["t (s)", "measured (J/kg)", "predicted (J/kg)", "measured rel. 1.96 s", "predicted rel. 1.96 s"],
+        &[
+            "t (s)",
+            "measured (J/kg)",
+            "predicted (J/kg)",
+            "measured rel. 1.96 s",
+            "predicted rel. 1.96 s",
+        ],
         body,
     ));
     let last = &run.summary.last;
@@ -123,16 +129,26 @@ fn figure(run: &DrivenRun, rows: &[ComparisonRow], energy: EnergyModel) -> Strin
     let pts = |g: &dyn Fn(&hill_core::driven::DrivenSample) -> f64| -> Vec<(f64, f64)> {
         run.samples.iter().step_by(2).map(|x| (x.t, g(x))).collect()
     };
-    let line = |label: &str, color, dashed, points| Line { label: label.into(), color, dashed, points };
+    let line =
+        |label: &str, color, dashed, points| Line { label: label.into(), color, dashed, points };
     let mut energy_lines = vec![
         line(&format!("E predicted ({})", energy.name()), plot::BLUE, false, pts(&|x| x.energy)),
         line("H (heat)", plot::LIGHT_BLUE, true, pts(&|x| x.totals.heat())),
         line("|W| (work)", plot::GREY, true, pts(&|x| x.totals.work.abs())),
-        line("E measured (31P-MRS) ±10 %", plot::RED, false, rows.iter().map(|r| (r.t, r.measured)).collect()),
+        line(
+            "E measured (31P-MRS) ±10 %",
+            plot::RED,
+            false,
+            rows.iter().map(|r| (r.t, r.measured)).collect(),
+        ),
     ];
     for r in rows {
         let (lo, hi, w) = (0.9 * r.measured, 1.1 * r.measured, 0.4);
-        for points in [vec![(r.t, lo), (r.t, hi)], vec![(r.t - w, lo), (r.t + w, lo)], vec![(r.t - w, hi), (r.t + w, hi)]] {
+        for points in [
+            vec![(r.t, lo), (r.t, hi)],
+            vec![(r.t - w, lo), (r.t + w, lo)],
+            vec![(r.t - w, hi), (r.t + w, hi)],
+        ] {
             energy_lines.push(line("", plot::RED, false, points));
         }
     }
@@ -154,5 +170,9 @@ fn figure(run: &DrivenRun, rows: &[ComparisonRow], energy: EnergyModel) -> Strin
             ],
         },
     ];
-    plot::figure("Plantarflexion: model prediction vs in-vivo MRS (Haeufle et al. 2020)", &panels, 1)
+    plot::figure(
+        "Plantarflexion: model prediction vs in-vivo MRS (Haeufle et al. 2020)",
+        &panels,
+        1,
+    )
 }

@@ -8,11 +8,11 @@ use crate::dopri5::{DenseStep, Tolerances};
 use crate::energy::{ElementPowers, MechanicalWork};
 use crate::error::HillError;
 
+use super::Sample;
 use super::driver::SampleTimes;
 use super::motion::{ArmModel, MuscleSample};
 use super::params::state;
 use super::summary::{ArmError, Summary};
-use super::Sample;
 
 /// Nodes (on `[0, 1]`) and weights of 3-point Gauss–Legendre quadrature (exact to degree 5).
 const GAUSS3: [(f64, f64); 3] = [

@@ -122,7 +122,9 @@ impl SampleHandling {
 
     /// Parse a name as returned by [`Self::name`].
     pub fn from_name(name: &str) -> Option<Self> {
-        [SampleHandling::Intervals, SampleHandling::Continuous].into_iter().find(|h| h.name() == name)
+        [SampleHandling::Intervals, SampleHandling::Continuous]
+            .into_iter()
+            .find(|h| h.name() == name)
     }
 }
 
@@ -214,9 +216,34 @@ pub struct DrivenSample {
 impl DrivenSample {
     /// Names of the real-valued series, in [`DrivenSample::values`] order.
     pub const SERIES: [&'static str; 28] = [
-        "t", "l_mtc", "dot_l_mtc", "u", "activation", "l_ce", "dot_l_ce", "f_mtc", "f_ce",
-        "f_pee", "f_see", "f_sde", "f_isom", "heat_am", "heat_sl", "heat", "work", "energy",
-        "p_ce", "p_pee", "p_see", "p_sde", "p_mtc", "w_ce", "w_mtc", "d_sde", "e_see", "e_pee",
+        "t",
+        "l_mtc",
+        "dot_l_mtc",
+        "u",
+        "activation",
+        "l_ce",
+        "dot_l_ce",
+        "f_mtc",
+        "f_ce",
+        "f_pee",
+        "f_see",
+        "f_sde",
+        "f_isom",
+        "heat_am",
+        "heat_sl",
+        "heat",
+        "work",
+        "energy",
+        "p_ce",
+        "p_pee",
+        "p_see",
+        "p_sde",
+        "p_mtc",
+        "w_ce",
+        "w_mtc",
+        "d_sde",
+        "e_see",
+        "e_pee",
     ];
 
     /// Units of [`Self::SERIES`] as suffixes of file column names (`t_s`, `energy_J_kg`;
@@ -461,8 +488,8 @@ impl DrivenModel {
         let stats = match handling {
             SampleHandling::Intervals => {
                 let sys = Segment::new(self, inputs, 0).system(self, a0, &monitor);
-                let mut st = Stepper::new(sys, inputs.t[0], y0, &options)
-                    .map_err(ArmError::from_solve)?;
+                let mut st =
+                    Stepper::new(sys, inputs.t[0], y0, &options).map_err(ArmError::from_solve)?;
                 for k in 0..n - 1 {
                     if k > 0 {
                         st.system_mut().segment = Segment::new(self, inputs, k);
@@ -476,9 +503,10 @@ impl DrivenModel {
                 st.stats()
             }
             SampleHandling::Continuous => {
-                let sys = Continuous { model: self, inputs, a0, monitor: &monitor, hint: Cell::new(0) };
-                let mut st = Stepper::new(sys, inputs.t[0], y0, &options)
-                    .map_err(ArmError::from_solve)?;
+                let sys =
+                    Continuous { model: self, inputs, a0, monitor: &monitor, hint: Cell::new(0) };
+                let mut st =
+                    Stepper::new(sys, inputs.t[0], y0, &options).map_err(ArmError::from_solve)?;
                 let mut k = 0;
                 while k < n - 1 {
                     let next = (k + every).min(n - 1);

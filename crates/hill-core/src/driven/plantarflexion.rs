@@ -11,7 +11,7 @@
 use super::{DrivenActivation, DrivenModel};
 use crate::activation::Umberger;
 use crate::contraction::ModelVariant;
-use crate::energy::metabolic::{muscle_mass, EnergyModel, EnergyParams};
+use crate::energy::metabolic::{EnergyModel, EnergyParams, muscle_mass};
 use crate::error::HillError;
 use crate::params::MuscleParams;
 
@@ -133,7 +133,9 @@ pub struct ComparisonRow {
 pub fn energy_at(samples: &[super::DrivenSample], t: f64) -> f64 {
     let k = samples.partition_point(|s| s.t < t);
     match (k.checked_sub(1).and_then(|i| samples.get(i)), samples.get(k)) {
-        (Some(a), Some(b)) if b.t > a.t => a.energy + (b.energy - a.energy) * (t - a.t) / (b.t - a.t),
+        (Some(a), Some(b)) if b.t > a.t => {
+            a.energy + (b.energy - a.energy) * (t - a.t) / (b.t - a.t)
+        }
         (_, Some(b)) => b.energy,
         (Some(a), None) => a.energy,
         (None, None) => f64::NAN,
@@ -153,7 +155,13 @@ pub fn compare(
         .iter()
         .map(|&(t, e)| {
             let p = energy_at(samples, t);
-            ComparisonRow { t, measured: e, predicted: p, measured_rel: e - e0, predicted_rel: p - p0 }
+            ComparisonRow {
+                t,
+                measured: e,
+                predicted: p,
+                measured_rel: e - e0,
+                predicted_rel: p - p0,
+            }
         })
         .collect()
 }

@@ -59,7 +59,12 @@ pub(crate) struct SegmentSystem<'a> {
 impl System<DIM> for SegmentSystem<'_> {
     type Error = HillError;
     #[inline]
-    fn rhs(&self, t: f64, y: &SVector<f64, DIM>, dy: &mut SVector<f64, DIM>) -> Result<(), HillError> {
+    fn rhs(
+        &self,
+        t: f64,
+        y: &SVector<f64, DIM>,
+        dy: &mut SVector<f64, DIM>,
+    ) -> Result<(), HillError> {
         self.model.eval(t, self.segment.at(t), self.a0, y, Some(dy), Some(self.monitor)).map(|_| ())
     }
 }
@@ -92,7 +97,12 @@ impl Continuous<'_> {
 
 impl System<DIM> for Continuous<'_> {
     type Error = HillError;
-    fn rhs(&self, t: f64, y: &SVector<f64, DIM>, dy: &mut SVector<f64, DIM>) -> Result<(), HillError> {
+    fn rhs(
+        &self,
+        t: f64,
+        y: &SVector<f64, DIM>,
+        dy: &mut SVector<f64, DIM>,
+    ) -> Result<(), HillError> {
         let seg = Segment::new(self.model, self.inputs, self.interval(t));
         self.model.eval(t, seg.at(t), self.a0, y, Some(dy), Some(self.monitor)).map(|_| ())
     }

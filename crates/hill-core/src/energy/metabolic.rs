@@ -188,8 +188,7 @@ impl EnergyParams {
         let shortening = -self.alpha_st * v * (1.0 - self.f_ft) - self.alpha_ft * v * self.f_ft;
         let (am, sl) = if x.l_ce_rel < 1.0 {
             let am = self.h_am * a_am * s;
-            let sl =
-                if v < 0.0 { shortening * a_s * s } else { self.alpha_l * v * big_a * s };
+            let sl = if v < 0.0 { shortening * a_s * s } else { self.alpha_l * v * big_a * s };
             (am, sl)
         } else {
             let f = x.f_isom;
@@ -276,7 +275,9 @@ impl EnergySpec {
         let mass = self.rho * f_max / self.tension * l_ce_opt;
         Ok(match self.model {
             EnergyModel::Haeufle2020 => EnergyParams::haeufle2020(self.ft, mass),
-            EnergyModel::Umberger2003 => EnergyParams::umberger2003(self.ft, self.v_max_st, 1.0, mass),
+            EnergyModel::Umberger2003 => {
+                EnergyParams::umberger2003(self.ft, self.v_max_st, 1.0, mass)
+            }
         })
     }
 }

@@ -1,0 +1,154 @@
+//! `hill drive` and `hill plantarflexion` run as processes (issue 13).
+//!
+//! Expected values are invariants (E = H + |W|, the energy balance of the element works,
+//! the documented columns) and energy.md's statements about the experiment — not this
+//! program's own output.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn hill(args: &[&str]) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_hill")).args(args).output().expect("hill runs");
+    let (out, err) = (String::from_utf8(o.stdout).unwrap(), String::from_utf8(o.stderr).unwrap());
+    assert!(!err.contains("panicked"), "{err}");
+    (o.status.code().unwrap(), out, err)
+}
+
+fn temp(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hill-energy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// 0.5 s at 1 kHz: a sinusoidal joint angle and a stimulation burst.
+fn signals() -> String {
+    let mut s = String::from("t,angle,l_mtc,u\n");
+    for k in 0..=500 {
+        let t = k as f64 * 1e-3;
+        let angle = 8.0 + 4.0 * (2.0 * std::f64::consts::PI * 2.0 * t).sin();
+        let l = 0.315 - 0.064 * angle.to_radians();
+        let u = if (0.1..0.3).contains(&t) { 0.3 } else { 0.01 };
+        s.push_str(&format!("{t},{angle},{l},{u}\n"));
+    }
+    s
+}
+
+#[test]
+fn drive_writes_every_series_and_the_angle_form_agrees() {
+    let input = temp("signals.csv", &signals());
+    let input = input.to_str().unwrap();
+    let (code, csv, err) = hill(&["drive", "--input", input, "--dt", "0.01"]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&header[..3], ["t_s", "l_mtc_m", "dot_l_mtc_m_s"]);
+    assert!(header.contains(&"energy_J_kg") && header.contains(&"p_sde_W"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|c| c.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 51); // t = 0, 0.01, …, 0.5
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let last = rows.last().unwrap();
+    let (e, h, w) = (last[col("energy_J_kg")], last[col("heat_J_kg")], last[col("work_J_kg")]);
+    assert!((e - (h + w.abs())).abs() <= 1e-12 * e);
+    assert!(rows.iter().all(|r| r[col("p_sde_W")] >= 0.0));
+    // The same run from the angle column, lever arm and reference length.
+    let (code, json, err) = hill(&[
+        "drive",
+        "--input",
+        input,
+        "--dt",
+        "0.01",
+        "--format",
+        "json",
+        "--angle-column",
+        "angle",
+        "--lever-arm",
+        "-0.064",
+        "--l-mtc-ref",
+        "0.315",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&json).unwrap();
+    let e_json = v["series"]["energy_J_kg"].as_array().unwrap().last().unwrap().as_f64().unwrap();
+    assert!((e_json - e).abs() <= 1e-9 * e);
+    let s = &v["summary"];
+    assert_eq!(s["energy_model"], "haeufle2020");
+    let residual = s["energy_balance_residual_J"].as_f64().unwrap();
+    let w_ce = v["series"]["w_ce_J"].as_array().unwrap().last().unwrap().as_f64().unwrap();
+    assert!(residual.abs() <= 1e-6 * w_ce.abs().max(1e-3), "{residual} {w_ce}");
+}
+
+#[test]
+fn drive_reads_a_params_file_and_rejects_bad_input() {
+    let input = temp("signals2.csv", &signals());
+    let input = input.to_str().unwrap();
+    let params = temp("m.toml", "[energy]\nmodel = \"umberger2003\"\nS = 1.5\n");
+    let (code, json, err) = hill(&[
+        "drive",
+        "--input",
+        input,
+        "--dt",
+        "0.1",
+        "--format",
+        "json",
+        "--params",
+        params.to_str().unwrap(),
+        "--energy",
+        "umberger2003",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["summary"]["energy_model"], "umberger2003");
+    let (code, _, err) = hill(&["drive", "--input", input, "--u-column", "emg"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no column `emg`") && err.contains("t, angle, l_mtc, u"), "{err}");
+    let bad = temp("bad.toml", "[energy]\nFT = 3\n");
+    let (code, _, err) = hill(&["drive", "--input", input, "--params", bad.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("FT = 3: must be in [0, 1]"), "{err}");
+    let (code, _, err) = hill(&["drive", "--input", input, "--dt", "-1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--dt -1"), "{err}");
+    let slack = temp("slack.csv", "t,l_mtc,u\n0,0.2,0.1\n1,0.2,0.1\n");
+    let (code, _, err) = hill(&["drive", "--input", slack.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no static equilibrium"), "{err}");
+}
+
+/// The full 60 s experiment, once (a minute in a debug build): the table, the CSV columns
+/// of the issue and the figure.
+#[test]
+fn plantarflexion_prints_and_plots_the_comparison() {
+    let dir = std::env::temp_dir().join(format!("hill-pf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("pf.svg");
+    let csv = dir.join("pf.csv");
+    let (code, _, err) = hill(&[
+        "plantarflexion",
+        "--format",
+        "csv",
+        "--output",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t_s,energy_J_kg,heat_J_kg,work_J_kg,activation,f_mtc_N,l_ce_m"
+    );
+    assert_eq!(lines.count(), 6001); // every 10 ms over 0–60 s
+    let figure = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        figure.starts_with("<svg") && figure.contains("±10 %") && figure.contains("F_MTC / F_max")
+    );
+    let (code, _, err) = hill(&["plantarflexion", "--rtol", "-1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("rtol"), "{err}");
+}
