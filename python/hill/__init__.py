@@ -31,7 +31,7 @@ Main entry points:
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -59,6 +59,7 @@ from ._hill import (
     flag_names,
 )
 from ._hill import ENERGY_MODELS
+from ._result import ResultMapping
 from .energy import DrivenResult, PlantarflexionResult, simulate_driven, simulate_plantarflexion
 
 __all__ = [
@@ -266,7 +267,7 @@ def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArr
 _MUSCLE_SERIES = _hill.MUSCLE_SERIES
 
 
-class ArmResult:
+class ArmResult(ResultMapping):
     """The outcome of hill.simulate_arm, laid out like scipy's OdeResult.
 
     Attributes:
@@ -337,19 +338,6 @@ class ArmResult:
         self.status = 0
         self.message = "The solver successfully reached the end of the integration interval."
         self.success = True
-
-    def keys(self) -> list[str]:
-        """Return the attribute names, as OdeResult.keys()."""
-        return list(vars(self))
-
-    def __getitem__(self, key: str) -> Any:
-        try:
-            return vars(self)[key]
-        except KeyError:
-            raise KeyError(key) from None
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.keys())
 
     def __repr__(self) -> str:
         s = self.summary

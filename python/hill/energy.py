@@ -9,7 +9,7 @@ it runs in hill-core; this module only shapes arguments and results.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -17,6 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _hill
 from ._hill import HillError, Params
+from ._result import ResultMapping
 
 FloatArray = NDArray[np.float64]
 
@@ -53,7 +54,7 @@ DRIVEN_SERIES: dict[str, str] = {
 }
 
 
-class DrivenResult:
+class DrivenResult(ResultMapping):
     """The result of simulate_driven / simulate_plantarflexion.
 
     Attributes are NumPy arrays named as DRIVEN_SERIES (units there): t (s), energy,
@@ -79,19 +80,6 @@ class DrivenResult:
         """Build from the dict returned by the extension."""
         for key, value in data.items():
             setattr(self, key, value)
-
-    def keys(self) -> list[str]:
-        """Return the attribute names."""
-        return list(vars(self))
-
-    def __getitem__(self, key: str) -> Any:
-        try:
-            return vars(self)[key]
-        except KeyError:
-            raise KeyError(key) from None
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.keys())
 
     def __repr__(self) -> str:
         s = self.summary

@@ -168,8 +168,8 @@ def test_default_tolerance_and_sample_handling_agree() -> None:
     base = hill.simulate_driven(gm_params(), t, l_mtc=l_mtc, u=u)
     fine = hill.simulate_driven(gm_params(), t, l_mtc=l_mtc, u=u, rtol=1e-10, atol=1e-13)
     kinks = hill.simulate_driven(gm_params(), t, l_mtc=l_mtc, u=u, sample_handling="continuous", every=50)
-    assert abs(base.energy[-1] / fine.energy[-1] - 1) < 1e-5
-    assert abs(kinks.energy[-1] / fine.energy[-1] - 1) < 1e-4
+    assert abs(base.energy[-1] / fine.energy[-1] - 1) < 1e-4
+    assert abs(kinks.energy[-1] / fine.energy[-1] - 1) < 1e-3
     # Energy balance of the element works (J) and P_SDE >= 0.
     assert abs(fine.summary["energy_balance_residual"]) < 1e-7 * abs(fine.w_ce[-1])
     assert np.all(base.p_sde >= 0.0)

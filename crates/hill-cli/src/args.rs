@@ -185,12 +185,9 @@ pub struct DriveArgs {
     /// Output spacing (s), rounded to a whole number of input samples; default every sample.
     #[arg(long, value_name = "DT")]
     pub dt: Option<f64>,
-    /// Relative tolerance of the integrator.
-    #[arg(long, default_value = "1e-6")]
-    pub rtol: f64,
-    /// Absolute tolerance of the integrator.
-    #[arg(long, default_value = "1e-9")]
-    pub atol: f64,
+    /// Integrator tolerances.
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
 }
 
 /// Options of `hill plantarflexion`.
@@ -209,6 +206,14 @@ pub struct PlantarflexionArgs {
     /// Also plot E(t) with the measurements (±10 % bars) and a(t), F_MTC(t) as SVG.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Integrator tolerances.
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
+}
+
+/// The integrator's tolerances (every state component).
+#[derive(Debug, Clone, Copy, Args)]
+pub struct ToleranceArgs {
     /// Relative tolerance of the integrator.
     #[arg(long, default_value = "1e-6")]
     pub rtol: f64,

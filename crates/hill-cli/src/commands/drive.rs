@@ -37,7 +37,7 @@ pub fn run(args: &DriveArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let model = model(args)?;
     let every = every(args.dt, &t)?;
     let inputs = Inputs { t: &t, l_mtc: &l_mtc, u: &u };
-    let tol = Tolerances { rtol: args.rtol, atol: args.atol };
+    let tol = Tolerances { rtol: args.tol.rtol, atol: args.tol.atol };
     let run = model.run(&inputs, tol, SampleHandling::Intervals, every).map_err(CliError::Arm)?;
     let text = match args.format {
         DataFormat::Csv => series_csv(&run.samples, &DrivenSample::SERIES),

@@ -30,7 +30,7 @@ pub fn run(args: &PlantarflexionArgs, out: &mut dyn Write) -> Result<(), CliErro
     let (t, l_mtc, u) = signals::plantarflexion_inputs()?;
     let measured = signals::plantarflexion::measured()?;
     let inputs = Inputs { t: &t, l_mtc: &l_mtc, u: &u };
-    let tol = Tolerances { rtol: args.rtol, atol: args.atol };
+    let tol = Tolerances { rtol: args.tol.rtol, atol: args.tol.atol };
     let run = model
         .run(&inputs, tol, SampleHandling::Intervals, plantarflexion::OUTPUT_EVERY)
         .map_err(CliError::Arm)?;

@@ -47,6 +47,18 @@ impl Segment {
     }
 }
 
+/// Write `dy/dt` at `(t, y)` with the inputs of `segment` (the shared body of both systems).
+#[inline]
+fn derivatives(
+    model: &DrivenModel,
+    segment: &Segment,
+    a0: f64,
+    monitor: &Monitor,
+    (t, y, dy): (f64, &SVector<f64, DIM>, &mut SVector<f64, DIM>),
+) -> Result<(), HillError> {
+    model.eval(t, segment.at(t), a0, y, Some(dy), Some(monitor)).map(|_| ())
+}
+
 /// The right-hand side on one interval: smooth, since the inputs are linear on it.
 pub(crate) struct SegmentSystem<'a> {
     /// The current interval's pieces (replaced between intervals).
@@ -65,7 +77,7 @@ impl System<DIM> for SegmentSystem<'_> {
         y: &SVector<f64, DIM>,
         dy: &mut SVector<f64, DIM>,
     ) -> Result<(), HillError> {
-        self.model.eval(t, self.segment.at(t), self.a0, y, Some(dy), Some(self.monitor)).map(|_| ())
+        derivatives(self.model, &self.segment, self.a0, self.monitor, (t, y, dy))
     }
 }
 
@@ -104,6 +116,6 @@ impl System<DIM> for Continuous<'_> {
         dy: &mut SVector<f64, DIM>,
     ) -> Result<(), HillError> {
         let seg = Segment::new(self.model, self.inputs, self.interval(t));
-        self.model.eval(t, seg.at(t), self.a0, y, Some(dy), Some(self.monitor)).map(|_| ())
+        derivatives(self.model, &seg, self.a0, self.monitor, (t, y, dy))
     }
 }
