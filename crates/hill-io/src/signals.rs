@@ -216,6 +216,24 @@ pub mod plantarflexion {
     }
 }
 
+/// Sample times (s), MTC lengths (m) and raw stimulations (1) of a driven simulation.
+pub type DrivenColumns = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The plantarflexion inputs as a driven simulation takes them: `(t, l_MTU, u_raw)`.
+///
+/// `l_MTU` from the ankle angle by [`hill_core::driven::plantarflexion::l_mtu`].
+///
+/// # Errors
+/// Only if the built-in data were corrupted.
+pub fn plantarflexion_inputs() -> Result<DrivenColumns, SignalsError> {
+    use hill_core::driven::plantarflexion::l_mtu;
+    let s = plantarflexion::signals()?;
+    let t = s.column(plantarflexion::TIME)?.to_vec();
+    let l = s.column(plantarflexion::ANGLE)?.iter().map(|&a| l_mtu(a)).collect();
+    let u = s.column(plantarflexion::EMG)?.to_vec();
+    Ok((t, l, u))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -243,19 +261,4 @@ mod tests {
         assert_eq!(m.len(), 11);
         assert!((m[0].0 - 1.96).abs() < 1e-9 && m[0].1 == 0.0);
     }
-}
-
-/// The plantarflexion inputs as a driven simulation takes them: `(t, l_MTU, u_raw)`.
-///
-/// `l_MTU` from the ankle angle by [`hill_core::driven::plantarflexion::l_mtu`].
-///
-/// # Errors
-/// Only if the built-in data were corrupted.
-pub fn plantarflexion_inputs() -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), SignalsError> {
-    use hill_core::driven::plantarflexion::l_mtu;
-    let s = plantarflexion::signals()?;
-    let t = s.column(plantarflexion::TIME)?.to_vec();
-    let l = s.column(plantarflexion::ANGLE)?.iter().map(|&a| l_mtu(a)).collect();
-    let u = s.column(plantarflexion::EMG)?.to_vec();
-    Ok((t, l, u))
 }

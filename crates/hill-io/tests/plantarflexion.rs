@@ -41,7 +41,8 @@ fn haeufle2020_run_is_insensitive_to_tolerance_and_sample_handling() {
 
 #[test]
 fn experiment_stays_where_energy_md_says() {
-    for model in [EnergyModel::Haeufle2020] {
+    {
+        let model = EnergyModel::Haeufle2020;
         let r = run(model, 1e-6, SampleHandling::Intervals);
         let s = &r.summary;
         assert!(s.flags.is_empty(), "{model:?}: {:?}", s.flags);
