@@ -168,8 +168,8 @@ pub struct DriveArgs {
     /// First-order activation time constant (s).
     #[arg(long, default_value = "0.01")]
     pub tau_act: f64,
-    /// Muscle parameter file: [muscle] (the keys of `hill params --preset flexor`) and
-    /// [energy] (model, FT, rho, tension, v_max_ST, h_AM, S, alpha_ST, alpha_FT, alpha_L,
+    /// Muscle parameter file: `[muscle]` (the keys of `hill params --preset flexor`) and
+    /// `[energy]` (model, FT, rho, tension, v_max_ST, h_AM, S, alpha_ST, alpha_FT, alpha_L,
     /// f_FT, mass); default: the GM of the plantarflexion experiment.
     #[arg(long, value_name = "FILE.toml")]
     pub params: Option<PathBuf>,

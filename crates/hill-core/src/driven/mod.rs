@@ -16,7 +16,7 @@
 //! and `u̇`). Stepping DOPRI5 across a kink spends rejected steps on an error estimate
 //! that only measures the kink; instead [`SampleHandling::Intervals`] (the default)
 //! integrates sample interval by sample interval with the step-wise
-//! [`Stepper`](crate::dopri5::Stepper): inside one interval the right-hand side is
+//! [`crate::dopri5::Stepper`]: inside one interval the right-hand side is
 //! smooth (the interval's linear pieces, also at its end points), the step is clipped
 //! to land on the next sample, and the controller's step proposal is carried over.
 //! [`SampleHandling::Continuous`] hands DOPRI5 the whole piecewise-linear input and lets
