@@ -20,6 +20,10 @@ Main entry points:
 - simulate_arm(model, ...): the paper's elbow-arm scenario (an ArmResult).
 - ArmModel(model, ...): the arm's equations of motion for scipy.integrate.solve_ivp.
 - ArmScenario: the scenario's parameters, readable from / writable to TOML files.
+- simulate_driven(params, t, l_mtc=..., u=...): one muscle driven by sampled
+  inputs, with activation, element powers and metabolic energy (a DrivenResult).
+- simulate_plantarflexion(energy=...): the in-vivo experiment of Haeufle et al.
+  (2020) on the shipped data, with the comparison table.
 - HillError (a ValueError): every invalid parameter, input or scenario;
   IntegrationError (a HillError) when an arm simulation fails, with the time.
 """
@@ -27,7 +31,7 @@ Main entry points:
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal, overload
 
@@ -65,6 +69,9 @@ from ._hill import (
     flag_names,
     kink_names,
 )
+from ._hill import ENERGY_MODELS
+from ._result import ResultMapping
+from .energy import DrivenResult, PlantarflexionResult, simulate_driven, simulate_plantarflexion
 
 __all__ = [
     "ACTIVATIONS",
@@ -102,6 +109,11 @@ __all__ = [
     "residual",
     "simulate_arm",
     "sweep_arm",
+    "ENERGY_MODELS",
+    "DrivenResult",
+    "PlantarflexionResult",
+    "simulate_driven",
+    "simulate_plantarflexion",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -384,7 +396,7 @@ def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArr
 _MUSCLE_SERIES = _hill.MUSCLE_SERIES
 
 
-class ArmResult:
+class ArmResult(ResultMapping):
     """The outcome of hill.simulate_arm, laid out like scipy's OdeResult.
 
     Attributes:
@@ -459,19 +471,6 @@ class ArmResult:
         self.status = 0
         self.message = "The solver successfully reached the end of the integration interval."
         self.success = True
-
-    def keys(self) -> list[str]:
-        """Return the attribute names, as OdeResult.keys()."""
-        return list(vars(self))
-
-    def __getitem__(self, key: str) -> Any:
-        try:
-            return vars(self)[key]
-        except KeyError:
-            raise KeyError(key) from None
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self.keys())
 
     def __repr__(self) -> str:
         s = self.summary

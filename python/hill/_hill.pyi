@@ -32,6 +32,9 @@ __all__ = [
     "SUMMARY_KEYS",
     "MUSCLE_SERIES",
     "ACTIVATIONS",
+    "ENERGY_MODELS",
+    "simulate_driven_flat",
+    "simulate_plantarflexion_flat",
     "__version__",
     "evaluate_jacobian_flat",
     "residual_flat",
@@ -64,6 +67,8 @@ SUMMARY_KEYS: tuple[str, ...]
 PAPER: dict[str, tuple[float, float]]
 """The paper's section-3 figures per model: (t_reach in s, omega_max in deg/s)."""
 ACTIVATIONS: tuple[str, ...]
+ENERGY_MODELS: tuple[str, ...]
+"""The metabolic energy models: ("haeufle2020", "umberger2003")."""
 
 class HillError(ValueError): ...
 class IntegrationError(HillError): ...
@@ -297,3 +302,24 @@ def residual_flat(
     q: NDArray[np.float64],
     model: str = "haeufle2014",
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.uint8], NDArray[np.uint8]]: ...
+def simulate_driven_flat(
+    params: Params,
+    t: NDArray[np.float64],
+    l_mtc: NDArray[np.float64],
+    u: NDArray[np.float64],
+    *,
+    model: str,
+    activation: str,
+    tau_act: float,
+    umberger_c1: float | None,
+    umberger_c2: float | None,
+    energy: str | None,
+    energy_params: Mapping[str, float] | None = None,
+    rtol: float,
+    atol: float,
+    every: int,
+    sample_handling: str,
+) -> dict[str, Any]: ...
+def simulate_plantarflexion_flat(
+    energy: str, *, rtol: float, atol: float, sample_handling: str
+) -> dict[str, Any]: ...

@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 mod arm;
 mod batch;
+mod energy;
 mod errors;
 mod jacobian;
 mod params;
@@ -37,6 +38,8 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::read_grid, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
     jacobian::register(m)?;
+    m.add_function(wrap_pyfunction!(energy::simulate_driven_flat, m)?)?;
+    m.add_function(wrap_pyfunction!(energy::simulate_plantarflexion_flat, m)?)?;
     for (i, name) in Flags::NAMES.into_iter().enumerate() {
         m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), 1u8 << i)?;
     }
@@ -56,6 +59,9 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let series: Vec<&str> =
         hill_core::arm::MuscleSample::SERIES.into_iter().chain(["branch", "flags"]).collect();
     m.add("MUSCLE_SERIES", pyo3::types::PyTuple::new(py, series)?)?;
+    let energies: Vec<&str> =
+        hill_core::energy::EnergyModel::ALL.iter().map(|e| e.name()).collect();
+    m.add("ENERGY_MODELS", pyo3::types::PyTuple::new(py, energies)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -67,6 +67,11 @@ impl ArmModel {
                 let (dg, dl) = a.hatze.activity_slopes(act, l_ce / l_opt)?;
                 (dg, dl / l_opt, a.hatze.rate_slopes())
             }
+            ActivationModel::Umberger => {
+                // The activity is the state clamped to [q_0, 1], as for first order.
+                let clamp = FirstOrder { tau: a.tau_act }.activity_slope(act, q_0);
+                (clamp, 0.0, a.umberger.rate_slopes(m.u, act))
+            }
         };
         let omega = y[state::OMEGA];
         let c2 = m.lmtc[2];

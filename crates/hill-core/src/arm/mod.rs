@@ -2,7 +2,8 @@
 //! extensor MTC drive a single-joint elbow, Eq. 20. `params` holds the scenario's numbers
 //! and names, `motion` the equations of motion, `driver` the integration with event
 //! location and sampling, `summary` what a run reports and how it fails, `jacobian` the exact `∂f/∂y` of the
-//! right-hand side (for implicit solvers) and `∂f/∂u` of the stimulations. The solver
+//! right-hand side (for implicit solvers) and `∂f/∂u` of the stimulations, `work` the muscles' mechanical
+//! work along a run. The solver
 //! tolerances are the integrator's [`Tolerances`] (re-exported from `hill_ode`).
 
 mod driver;
@@ -10,6 +11,7 @@ mod jacobian;
 mod motion;
 mod params;
 mod summary;
+mod work;
 
 pub use crate::dopri5::Tolerances;
 #[cfg(feature = "alloc")]
