@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -85,12 +84,40 @@ FloatArray = NDArray[np.float64]
 UInt8Array = NDArray[np.uint8]
 
 
-def _as_float64(name: str, value: ArrayLike) -> FloatArray:
-    """Convert one input to a float64 array, rejecting non-real data with a message naming it."""
+def _as_real(name: str, value: ArrayLike) -> NDArray[Any]:
+    """Return one input as an array of a real dtype float64 represents exactly.
+
+    Masked arrays and longdouble raise HillError (hill would silently drop the mask
+    or round); non-real dtypes raise TypeError. Nothing is copied or converted.
+    """
+    if isinstance(value, np.ma.MaskedArray):
+        raise HillError(
+            f"{name} is a masked array: hill does not skip masked states; pass "
+            f"{name}.filled(np.nan) with errors='nan', or the unmasked states only"
+        )
     a = np.asarray(value)
     if a.dtype.kind not in "iuf":
         raise TypeError(f"{name} must be real numbers, got dtype {a.dtype}")
-    return a.astype(np.float64, copy=False)
+    if a.dtype.kind == "f" and a.dtype.itemsize > 8:
+        raise HillError(
+            f"{name} has dtype {a.dtype} (longdouble): hill computes in float64 and would "
+            f"round it; convert explicitly with .astype(np.float64)"
+        )
+    return a
+
+
+def _as_float64(name: str, value: ArrayLike) -> FloatArray:
+    """Convert one input to a float64 array (checked as _as_real)."""
+    return _as_real(name, value).astype(np.float64, copy=False)
+
+
+def _broadcast_shape(arrays: Mapping[str, NDArray[Any]]) -> tuple[int, ...]:
+    """Return the broadcast shape of the inputs, or raise HillError naming their shapes."""
+    try:
+        return tuple(np.broadcast_shapes(*(a.shape for a in arrays.values())))
+    except ValueError:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in arrays.items())
+        raise HillError(f"inputs do not broadcast together: {shapes}") from None
 
 
 def _broadcast(
@@ -98,21 +125,21 @@ def _broadcast(
 ) -> tuple[tuple[int, ...], list[FloatArray]]:
     """Broadcast the inputs together; return the shape and flat C-contiguous float64 copies."""
     arrays = {name: _as_float64(name, v) for name, v in inputs.items()}
-    try:
-        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{n} {a.shape}" for n, a in arrays.items())
-        raise HillError(f"inputs do not broadcast together: {shapes}") from None
+    shape = _broadcast_shape(arrays)
     flat = [np.ascontiguousarray(np.broadcast_to(a, shape)).reshape(-1) for a in arrays.values()]
     return shape, flat
 
 
-def _located(err: HillError, shape: tuple[int, ...]) -> HillError:
-    """Add the multi-index to a batch error (attributes index, multi_index, reason)."""
+def _located(err: HillError, shape: tuple[int, ...], offset: int = 0) -> HillError:
+    """Add the multi-index to a batch error (attributes index, multi_index, reason).
+
+    offset is the flat index of the chunk the error's index counts from.
+    """
     index = getattr(err, "index", None)
     reason = getattr(err, "reason", None)
     if index is None or reason is None:
         return err
+    index += offset
     multi = tuple(int(i) for i in np.unravel_index(index, shape)) if shape else ()
     if len(shape) == 0:
         message = str(reason)
@@ -133,44 +160,10 @@ def _check_params(params: object) -> Params:
     return params
 
 
-@dataclass(frozen=True, eq=False)
-class MtcResult:
-    """The outputs of hill.evaluate: arrays of the inputs' broadcast shape (0-d for scalars).
+MtcResult = _hill.MtcResult
 
-    Attributes (SI units): dot_l_ce (m/s, Eq. 19), f_mtc = f_see + f_sde (N),
-    f_see (N, Eq. 14), f_pee (N, Eq. 12), f_isom (1, Eq. 2), f_ce (N, Eq. 3/8),
-    f_sde (N, Eq. 13) as float64; branch as uint8 (BRANCH_CONCENTRIC = 0,
-    BRANCH_ECCENTRIC = 1); flags as uint8 bit sets of the FLAG_* constants
-    (numerical corner cases, see flag_names); model, the model name.
-    """
-
-    dot_l_ce: FloatArray
-    f_mtc: FloatArray
-    f_see: FloatArray
-    f_pee: FloatArray
-    f_isom: FloatArray
-    f_ce: FloatArray
-    f_sde: FloatArray
-    branch: UInt8Array
-    flags: UInt8Array
-    model: str
-
-    FIELDS = ("dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde", "branch", "flags")
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """The broadcast shape of the inputs."""
-        return self.f_mtc.shape
-
-    def to_dict(self) -> dict[str, NDArray[Any]]:
-        """Return {name: array} for every output array."""
-        return {name: getattr(self, name) for name in self.FIELDS}
-
-    def __repr__(self) -> str:
-        if self.f_mtc.ndim == 0:
-            values = ", ".join(f"{n}={getattr(self, n).item()!r}" for n in self.FIELDS)
-            return f"MtcResult(model={self.model!r}, {values})"
-        return f"MtcResult(model={self.model!r}, shape={self.shape})"
+#: States per chunk when hill.evaluate must convert or broadcast its inputs.
+_CHUNK = 1 << 16
 
 
 def evaluate(
@@ -182,6 +175,8 @@ def evaluate(
     *,
     model: str = "haeufle2014",
     threads: int | None = None,
+    outputs: str | Sequence[str] | None = None,
+    errors: str = "raise",
 ) -> MtcResult:
     """Evaluate the MTC (model.md steps 1-10) at every broadcast state.
 
@@ -193,43 +188,77 @@ def evaluate(
         q: activity in [q_0, 1].
         model: "haeufle2014" (concentric and eccentric hyperbolas) or "previous"
             (the concentric hyperbola for every velocity, Guenther et al. 2007).
-        threads: None or 1 evaluates in the calling thread, n > 1 on n threads;
-            the results are identical.
+        threads: None uses every core; n in 1..1024 uses at most n (clamped to
+            the cores available). The results are identical for every value.
+        outputs: None (all of MtcResult.FIELDS) or the names to compute, e.g.
+            ("dot_l_ce", "f_mtc"); the result holds only those (others raise
+            AttributeError).
+        errors: "raise" (default): an invalid state raises HillError and
+            nothing is returned. "nan": an invalid state gets NaN outputs,
+            branch 0 and the flag Flag.INVALID_INPUT; every other state is
+            evaluated as usual.
 
-    The inputs are scalars or arrays of any real dtype and memory layout that
-    broadcast together; the GIL is released while computing.
+    The inputs are scalars or arrays of any real dtype up to float64 and any
+    memory layout that broadcast together. 1-D float64 arrays of one length
+    (and Python floats) go to Rust without conversion; anything else is
+    converted chunk by chunk, so broadcast inputs are never materialised.
+    The GIL is released while computing.
 
     Returns:
         An MtcResult whose arrays have the broadcast shape (0-d for scalar inputs).
 
     Raises:
         HillError: a state outside the model's domain (non-finite values,
-            l_CE >= l_MTC, q outside [q_0, 1], ...), with the flat index in the
-            message and as attribute index (multi_index holds the N-d index);
-            inputs that do not broadcast; an unknown model name; threads < 1.
+            l_CE >= l_MTC, q outside [q_0, 1], ...) with errors="raise", with the
+            flat index in the message and as attribute index (multi_index holds
+            the N-d index); inputs that do not broadcast; masked arrays and
+            longdouble inputs; an unknown model, output name or errors value;
+            threads outside 1..1024.
         TypeError: params is not a Params or an input is not real-valued.
     """
-    params = _check_params(params)
-    shape, (l_ce_, l_mtc_, dot_l_mtc_, q_) = _broadcast(
-        {"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}
+    out = _hill.evaluate(params, l_ce, l_mtc, dot_l_mtc, q, model, threads, outputs, errors)
+    if out is not None:
+        return out
+    return _evaluate_general(
+        params, {"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}, model, threads, outputs, errors
     )
-    try:
-        out = _hill.evaluate_flat(params, l_ce_, l_mtc_, dot_l_mtc_, q_, model, threads)
-    except HillError as err:
-        raise _located(err, shape) from None
-    dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags = out
-    return MtcResult(
-        dot_l_ce=dot_l_ce.reshape(shape),
-        f_mtc=f_mtc.reshape(shape),
-        f_see=f_see.reshape(shape),
-        f_pee=f_pee.reshape(shape),
-        f_isom=f_isom.reshape(shape),
-        f_ce=f_ce.reshape(shape),
-        f_sde=f_sde.reshape(shape),
-        branch=branch.reshape(shape),
-        flags=flags.reshape(shape),
-        model=model,
-    )
+
+
+def _evaluate_general(
+    params: Params,
+    inputs: Mapping[str, ArrayLike],
+    model: str,
+    threads: int | None,
+    outputs: str | Sequence[str] | None,
+    errors: str,
+) -> MtcResult:
+    """hill.evaluate for inputs the fast path does not take: broadcast, convert in chunks."""
+    _check_params(params)
+    arrays = {name: _as_real(name, v) for name, v in inputs.items()}
+    shape = _broadcast_shape(arrays)
+    views = [np.broadcast_to(a, shape) for a in arrays.values()]
+    n = int(np.prod(shape, dtype=np.int64))
+    columns: dict[str, NDArray[Any]] = {}
+    for start in range(0, max(n, 1), _CHUNK):
+        stop = min(start + _CHUNK, n)
+        chunk = [_flat_chunk(v, start, stop) for v in views]
+        try:
+            part = _hill.evaluate(params, *chunk, model, threads, outputs, errors)
+        except HillError as err:
+            raise _located(err, shape, start) from None
+        assert part is not None  # 1-D contiguous float64 chunks always take the fast path
+        if not columns:
+            columns = {k: np.empty(n, dtype=v.dtype) for k, v in part.to_dict().items()}
+        for k, v in part.to_dict().items():
+            columns[k][start:stop] = v
+    return MtcResult(model, shape, **{k: v.reshape(shape) for k, v in columns.items()})
+
+
+def _flat_chunk(view: NDArray[Any], start: int, stop: int) -> FloatArray:
+    """Return flat states start:stop of a broadcast view as a contiguous float64 array."""
+    if view.flags.c_contiguous and view.dtype == np.float64:
+        return view.reshape(-1)[start:stop]
+    return np.ascontiguousarray(view.flat[start:stop], dtype=np.float64)
 
 
 def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArray:
@@ -439,7 +468,8 @@ def sweep_arm(
             parameters as "flexor.<code name>" / "extensor.<code name>"
             (e.g. "flexor.F_max").
         model: "haeufle2014" or "previous".
-        threads: worker threads; None uses every core.
+        threads: None uses every core; n in 1..1024 uses at most n (clamped
+            to the cores available), as for evaluate. Rows do not depend on it.
         rtol, atol: the integrator's tolerances.
         params: the base scenario the runs modify (as for simulate_arm).
 
@@ -457,12 +487,8 @@ def sweep_arm(
     if isinstance(runs, (str, os.PathLike)):
         runs = dict(zip(*_hill.read_grid(runs), strict=True))
     cols = _sweep_columns(runs)
-    if threads is None:
-        threads = os.cpu_count() or 1
-    if threads < 1:
-        raise HillError(f"invalid input threads = {threads}: must be >= 1")
     names = list(cols)
-    out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, int(threads), rtol, atol, params)
+    out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, threads, rtol, atol, params)
     result: dict[str, NDArray[Any]] = {k: cols[k] for k in names}
     for k in (*SUMMARY_KEYS, "error"):
         result[k] = np.asarray(out[k])

@@ -28,14 +28,18 @@ pub fn hill_error(message: impl Display) -> PyErr {
 
 /// Return the `HillError` of a batch that failed at state `index`.
 ///
-/// The exception has the attributes `index` (flat index) and `reason` (the core's message).
-pub fn state_error(py: Python<'_>, index: usize, reason: impl Display) -> PyErr {
+/// The exception has the attributes `index` (flat index), `multi_index` (`(index,)`, or
+/// `()` for a scalar call) and `reason` (the core's message). A scalar call's message is
+/// the reason alone.
+pub fn state_error(py: Python<'_>, index: usize, reason: impl Display, scalar: bool) -> PyErr {
     let reason = reason.to_string();
-    let err = HillError::new_err(format!("state {index}: {reason}"));
+    let err = HillError::new_err(if scalar { reason.clone() } else { format!("state {index}: {reason}") });
     let value = err.value(py);
     // Setting attributes on a fresh exception instance cannot fail in practice; if it
     // did, the message still carries the index.
     let _ = value.setattr("index", index);
+    let multi: Vec<usize> = if scalar { Vec::new() } else { vec![index] };
+    let _ = pyo3::types::PyTuple::new(py, multi).map(|t| value.setattr("multi_index", t));
     let _ = value.setattr("reason", reason);
     err
 }

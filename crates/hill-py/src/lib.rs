@@ -10,14 +10,28 @@ use pyo3::prelude::*;
 mod arm;
 mod batch;
 mod errors;
+mod evaluate;
 mod params;
 mod scenario;
 mod sweep;
+mod threads;
 
-/// Return the names of the flags set in `bits` (see the FLAG_* constants).
+/// Return the names of the flags set in `bits` (see hill.Flag and the FLAG_* constants).
 #[pyfunction]
 fn flag_names(bits: u8) -> Vec<&'static str> {
-    Flags::from_bits_truncate(bits).names().collect()
+    let mut names: Vec<&'static str> = Flags::from_bits_truncate(bits).names().collect();
+    if bits & evaluate::INVALID_INPUT != 0 {
+        names.push("invalid_input");
+    }
+    names
+}
+
+/// Every flag as (name, bit): hill-core's `Flags`, then `INVALID_INPUT` (errors="nan").
+fn flags() -> Vec<(&'static str, u8)> {
+    let core = (0..8).map(|k| 1u8 << k).filter(|&b| b != evaluate::INVALID_INPUT).filter_map(|bit| {
+        Flags::from_bits_truncate(bit).names().next().map(|name| (name, bit))
+    });
+    core.chain([("invalid_input", evaluate::INVALID_INPUT)]).collect()
 }
 
 /// The extension module: classes, functions, exceptions and constants of `hill`.
@@ -29,17 +43,19 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::Params>()?;
     m.add_class::<scenario::ArmScenario>()?;
     m.add_class::<arm::ArmModel>()?;
-    m.add_function(wrap_pyfunction!(batch::evaluate_flat, m)?)?;
+    m.add_class::<evaluate::MtcResult>()?;
+    m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(batch::equilibrium_l_ce_flat, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_bench_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_arm_flat, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::read_grid, m)?)?;
     m.add_function(wrap_pyfunction!(flag_names, m)?)?;
-    for bit in [1u8, 2, 4, 8] {
-        if let Some(name) = Flags::from_bits_truncate(bit).names().next() {
-            m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), bit)?;
-        }
+    let all = pyo3::types::PyDict::new(py);
+    for (name, bit) in flags() {
+        m.add(format!("FLAG_{}", name.to_uppercase()).as_str(), bit)?;
+        all.set_item(name.to_uppercase(), bit)?;
     }
+    m.add("FLAGS", all)?;
     m.add("BRANCH_CONCENTRIC", 0u8)?;
     m.add("BRANCH_ECCENTRIC", 1u8)?;
     let models: Vec<&str> = ModelVariant::ALL.iter().map(|v| v.name()).collect();

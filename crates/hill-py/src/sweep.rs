@@ -52,7 +52,8 @@ fn scenarios(
         .collect())
 }
 
-/// Run the arm scenario once per row of `columns` (named by `names`) on `threads` threads.
+/// Run the arm scenario once per row of `columns` (named by `names`) on `threads` threads
+/// (None: every core; see `threads.rs`).
 ///
 /// Returns a dict of arrays: the summary metrics (NaN / -1 where a run failed or never
 /// reached the target) and `error` (empty string for a successful run).
@@ -64,12 +65,13 @@ pub fn sweep_arm_flat<'py>(
     names: Vec<String>,
     columns: Vec<PyReadonlyArray1<'py, f64>>,
     model: &str,
-    threads: usize,
+    threads: Option<i64>,
     rtol: f64,
     atol: f64,
     params: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let v = variant(model)?;
+    let threads = crate::threads::thread_count(threads)?;
     let base = resolve(py, params)?;
     let cols: Vec<Vec<f64>> =
         columns.iter().map(|c| c.as_array().iter().copied().collect()).collect();

@@ -1,0 +1,29 @@
+//! The `threads` argument of every `hill` function that can run in parallel.
+//!
+//! One rule everywhere (`evaluate`, `sweep_arm`, `hill.dask`): `None` means every core
+//! the process may use (`std::thread::available_parallelism`); an integer must lie in
+//! `1..=1024`, the range the CLI's `--threads` accepts, and is then clamped to that core
+//! count. Results never depend on the thread count, so clamping changes only speed, and
+//! it bounds the core's thread pools (one per distinct count) by the number of cores.
+
+use crate::errors::hill_error;
+use pyo3::PyResult;
+
+/// Most threads a caller may ask for (as the CLI's `--threads`).
+pub const MAX_THREADS: i64 = 1024;
+
+/// Return the number of cores this process may use (at least 1).
+pub fn available() -> usize {
+    std::thread::available_parallelism().map_or(1, usize::from)
+}
+
+/// Check `threads` and return the thread count to run on (see the module docs).
+pub fn thread_count(threads: Option<i64>) -> PyResult<usize> {
+    match threads {
+        None => Ok(available()),
+        Some(n @ 1..=MAX_THREADS) => Ok(usize::try_from(n).map_or(1, |n| n.min(available()))),
+        Some(n) => Err(hill_error(format!(
+            "invalid threads = {n}: must be None (every core) or an integer in 1..={MAX_THREADS}"
+        ))),
+    }
+}
