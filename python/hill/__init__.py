@@ -26,6 +26,7 @@ Main entry points:
 
 from __future__ import annotations
 
+import enum
 import os
 from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
@@ -42,6 +43,8 @@ from ._hill import (
     FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
     FLAG_ECCENTRIC_ROOT_NEGATIVE,
+    FLAG_INVALID_INPUT,
+    FLAGS,
     MODELS,
     PAPER,
     SUMMARY_KEYS,
@@ -62,12 +65,15 @@ __all__ = [
     "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "FLAG_INVALID_INPUT",
     "MODELS",
     "PAPER",
     "SUMMARY_KEYS",
     "ArmModel",
     "ArmResult",
     "ArmScenario",
+    "Branch",
+    "Flag",
     "HillError",
     "IntegrationError",
     "MtcResult",
@@ -82,6 +88,24 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 UInt8Array = NDArray[np.uint8]
+
+
+class Branch(enum.IntEnum):
+    """The branch of the force-velocity relation a state is on (MtcResult.branch values).
+
+    CONCENTRIC (0): the concentric hyperbola, Eq. 3 (every state of the "previous"
+    model); ECCENTRIC (1): the eccentric hyperbola, Eq. 8 (2014 model, dl_CE/dt > 0).
+    """
+
+    CONCENTRIC = BRANCH_CONCENTRIC
+    ECCENTRIC = BRANCH_ECCENTRIC
+
+
+#: The flag bits of MtcResult.flags and the arm series (an enum.IntFlag): the
+#: numerical corner cases hill-core reports (hill._hill.FLAGS lists them), plus
+#: INVALID_INPUT, set by evaluate(..., errors="nan") on a state it replaced by NaN.
+#: Flag(bits) decodes a value, flag_names(bits) gives the names.
+Flag = enum.IntFlag("Flag", dict(FLAGS), module=__name__)  # type: ignore[misc]
 
 
 def _as_real(name: str, value: ArrayLike) -> NDArray[Any]:
@@ -241,12 +265,13 @@ def _evaluate_general(
     columns: dict[str, NDArray[Any]] = {}
     for start in range(0, max(n, 1), _CHUNK):
         stop = min(start + _CHUNK, n)
-        chunk = [_flat_chunk(v, start, stop) for v in views]
+        a, b, c, d = (_flat_chunk(v, start, stop) for v in views)
         try:
-            part = _hill.evaluate(params, *chunk, model, threads, outputs, errors)
+            part = _hill.evaluate(params, a, b, c, d, model, threads, outputs, errors)
         except HillError as err:
             raise _located(err, shape, start) from None
-        assert part is not None  # 1-D contiguous float64 chunks always take the fast path
+        if part is None:  # pragma: no cover - 1-D contiguous float64 always takes the fast path
+            raise RuntimeError("hill._hill.evaluate rejected 1-D float64 chunks")
         if not columns:
             columns = {k: np.empty(n, dtype=v.dtype) for k, v in part.to_dict().items()}
         for k, v in part.to_dict().items():
@@ -300,6 +325,9 @@ class ArmResult:
         summary: dict with model, t_reach_s (None if never reached),
             omega_max_deg_s, t_omega_max_s, phi_max_deg, phi_end_deg, rhs_evals,
             steps_accepted, steps_rejected.
+        t_events: [array of the reach time t_reach_s] as solve_ivp's t_events for
+            one terminal-free event: shape (1,) if the target was reached, (0,)
+            otherwise.
         model: the model name. nfev: right-hand-side evaluations.
         status: 0; message: the solver's message; success: True (failures raise
             IntegrationError instead).
@@ -340,6 +368,7 @@ class ArmResult:
     extensor_branch: UInt8Array
     extensor_flags: UInt8Array
     summary: dict[str, Any]
+    t_events: list[FloatArray]
     model: str
     nfev: int
     status: int
@@ -352,6 +381,8 @@ class ArmResult:
             setattr(self, key, value)
         self.model = str(self.summary["model"])
         self.nfev = int(self.summary["rhs_evals"])
+        reach = self.summary["t_reach_s"]
+        self.t_events = [np.array([] if reach is None else [float(reach)], dtype=np.float64)]
         self.status = 0
         self.message = "The solver successfully reached the end of the integration interval."
         self.success = True
@@ -396,8 +427,8 @@ def simulate_arm(
         model: "haeufle2014" or "previous".
         t_end: simulated time (s); None keeps the scenario's (default 1.0).
         rtol, atol: the integrator's tolerances (every state component).
-        t_eval: ascending sample times within [0, t_end] (dense output); None
-            samples t = 0 and every accepted step.
+        t_eval: non-decreasing sample times within [0, t_end] (dense output);
+            None samples t = 0 and every accepted step.
         activation: "none", "first-order" or "hatze"; None keeps the scenario's
             (default "none").
         params: the scenario: None (defaults), a hill.ArmScenario, a dict of
@@ -422,6 +453,12 @@ def simulate_arm(
         times = np.ascontiguousarray(_as_float64("t_eval", t_eval))
         if times.ndim != 1:
             raise HillError(f"t_eval must be 1-D, got shape {times.shape}")
+        down = np.flatnonzero(np.diff(times) < 0)
+        if down.size:
+            i = int(down[0]) + 1
+            raise HillError(
+                f"t_eval must be non-decreasing: t_eval[{i}] = {float(times[i])!r} < t_eval[{i - 1}] = {float(times[i - 1])!r}"
+            )
     return ArmResult(arm._run(rtol, atol, times))
 
 

@@ -15,7 +15,8 @@ __all__ = [
     "Params",
     "ArmScenario",
     "ArmModel",
-    "evaluate_flat",
+    "MtcResult",
+    "evaluate",
     "equilibrium_l_ce_flat",
     "_bench_batch",
     "flag_names",
@@ -23,6 +24,8 @@ __all__ = [
     "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
     "FLAG_C2_NEAR_ZERO",
     "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "FLAG_INVALID_INPUT",
+    "FLAGS",
     "BRANCH_CONCENTRIC",
     "BRANCH_ECCENTRIC",
     "MODELS",
@@ -39,6 +42,9 @@ FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED: int
 FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED: int
 FLAG_C2_NEAR_ZERO: int
 FLAG_ECCENTRIC_ROOT_NEGATIVE: int
+FLAG_INVALID_INPUT: int
+FLAGS: dict[str, int]
+"""Every flag bit by upper-case name: hill-core's corner cases, then INVALID_INPUT."""
 BRANCH_CONCENTRIC: int
 BRANCH_ECCENTRIC: int
 MODELS: tuple[str, ...]
@@ -66,7 +72,9 @@ class Params:
     @staticmethod
     def extensor_2014() -> Params: ...
     @staticmethod
-    def from_toml(path: str | os.PathLike[str], muscle: str = "flexor") -> Params: ...
+    def from_toml(text: str | os.PathLike[str], muscle: str = "flexor") -> Params: ...
+    @staticmethod
+    def load(path: str | os.PathLike[str], muscle: str = "flexor") -> Params: ...
     def to_toml(self, muscle: str = "flexor") -> str: ...
     def replace(self, **changes: _Number) -> Params: ...
     def to_dict(self) -> dict[str, float]: ...
@@ -127,7 +135,9 @@ class ArmScenario:
         **arm: Any,
     ) -> ArmScenario: ...
     @staticmethod
-    def from_toml(path: str | os.PathLike[str]) -> ArmScenario: ...
+    def from_toml(text: str | os.PathLike[str]) -> ArmScenario: ...
+    @staticmethod
+    def load(path: str | os.PathLike[str]) -> ArmScenario: ...
     def to_toml(self) -> str: ...
     def replace(self, **changes: Any) -> ArmScenario: ...
     def to_dict(self) -> dict[str, dict[str, Any]]: ...
@@ -203,25 +213,47 @@ class ArmModel:
     ) -> dict[str, Any]: ...
 
 def flag_names(bits: int) -> list[str]: ...
-def evaluate_flat(
+@final
+class MtcResult:
+    FIELDS: tuple[str, ...]
+    def __new__(cls, model: str, shape: Sequence[int], **columns: NDArray[Any]) -> MtcResult: ...
+    @property
+    def dot_l_ce(self) -> NDArray[np.float64]: ...
+    @property
+    def f_mtc(self) -> NDArray[np.float64]: ...
+    @property
+    def f_see(self) -> NDArray[np.float64]: ...
+    @property
+    def f_pee(self) -> NDArray[np.float64]: ...
+    @property
+    def f_isom(self) -> NDArray[np.float64]: ...
+    @property
+    def f_ce(self) -> NDArray[np.float64]: ...
+    @property
+    def f_sde(self) -> NDArray[np.float64]: ...
+    @property
+    def branch(self) -> NDArray[np.uint8]: ...
+    @property
+    def flags(self) -> NDArray[np.uint8]: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def shape(self) -> tuple[int, ...]: ...
+    @property
+    def outputs(self) -> tuple[str, ...]: ...
+    def to_dict(self) -> dict[str, NDArray[Any]]: ...
+
+def evaluate(
     params: Params,
-    l_ce: NDArray[np.float64],
-    l_mtc: NDArray[np.float64],
-    dot_l_mtc: NDArray[np.float64],
-    q: NDArray[np.float64],
+    l_ce: object,
+    l_mtc: object,
+    dot_l_mtc: object,
+    q: object,
     model: str = "haeufle2014",
     threads: int | None = None,
-) -> tuple[
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.uint8],
-    NDArray[np.uint8],
-]: ...
+    outputs: str | Sequence[str] | None = None,
+    errors: str = "raise",
+) -> MtcResult | None: ...
 def equilibrium_l_ce_flat(
     params: Params, l_mtc: NDArray[np.float64], q: NDArray[np.float64]
 ) -> NDArray[np.float64]: ...
@@ -234,6 +266,7 @@ def _bench_batch(
     model: str = "haeufle2014",
     threads: int | None = None,
     repeat: int = 5,
+    outputs: str | Sequence[str] | None = None,
 ) -> list[float]: ...
 def read_grid(path: str | os.PathLike[str]) -> tuple[list[str], list[NDArray[np.float64]]]:
     """Read a sweep grid file (.toml axes or .csv rows): the names and one column per name."""
@@ -243,7 +276,7 @@ def sweep_arm_flat(
     names: list[str],
     columns: list[NDArray[np.float64]],
     model: str,
-    threads: int,
+    threads: int | None,
     rtol: float,
     atol: float,
     params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,

@@ -4,7 +4,10 @@ use hill_core::arm::{Metric, MuscleSample, Run, Sample};
 use hill_core::contraction::Branch;
 use hill_core::{ArmModel as CoreModel, ArmScenario as CoreScenario, Tolerances};
 use numpy::ndarray::Array2;
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyReadonlyArray1};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayMethods, PyReadonlyArray1,
+    PyUntypedArray,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -47,12 +50,49 @@ impl ArmModel {
         Ok(ArmModel { model, scenario: s })
     }
 
+    /// Check `t` and `y` (naming the component) and write dy/dt into `dy`.
+    fn rhs_into(&self, t: f64, y: &[f64], dy: &mut [f64]) -> PyResult<()> {
+        if !t.is_finite() {
+            return Err(hill_error(format!("invalid t = {t} s: must be finite")));
+        }
+        let dim = self.model.dim();
+        if y.len() != dim {
+            return Err(hill_error(format!(
+                "y has {} components, expected {dim} ({})",
+                y.len(),
+                STATE_NAMES[..dim].iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+            )));
+        }
+        if let Some((i, &x)) = y.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            let (name, unit) = STATE_NAMES[i];
+            return Err(hill_error(format!("invalid y[{i}] = {name} = {x} {unit}: must be finite")));
+        }
+        self.model.rhs(t, y, dy).map_err(|e| {
+            let state: Vec<String> = STATE_NAMES
+                .iter()
+                .zip(y)
+                .map(|((name, unit), x)| format!("{name} = {x} {unit}"))
+                .collect();
+            hill_error(format!("rhs at t = {t} s ({}): {e}", state.join(", ")))
+        })
+    }
+
     fn y0_vec(&self) -> PyResult<Vec<f64>> {
         let mut y = vec![0.0; self.model.dim()];
         self.model.initial_state(&mut y).map_err(hill_error)?;
         Ok(y)
     }
 }
+
+/// Names and units of the state components, in the order of y (hill_core::arm::state).
+const STATE_NAMES: [(&str, &str); 6] = [
+    ("phi", "rad"),
+    ("dphi_dt", "rad/s"),
+    ("l_CE_flex", "m"),
+    ("l_CE_ext", "m"),
+    ("act_flex", "(1)"),
+    ("act_ext", "(1)"),
+];
 
 /// Copy a state vector, whatever its dtype or layout.
 fn state(y: &PyArrayLike1<'_, f64, AllowTypeChange>) -> Vec<f64> {
@@ -104,18 +144,31 @@ impl ArmModel {
 
     /// Return dy/dt at (t, y) as a new float64 array of length dim.
     ///
-    /// Raises HillError (naming the quantity) when a muscle rejects the state, e.g.
-    /// l_CE >= l_MTC, or when y has the wrong length.
+    /// Raises HillError naming the quantity: a non-finite t, a y of the wrong length or
+    /// a non-finite component (named: phi, dphi_dt, l_CE_flex, l_CE_ext, act_flex,
+    /// act_ext), or a state a muscle rejects, e.g. l_CE >= l_MTC (the message lists
+    /// the state by name).
     fn rhs<'py>(
         &self,
         py: Python<'py>,
         t: f64,
-        y: PyArrayLike1<'py, f64, AllowTypeChange>,
+        y: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let y = state(&y);
-        let mut dy = vec![0.0; self.model.dim()];
-        self.model.rhs(t, &y, &mut dy).map_err(|e| hill_error(format!("rhs at t = {t} s: {e}")))?;
-        Ok(PyArray1::from_vec(py, dy))
+        let mut dy = [0.0; 6];
+        let dy = &mut dy[..self.model.dim()];
+        // 1-D C-contiguous float64 ndarrays (what solve_ivp passes) are read in place.
+        let fast = y
+            .is_exact_instance_of::<PyUntypedArray>()
+            .then(|| y.cast::<PyArray1<f64>>().ok().and_then(|a| a.try_readonly().ok()))
+            .flatten();
+        match fast.as_ref().and_then(|a| a.as_slice().ok()) {
+            Some(ys) => self.rhs_into(t, ys, dy)?,
+            None => {
+                let ys: PyArrayLike1<'py, f64, AllowTypeChange> = y.extract()?;
+                self.rhs_into(t, &state(&ys), dy)?;
+            }
+        }
+        Ok(PyArray1::from_slice(py, dy))
     }
 
     /// Return both muscles' state at y as a dict of floats.

@@ -145,29 +145,30 @@ impl Dest<'_> {
     }
 }
 
-/// Scratch columns for the outputs that were not requested, one block long.
+/// Scratch columns for the outputs that were not requested, one block long (two allocations).
 struct Scratch {
-    real: [Vec<f64>; 7],
-    branch: Vec<u8>,
-    flags: Vec<u8>,
+    real: Vec<f64>,
+    small: Vec<u8>,
+    len: usize,
 }
 
 impl Scratch {
     fn new(len: usize, dest: &Dest<'_>) -> Self {
-        let size = |missing: bool| if missing { len } else { 0 };
-        Scratch {
-            real: core::array::from_fn(|k| vec![0.0; size(dest.real[k].is_none())]),
-            branch: vec![0; size(dest.branch.is_none())],
-            flags: vec![0; size(dest.flags.is_none())],
-        }
+        let real = dest.real.iter().filter(|c| c.is_none()).count();
+        let small = usize::from(dest.branch.is_none()) + usize::from(dest.flags.is_none());
+        Scratch { real: vec![0.0; real * len], small: vec![0; small * len], len }
     }
 }
 
-/// Pick `dest[start..end]` if requested, else the scratch column's first `end - start`.
-fn pick<'b, T>(dest: &'b mut Option<&mut [T]>, scratch: &'b mut [T], r: (usize, usize)) -> &'b mut [T] {
+/// Pick `dest[start..end]` if requested, else the next scratch column's first `end - start`.
+fn pick<'b, T>(dest: &'b mut Option<&mut [T]>, scratch: &mut &'b mut [T], len: usize, r: (usize, usize)) -> &'b mut [T] {
     match dest {
         Some(d) => &mut d[r.0..r.1],
-        None => &mut scratch[..r.1 - r.0],
+        None => {
+            let (col, rest) = core::mem::take(scratch).split_at_mut(len);
+            *scratch = rest;
+            &mut col[..r.1 - r.0]
+        }
     }
 }
 
@@ -184,17 +185,18 @@ fn run_block(
     threads: usize,
 ) -> Result<(), BatchError> {
     let [d0, d1, d2, d3, d4, d5, d6] = &mut dest.real;
-    let [s0, s1, s2, s3, s4, s5, s6] = &mut scratch.real;
+    let len = scratch.len;
+    let (real, small) = (&mut scratch.real.as_mut_slice(), &mut scratch.small.as_mut_slice());
     let out = Outputs {
-        dot_l_ce: pick(d0, s0, r),
-        f_mtc: pick(d1, s1, r),
-        f_see: pick(d2, s2, r),
-        f_pee: pick(d3, s3, r),
-        f_isom: pick(d4, s4, r),
-        f_ce: pick(d5, s5, r),
-        f_sde: pick(d6, s6, r),
-        branch: pick(&mut dest.branch, &mut scratch.branch, r),
-        flags: pick(&mut dest.flags, &mut scratch.flags, r),
+        dot_l_ce: pick(d0, real, len, r),
+        f_mtc: pick(d1, real, len, r),
+        f_see: pick(d2, real, len, r),
+        f_pee: pick(d3, real, len, r),
+        f_isom: pick(d4, real, len, r),
+        f_ce: pick(d5, real, len, r),
+        f_sde: pick(d6, real, len, r),
+        branch: pick(&mut dest.branch, small, len, r),
+        flags: pick(&mut dest.flags, small, len, r),
     };
     batch::evaluate_parallel(m, variant, inputs, out, threads)
 }
@@ -420,26 +422,29 @@ impl MtcResult {
         if outputs.len() == NAMES.len() {
             Ok(format!("MtcResult(model='{}', shape={shape})", self.model))
         } else {
-            Ok(format!("MtcResult(model='{}', shape={shape}, outputs={outputs:?})", self.model))
+            let names: Vec<String> = outputs.iter().map(|n| format!("'{n}'")).collect();
+            Ok(format!("MtcResult(model='{}', shape={shape}, outputs=({},))", self.model, names.join(", ")))
         }
     }
 }
 
 /// Return a new float64 / uint8 array for each requested output (0-d when `zero_d`).
-fn arrays(py: Python<'_>, sel: Selection, real: Vec<Vec<f64>>, small: [Vec<u8>; 2], zero_d: bool) -> PyResult<[Option<Py<PyAny>>; 9]> {
+fn arrays(py: Python<'_>, sel: Selection, real: &[f64], small: &[u8], n: usize, zero_d: bool) -> PyResult<[Option<Py<PyAny>>; 9]> {
     let mut cols: [Option<Py<PyAny>>; 9] = Default::default();
     let shaped = |a: Bound<'_, PyAny>| -> PyResult<Py<PyAny>> {
         Ok(if zero_d { a.call_method1("reshape", (PyTuple::empty(py),))?.unbind() } else { a.unbind() })
     };
-    for (k, v) in real.into_iter().enumerate() {
-        if sel.has(k) {
-            cols[k] = Some(shaped(PyArray1::from_vec(py, v).into_any())?);
+    let (mut real, mut small) = (real.chunks_exact(n.max(1)), small.chunks_exact(n.max(1)));
+    for (k, col) in cols.iter_mut().enumerate() {
+        if !sel.has(k) {
+            continue;
         }
-    }
-    for (j, v) in small.into_iter().enumerate() {
-        if sel.has(7 + j) {
-            cols[7 + j] = Some(shaped(PyArray1::from_vec(py, v).into_any())?);
-        }
+        let a = if k < 7 {
+            PyArray1::from_slice(py, real.next().map_or(&[][..], |c| &c[..n])).into_any()
+        } else {
+            PyArray1::from_slice(py, small.next().map_or(&[][..], |c| &c[..n])).into_any()
+        };
+        *col = Some(shaped(a)?);
     }
     Ok(cols)
 }
@@ -499,20 +504,19 @@ pub fn evaluate<'py>(
         .collect::<Result<_, _>>()
         .map_err(|_| hill_error("input is not contiguous"))?;
     let src: [Src<'_>; 4] = [src[0], src[1], src[2], src[3]];
-    let size = |k: usize| if sel.has(k) { n } else { 0 };
-    let mut real: Vec<Vec<f64>> = (0..7).map(|k| vec![0.0; size(k)]).collect();
-    let mut small = [vec![0u8; size(7)], vec![0u8; size(8)]];
+    let n_real = (0..7).filter(|&k| sel.has(k)).count();
+    let n_small = (7..9).filter(|&k| sel.has(k)).count();
+    let mut real = vec![0.0; n_real * n];
+    let mut small = vec![0u8; n_small * n];
     let m = *params.get().muscle();
     let result = {
-        let mut it = real.iter_mut();
-        let mut next = |k: usize| it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice());
-        let r: [Option<&mut [f64]>; 7] = core::array::from_fn(&mut next);
-        let [b, f] = &mut small;
-        let mut dest = Dest {
-            real: r,
-            branch: sel.has(7).then_some(b.as_mut_slice()),
-            flags: sel.has(8).then_some(f.as_mut_slice()),
-        };
+        let mut it = real.chunks_exact_mut(n.max(1));
+        let r: [Option<&mut [f64]>; 7] =
+            core::array::from_fn(|k| if sel.has(k) { it.next() } else { None });
+        let mut it = small.chunks_exact_mut(n.max(1));
+        let branch = if sel.has(7) { it.next() } else { None };
+        let flags = if sel.has(8) { it.next() } else { None };
+        let mut dest = Dest { real: r, branch, flags };
         if n >= DETACH_MIN {
             py.detach(|| fill(&m, v, &src, n, &mut dest, threads, nan))
         } else {
@@ -526,7 +530,7 @@ pub fn evaluate<'py>(
         }
         Err(other) => return Err(hill_error(other)),
     }
-    let cols = arrays(py, sel, real, small, zero_d)?;
+    let cols = arrays(py, sel, &real, &small, n, zero_d)?;
     let shape = if zero_d { Vec::new() } else { vec![n] };
     Ok(Some(MtcResult { cols, model: v.name(), shape }))
 }

@@ -134,14 +134,28 @@ impl Params {
         Params::new_checked(MuscleParams::extensor_2014())
     }
 
-    /// Read one muscle's section of a parameter file (the CLI's TOML format).
+    /// Parse one muscle's section of parameter-file TEXT (the CLI's TOML format).
     ///
     /// muscle is "flexor" or "extensor": the [flexor] or [extensor] section is read onto
-    /// that muscle's 2014 defaults (keys left out keep them). The whole file is checked,
-    /// so an error in any section raises HillError; an unreadable file raises OSError.
+    /// that muscle's 2014 defaults (keys left out keep them). The whole text is checked,
+    /// so an error in any section raises HillError with its line. A str is always TOML
+    /// text; a pathlib.Path (os.PathLike) is still read as a file, as before — prefer
+    /// Params.load(path).
+    #[staticmethod]
+    #[pyo3(signature = (text, muscle = "flexor"))]
+    fn from_toml(text: &Bound<'_, PyAny>, muscle: &str) -> PyResult<Self> {
+        let which = muscle_section(muscle)?;
+        let s = crate::scenario::scenario_from_toml(text)?;
+        Params::new_checked(if which { s.flexor } else { s.extensor })
+    }
+
+    /// Read one muscle's section of a parameter file at PATH (str or os.PathLike).
+    ///
+    /// As from_toml on the file's text; an unreadable file raises OSError
+    /// (FileNotFoundError if it does not exist).
     #[staticmethod]
     #[pyo3(signature = (path, muscle = "flexor"))]
-    fn from_toml(path: PathBuf, muscle: &str) -> PyResult<Self> {
+    fn load(path: PathBuf, muscle: &str) -> PyResult<Self> {
         let which = muscle_section(muscle)?;
         let s = hill_io::load_params(&path).map_err(|e| file_error(&e))?;
         Params::new_checked(if which { s.flexor } else { s.extensor })

@@ -146,6 +146,22 @@ pub fn activation(value: &Bound<'_, PyAny>) -> PyResult<ActivationModel> {
     })
 }
 
+/// Parse `from_toml`'s argument: a str is TOML text, an `os.PathLike` a file (old form).
+pub fn scenario_from_toml(text: &Bound<'_, PyAny>) -> PyResult<CoreScenario> {
+    if let Ok(text) = text.cast::<pyo3::types::PyString>() {
+        return hill_io::parse_params(text.to_str()?, &CoreScenario::default())
+            .map_err(|e| file_error(&e));
+    }
+    if text.hasattr("__fspath__")? {
+        let path: PathBuf = text.extract()?;
+        return hill_io::load_params(&path).map_err(|e| file_error(&e));
+    }
+    Err(PyTypeError::new_err(format!(
+        "from_toml takes TOML text (str), got {}; use load(path) to read a file",
+        text.get_type().name()?
+    )))
+}
+
 /// Resolve the `params` argument of `ArmModel` / `simulate_arm`: `None` (defaults), an
 /// `ArmScenario`, a dict of scenario keywords, or the path of a parameter file.
 pub fn resolve(py: Python<'_>, params: Option<&Bound<'_, PyAny>>) -> PyResult<CoreScenario> {
@@ -178,12 +194,21 @@ impl ArmScenario {
         ArmScenario::new_checked(s)
     }
 
-    /// Read a parameter file (the CLI's TOML format: [flexor], [extensor], [arm]).
+    /// Parse parameter-file TEXT (the CLI's TOML format: [flexor], [extensor], [arm]).
     ///
-    /// Keys left out keep the defaults. Errors in the file raise HillError with the
-    /// line; an unreadable file raises OSError.
+    /// Keys left out keep the defaults. Errors raise HillError with the line. A str is
+    /// always TOML text; a pathlib.Path (os.PathLike) is still read as a file, as
+    /// before — prefer ArmScenario.load(path).
     #[staticmethod]
-    fn from_toml(path: PathBuf) -> PyResult<Self> {
+    fn from_toml(text: &Bound<'_, PyAny>) -> PyResult<Self> {
+        ArmScenario::new_checked(scenario_from_toml(text)?)
+    }
+
+    /// Read the parameter file at PATH (str or os.PathLike), as from_toml on its text.
+    ///
+    /// An unreadable file raises OSError (FileNotFoundError if it does not exist).
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
         let s = hill_io::load_params(&path).map_err(|e| file_error(&e))?;
         ArmScenario::new_checked(s)
     }

@@ -8,13 +8,16 @@
 
 use crate::errors::hill_error;
 use pyo3::PyResult;
+use std::sync::OnceLock;
 
 /// Most threads a caller may ask for (as the CLI's `--threads`).
 pub const MAX_THREADS: i64 = 1024;
 
-/// Return the number of cores this process may use (at least 1).
+/// Return the number of cores this process may use (at least 1), read once per process
+/// (`available_parallelism` reads cgroup files: ~100 µs, too slow for every call).
 pub fn available() -> usize {
-    std::thread::available_parallelism().map_or(1, usize::from)
+    static CORES: OnceLock<usize> = OnceLock::new();
+    *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, usize::from))
 }
 
 /// Check `threads` and return the thread count to run on (see the module docs).
