@@ -3,8 +3,14 @@
     python benches/python_bench.py [--n 1000000] [--repeat 5]
 
 1. hill.evaluate on n random flexor states vs a vectorised NumPy implementation of
-   model.md's equations written below (checked to agree to 1e-9 first), and vs the
-   Rust batch alone (hill._hill._bench_batch: timed inside Rust, no Python).
+   model.md's equations written below (checked to agree to 1e-9 first), vs a numba
+   @njit loop of the same equations (written below from the paper / model.md; numba
+   is a bench-only dependency: `pip install numba`, skipped if missing), and vs the
+   Rust batch alone (hill._hill._bench_batch: timed inside Rust, no Python), all
+   with one thread, once with every output and once with outputs=(dot_l_ce, f_mtc).
+3. small batches: the cost of one hill.evaluate call for 2 and 64 states
+   (contiguous float64, outputs=(dot_l_ce, f_mtc); and with a broadcast float q),
+   and of one ArmModel.rhs call.
 2. hill.simulate_arm vs scipy.integrate.solve_ivp (RK45, same rtol/atol) driving a
    pure-Python right-hand side of the arm (arm-scenario.md, written below), and
    driving hill.ArmModel.rhs.
@@ -163,6 +169,70 @@ def python_arm_rhs(model: str) -> Callable[[float, np.ndarray], list[float]]:
 
 
 # ---------------------------------------------------------------------------
+# model.md as a numba @njit loop (what a Python user would write; bench only)
+# ---------------------------------------------------------------------------
+
+
+def numba_kernel(c: Constants) -> Callable[..., None] | None:
+    """Return an @njit loop over states writing (dl_CE/dt, F_MTC), or None without numba."""
+    try:
+        import numba
+    except ImportError:
+        return None
+    F_max, l_opt, A0, B0, S_e, F_e = c.F_max, c.l_opt, c.A0, c.B0, c.S_e, c.F_e
+    dW_des, dW_asc, v_des, v_asc = c.dW_des, c.dW_asc, c.v_des, c.v_asc
+    l_pee0, v_pee, K_pee, d, R = c.l_pee0, c.v_pee, c.K_pee, c.d, c.R
+    l_see0, l_seenll, v_see, K_seenl, K_seel, dF0 = c.l_see0, c.l_seenll, c.v_see, c.K_seenl, c.K_seel, c.dF_see0
+
+    @numba.njit(cache=False, fastmath=False)
+    def root(A: float, B: float, sign: float, qf: float, f_pee: float, f_see: float, v_mtc: float) -> float:
+        # Eq. 17-19 with Eq. 18's D_0; the cancellation-free form where -C_1 and the root agree in sign.
+        pee_rel = f_pee / F_max
+        d0 = l_opt * B * d * (R + (1 - R) * (qf + pee_rel))
+        c2 = d * (R - (A - pee_rel) * (1 - R))
+        c1 = -(c2 * v_mtc + d0 + f_see - f_pee + F_max * A)
+        c0 = d0 * v_mtc + l_opt * B * (f_see - f_pee - F_max * qf)
+        disc = c1 * c1 - 4 * c2 * c0
+        if disc < 0:
+            return 0.0
+        s = sign * math.sqrt(disc)
+        return 2 * c0 / (-c1 - s) if -c1 * s < 0 else (-c1 + s) / (2 * c2)
+
+    @numba.njit(cache=False, fastmath=False)
+    def kernel(l_ce: Any, l_mtc: Any, v_mtc: Any, q: Any, dot_out: Any, f_out: Any) -> None:
+        for i in range(l_ce.shape[0]):
+            lc, qi, vm = l_ce[i], q[i], v_mtc[i]
+            if lc >= l_opt:  # Eq. 2, descending limb; L_A = F_isom (Eq. 5)
+                f_isom = math.exp(-(abs((lc / l_opt - 1.0) / dW_des) ** v_des))
+                L_A = f_isom
+            else:
+                f_isom = math.exp(-(abs((lc / l_opt - 1.0) / dW_asc) ** v_asc))
+                L_A = 1.0
+            f_pee = K_pee * (lc - l_pee0) ** v_pee if lc >= l_pee0 else 0.0  # Eq. 12
+            l_see = abs(l_mtc[i] - lc)  # Eq. 14
+            if l_see >= l_seenll:
+                f_see = dF0 + K_seel * (l_see - l_seenll)
+            elif l_see > l_see0:
+                f_see = K_seenl * (l_see - l_see0) ** v_see
+            else:
+                f_see = 0.0
+            A = A0 * L_A * (1 + 3 * qi) / 4  # Eq. 4-7
+            B = B0 * (3 + 4 * qi) / 7
+            qf = qi * f_isom
+            dot = root(A, B, -1.0, qf, f_pee, f_see, vm)
+            if dot > 0:  # Eq. 10-11, eccentric branch with the + root
+                B = B * qf * (1 - F_e) / (S_e * (qf + A))
+                A = -F_e * qf
+                dot = root(A, B, 1.0, qf, f_pee, f_see, vm)
+            f_ce = F_max * ((qf + A) / (1 - dot / (l_opt * B)) - A)  # Eq. 3 / 8
+            f_sde = d * ((1 - R) * (f_ce + f_pee) / F_max + R) * (vm - dot)  # Eq. 13
+            dot_out[i] = dot
+            f_out[i] = f_see + f_sde
+
+    return kernel  # type: ignore[no-any-return]
+
+
+# ---------------------------------------------------------------------------
 # timing
 # ---------------------------------------------------------------------------
 
@@ -203,25 +273,58 @@ def bench_evaluate(n: int, repeat: int) -> None:
         assert worst <= 1.0e-9, f"NumPy reference disagrees with hill.evaluate ({model}): {worst:.3g}"
         print(f"   {model}: NumPy reference agrees, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
     model = "haeufle2014"
-    t_numpy = median_time(lambda: numpy_mtc(c, *cols), repeat)
-    t_hill = median_time(lambda: hill.evaluate(p, *cols, model=model), repeat)
-    t_hill2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=2), repeat)
-    t_rust = statistics.median(hill._hill._bench_batch(p, *cols, model=model, repeat=repeat))
-    t_rust2 = statistics.median(hill._hill._bench_batch(p, *cols, model=model, threads=2, repeat=repeat))
-    rows = [
-        ("pure NumPy (model.md vectorised)", t_numpy),
-        ("hill.evaluate", t_hill),
-        ("hill.evaluate threads=2", t_hill2),
-        ("Rust batch alone (serial)", t_rust),
-        ("Rust batch alone (threads=2)", t_rust2),
+    two = ("dot_l_ce", "f_mtc")
+    kernel = numba_kernel(c)
+    rows = [("pure NumPy (model.md vectorised)", median_time(lambda: numpy_mtc(c, *cols), repeat))]
+    if kernel is not None:
+        dot_out, f_out = np.empty(n), np.empty(n)
+        kernel(*cols, dot_out, f_out)  # compile
+        ours = hill.evaluate(p, *cols, outputs=two)
+        worst = max(max_rel_err(dot_out, ours.dot_l_ce, 1e-12), max_rel_err(f_out, ours.f_mtc, 1e-9))
+        assert worst <= 1.0e-9, f"numba loop disagrees with hill.evaluate: {worst:.3g}"
+        print(f"   numba loop agrees with hill.evaluate, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
+        t_numba = median_time(lambda: kernel(*cols, dot_out, f_out), repeat)
+        rows.append(("numba @njit loop (2 outputs)", t_numba))
+    t_hill2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=1, outputs=two), repeat)
+    t_rust2 = statistics.median(hill._hill._bench_batch(p, *cols, model=model, threads=1, repeat=repeat, outputs=two))
+    t_hill = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=1), repeat)
+    t_rust = statistics.median(hill._hill._bench_batch(p, *cols, model=model, threads=1, repeat=repeat))
+    t_hill_t2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=2, outputs=two), repeat)
+    rows += [
+        ("hill.evaluate, 2 outputs", t_hill2),
+        ("Rust batch alone, 2 outputs", t_rust2),
+        ("hill.evaluate, all outputs", t_hill),
+        ("Rust batch alone, all outputs", t_rust),
+        ("hill.evaluate, 2 outputs, threads=2", t_hill_t2),
     ]
+    t_numpy = rows[0][1]
     for name, t in rows:
-        print(f"   {name:<36} {fmt(t)}  {n / t / 1e6:7.1f} M states/s  x{t_numpy / t:6.1f} vs NumPy")
-    print(f"   hill.evaluate / Rust batch alone: {t_hill / t_rust:.2f} (conversion + allocation overhead)")
-    one = [0.09, 0.27, 0.1, 0.5]
-    calls = 20_000
-    t_one = statistics.median(timeit.repeat(lambda: hill.evaluate(p, *one), number=calls, repeat=repeat)) / calls
-    print(f"   one scalar state through hill.evaluate: {t_one * 1e6:.1f} us per call")
+        print(f"   {name:<36} {fmt(t)}  {t / n * 1e9:6.1f} ns/state  x{t_numpy / t:6.1f} vs NumPy")
+    if kernel is not None:
+        print(f"   hill.evaluate (2 outputs) vs numba: x{t_numba / t_hill2:.2f} faster (goal >= 6)")
+    print(f"   hill.evaluate / Rust batch alone: {t_hill2 / t_rust2:.2f} (2 outputs), "
+          f"{t_hill / t_rust:.2f} (all; goal <= 1.15)")  # fmt: skip
+
+
+def bench_small(repeat: int) -> None:
+    """Per-call cost of small batches (a simulator's once-per-step call)."""
+    p = hill.Params.flexor_2014()
+    print(f"== small batches: one call, best of {repeat} x 2000 calls")
+    calls = 2000
+    for n in (2, 64):
+        l_ce, l_mtc, dot, q = states(n, p, seed=5)
+        cases = [
+            ("contiguous float64, outputs=2", (l_ce, l_mtc, dot, q), {"outputs": ("dot_l_ce", "f_mtc")}),
+            ("contiguous float64, all outputs", (l_ce, l_mtc, dot, q), {}),
+            ("broadcast q=0.5 (float), outputs=2", (l_ce, l_mtc, dot, 0.5), {"outputs": ("dot_l_ce", "f_mtc")}),
+        ]
+        for name, args, kw in cases:
+            t = min(timeit.repeat(lambda: hill.evaluate(p, *args, threads=1, **kw), number=calls, repeat=repeat)) / calls
+            print(f"   n={n:<3} {name:<38} {t * 1e6:6.2f} us per call")
+    arm = hill.ArmModel()
+    y0 = arm.y0
+    t = min(timeit.repeat(lambda: arm.rhs(0.1, y0), number=calls, repeat=repeat)) / calls
+    print(f"   ArmModel.rhs(t, y) (4 states, ndarray)            {t * 1e6:6.2f} us per call")
 
 
 def bench_arm(repeat: int) -> None:
@@ -263,6 +366,7 @@ def main() -> None:
     print(f"hill {hill.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
           f"{os.cpu_count()} CPUs, {platform.machine()}")  # fmt: skip
     bench_evaluate(args.n, args.repeat)
+    bench_small(args.repeat)
     bench_arm(args.repeat)
 
 

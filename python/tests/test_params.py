@@ -104,7 +104,7 @@ def test_toml_round_trip(tmp_path: Path) -> None:
     text = path.read_text()
     assert "[flexor]" in text and "[extensor]" in text and "[arm]" in text
     assert ArmScenario.from_toml(path) == s
-    assert ArmScenario.from_toml(str(path)) == s
+    assert ArmScenario.load(str(path)) == ArmScenario.load(path) == s
     assert Params.from_toml(path, muscle="extensor") == s.extensor
     assert Params.from_toml(path) == Params.flexor_2014()
     # simulate_arm / ArmModel take the path too

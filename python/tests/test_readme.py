@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -22,12 +25,20 @@ def test_readme_has_the_quick_start_and_sweep_examples() -> None:
     assert any("hill.dask.sweep_arm" in b for b in blocks)
 
 
-def test_readme_python_examples_run(capsys: pytest.CaptureFixture[str]) -> None:
-    pytest.importorskip("distributed")
-    namespace: dict[str, object] = {}
-    for block in python_blocks():
-        exec(compile(block, str(README), "exec"), namespace)  # noqa: S102 - our own README
-    printed = capsys.readouterr().out
-    assert "(2, 5)" in printed  # the broadcast shape the quick start promises
-    rows = namespace["rows"]
-    assert len(rows["q_flex"]) == 1000  # type: ignore[index]
+@pytest.mark.parametrize("index", range(len(python_blocks())))
+def test_readme_python_block_runs_as_a_saved_script(index: int, tmp_path: Path) -> None:
+    """Each ```python block, saved as its own file and run by a fresh interpreter."""
+    block = python_blocks()[index]
+    if "dask" in block:
+        pytest.importorskip("distributed")
+    script = tmp_path / f"readme_block_{index}.py"
+    script.write_text(block, encoding="utf-8")
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    done = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stderr
+    if "hill.evaluate" in block:
+        assert "(2, 5)" in done.stdout  # the broadcast shape the quick start promises
+    if "hill.dask.sweep_arm" in block:
+        assert done.stdout.split()[:2] == ["1000", "0"]  # every run came back, none failed

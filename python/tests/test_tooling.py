@@ -18,6 +18,18 @@ def run(*args: str, env: dict[str, str] | None = None, cwd: Path = ROOT) -> subp
     )
 
 
+def test_the_installed_wheel_is_under_test() -> None:
+    """scripts/test sets HILL_TEST_INSTALLED=1 when it runs these tests against the wheel."""
+    if os.environ.get("HILL_TEST_INSTALLED") != "1":
+        pytest.skip("testing the build in this checkout (HILL_TEST_INSTALLED unset)")
+    import hill
+
+    package = Path(hill.__file__).resolve().parent
+    assert "site-packages" in package.parts, package
+    assert not package.is_relative_to(ROOT), package
+    assert list(package.glob("_hill*.so")), "the wheel ships the compiled extension"
+
+
 def test_stubtest() -> None:
     pytest.importorskip("mypy")
     result = run("-m", "mypy.stubtest", "hill._hill")

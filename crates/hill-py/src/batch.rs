@@ -71,7 +71,7 @@ pub fn _bench_batch<'py>(
     dot_l_mtc: PyReadonlyArray1<'py, f64>,
     q: PyReadonlyArray1<'py, f64>,
     model: &str,
-    threads: Option<i64>,
+    threads: Option<&Bound<'py, PyAny>>,
     repeat: usize,
     outputs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<f64>> {

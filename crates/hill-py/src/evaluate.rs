@@ -428,25 +428,18 @@ impl MtcResult {
     }
 }
 
-/// Return a new float64 / uint8 array for each requested output (0-d when `zero_d`).
-fn arrays(py: Python<'_>, sel: Selection, real: &[f64], small: &[u8], n: usize, zero_d: bool) -> PyResult<[Option<Py<PyAny>>; 9]> {
-    let mut cols: [Option<Py<PyAny>>; 9] = Default::default();
-    let shaped = |a: Bound<'_, PyAny>| -> PyResult<Py<PyAny>> {
-        Ok(if zero_d { a.call_method1("reshape", (PyTuple::empty(py),))?.unbind() } else { a.unbind() })
+/// Above this many states a column is handed to NumPy without a copy (`from_vec`);
+/// below it, copying is cheaper than the wrapper object `from_vec` creates.
+const COPY_MAX: usize = 1024;
+
+/// Return a NumPy array owning `v`'s values (0-d when `zero_d`).
+fn array<T: numpy::Element>(py: Python<'_>, v: Vec<T>, zero_d: bool) -> PyResult<Py<PyAny>> {
+    let a = if v.len() > COPY_MAX {
+        PyArray1::from_vec(py, v).into_any()
+    } else {
+        PyArray1::from_slice(py, &v).into_any()
     };
-    let (mut real, mut small) = (real.chunks_exact(n.max(1)), small.chunks_exact(n.max(1)));
-    for (k, col) in cols.iter_mut().enumerate() {
-        if !sel.has(k) {
-            continue;
-        }
-        let a = if k < 7 {
-            PyArray1::from_slice(py, real.next().map_or(&[][..], |c| &c[..n])).into_any()
-        } else {
-            PyArray1::from_slice(py, small.next().map_or(&[][..], |c| &c[..n])).into_any()
-        };
-        *col = Some(shaped(a)?);
-    }
-    Ok(cols)
+    Ok(if zero_d { a.call_method1("reshape", (PyTuple::empty(py),))?.unbind() } else { a.unbind() })
 }
 
 /// Evaluate the MTC (fast path of hill.evaluate; use hill.evaluate instead).
@@ -464,7 +457,7 @@ pub fn evaluate<'py>(
     dot_l_mtc: &Bound<'py, PyAny>,
     q: &Bound<'py, PyAny>,
     model: &str,
-    threads: Option<i64>,
+    threads: Option<&Bound<'py, PyAny>>,
     outputs: Option<&Bound<'py, PyAny>>,
     errors: &str,
 ) -> PyResult<Option<MtcResult>> {
@@ -504,19 +497,20 @@ pub fn evaluate<'py>(
         .collect::<Result<_, _>>()
         .map_err(|_| hill_error("input is not contiguous"))?;
     let src: [Src<'_>; 4] = [src[0], src[1], src[2], src[3]];
-    let n_real = (0..7).filter(|&k| sel.has(k)).count();
-    let n_small = (7..9).filter(|&k| sel.has(k)).count();
-    let mut real = vec![0.0; n_real * n];
-    let mut small = vec![0u8; n_small * n];
+    let size = |k: usize| if sel.has(k) { n } else { 0 };
+    let mut real: Vec<Vec<f64>> = (0..7).map(|k| vec![0.0; size(k)]).collect();
+    let [mut branch, mut flags] = [vec![0u8; size(7)], vec![0u8; size(8)]];
     let m = *params.get().muscle();
     let result = {
-        let mut it = real.chunks_exact_mut(n.max(1));
-        let r: [Option<&mut [f64]>; 7] =
-            core::array::from_fn(|k| if sel.has(k) { it.next() } else { None });
-        let mut it = small.chunks_exact_mut(n.max(1));
-        let branch = if sel.has(7) { it.next() } else { None };
-        let flags = if sel.has(8) { it.next() } else { None };
-        let mut dest = Dest { real: r, branch, flags };
+        let mut it = real.iter_mut();
+        let r: [Option<&mut [f64]>; 7] = core::array::from_fn(|k| {
+            it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice())
+        });
+        let mut dest = Dest {
+            real: r,
+            branch: sel.has(7).then_some(branch.as_mut_slice()),
+            flags: sel.has(8).then_some(flags.as_mut_slice()),
+        };
         if n >= DETACH_MIN {
             py.detach(|| fill(&m, v, &src, n, &mut dest, threads, nan))
         } else {
@@ -530,7 +524,13 @@ pub fn evaluate<'py>(
         }
         Err(other) => return Err(hill_error(other)),
     }
-    let cols = arrays(py, sel, &real, &small, n, zero_d)?;
+    let mut cols: [Option<Py<PyAny>>; 9] = Default::default();
+    for (k, v) in real.into_iter().enumerate().filter(|&(k, _)| sel.has(k)) {
+        cols[k] = Some(array(py, v, zero_d)?);
+    }
+    for (k, v) in [(7, branch), (8, flags)].into_iter().filter(|&(k, _)| sel.has(k)) {
+        cols[k] = Some(array(py, v, zero_d)?);
+    }
     let shape = if zero_d { Vec::new() } else { vec![n] };
     Ok(Some(MtcResult { cols, model: v.name(), shape }))
 }

@@ -65,7 +65,7 @@ pub fn sweep_arm_flat<'py>(
     names: Vec<String>,
     columns: Vec<PyReadonlyArray1<'py, f64>>,
     model: &str,
-    threads: Option<i64>,
+    threads: Option<&Bound<'py, PyAny>>,
     rtol: f64,
     atol: f64,
     params: Option<&Bound<'py, PyAny>>,

@@ -7,7 +7,9 @@
 //! it bounds the core's thread pools (one per distinct count) by the number of cores.
 
 use crate::errors::hill_error;
-use pyo3::PyResult;
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::PyInt;
 use std::sync::OnceLock;
 
 /// Most threads a caller may ask for (as the CLI's `--threads`).
@@ -20,13 +22,24 @@ pub fn available() -> usize {
     *CORES.get_or_init(|| std::thread::available_parallelism().map_or(1, usize::from))
 }
 
-/// Check `threads` and return the thread count to run on (see the module docs).
-pub fn thread_count(threads: Option<i64>) -> PyResult<usize> {
-    match threads {
-        None => Ok(available()),
-        Some(n @ 1..=MAX_THREADS) => Ok(usize::try_from(n).map_or(1, |n| n.min(available()))),
-        Some(n) => Err(hill_error(format!(
-            "invalid threads = {n}: must be None (every core) or an integer in 1..={MAX_THREADS}"
+/// Check the Python `threads` argument and return the thread count to run on (see the
+/// module docs). Integers of any size outside the range are a `HillError`, not an
+/// `OverflowError`; non-integers a `TypeError`.
+pub fn thread_count(threads: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+    let Some(obj) = threads.filter(|t| !t.is_none()) else {
+        return Ok(available());
+    };
+    if !obj.is_instance_of::<PyInt>() {
+        return Err(PyTypeError::new_err(format!(
+            "threads must be None or an integer, got {}",
+            obj.get_type().name()?
+        )));
+    }
+    match obj.extract::<i64>() {
+        Ok(n @ 1..=MAX_THREADS) => Ok(usize::try_from(n).map_or(1, |n| n.min(available()))),
+        _ => Err(hill_error(format!(
+            "invalid threads = {}: must be None (every core) or an integer in 1..={MAX_THREADS}",
+            obj.repr()?
         ))),
     }
 }
