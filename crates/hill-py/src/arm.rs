@@ -5,8 +5,8 @@ use hill_core::contraction::Branch;
 use hill_core::{ArmModel as CoreModel, ArmScenario as CoreScenario, Tolerances};
 use numpy::ndarray::Array2;
 use numpy::{
-    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayMethods, PyReadonlyArray1,
-    PyUntypedArray,
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayMethods,
+    PyReadonlyArray1, PyUntypedArray,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -65,7 +65,9 @@ impl ArmModel {
         }
         if let Some((i, &x)) = y.iter().enumerate().find(|(_, x)| !x.is_finite()) {
             let (name, unit) = STATE_NAMES[i];
-            return Err(hill_error(format!("invalid y[{i}] = {name} = {x} {unit}: must be finite")));
+            return Err(hill_error(format!(
+                "invalid y[{i}] = {name} = {x} {unit}: must be finite"
+            )));
         }
         self.model.rhs(t, y, dy).map_err(|e| {
             let state: Vec<String> = STATE_NAMES

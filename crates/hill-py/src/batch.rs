@@ -75,7 +75,8 @@ pub fn _bench_batch<'py>(
     repeat: usize,
     outputs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<f64>> {
-    let (variant, threads, sel) = (variant(model)?, thread_count(threads)?, Selection::parse(outputs)?);
+    let (variant, threads, sel) =
+        (variant(model)?, thread_count(threads)?, Selection::parse(outputs)?);
     let src = [
         Src::Slice(slice("l_ce", &l_ce)?),
         Src::Slice(slice("l_mtc", &l_mtc)?),

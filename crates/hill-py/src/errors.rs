@@ -33,7 +33,11 @@ pub fn hill_error(message: impl Display) -> PyErr {
 /// the reason alone.
 pub fn state_error(py: Python<'_>, index: usize, reason: impl Display, scalar: bool) -> PyErr {
     let reason = reason.to_string();
-    let err = HillError::new_err(if scalar { reason.clone() } else { format!("state {index}: {reason}") });
+    let err = HillError::new_err(if scalar {
+        reason.clone()
+    } else {
+        format!("state {index}: {reason}")
+    });
     let value = err.value(py);
     // Setting attributes on a fresh exception instance cannot fail in practice; if it
     // did, the message still carries the index.

@@ -161,7 +161,12 @@ impl Scratch {
 }
 
 /// Pick `dest[start..end]` if requested, else the next scratch column's first `end - start`.
-fn pick<'b, T>(dest: &'b mut Option<&mut [T]>, scratch: &mut &'b mut [T], len: usize, r: (usize, usize)) -> &'b mut [T] {
+fn pick<'b, T>(
+    dest: &'b mut Option<&mut [T]>,
+    scratch: &mut &'b mut [T],
+    len: usize,
+    r: (usize, usize),
+) -> &'b mut [T] {
     match dest {
         Some(d) => &mut d[r.0..r.1],
         None => {
@@ -233,8 +238,12 @@ pub fn fill(
     let mut start = 0;
     while start < n {
         let end = (start + block).min(n);
-        let inputs =
-            Inputs { l_ce: col(0, start, end), l_mtc: col(1, start, end), dot_l_mtc: col(2, start, end), q: col(3, start, end) };
+        let inputs = Inputs {
+            l_ce: col(0, start, end),
+            l_mtc: col(1, start, end),
+            dot_l_mtc: col(2, start, end),
+            q: col(3, start, end),
+        };
         match run_block(m, variant, &inputs, dest, &mut scratch, (start, end), threads) {
             Ok(()) => {}
             Err(BatchError::State { index, .. }) if nan => {
@@ -313,7 +322,11 @@ impl MtcResult {
     /// Build from arrays of one shape (for hill/__init__.py's general path).
     #[new]
     #[pyo3(signature = (model, shape, **columns))]
-    fn py_new(model: &str, shape: Vec<usize>, columns: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    fn py_new(
+        model: &str,
+        shape: Vec<usize>,
+        columns: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let mut cols: [Option<Py<PyAny>>; 9] = Default::default();
         for (name, value) in columns.into_iter().flat_map(|d| d.iter()) {
             let name: String = name.extract()?;
@@ -423,7 +436,11 @@ impl MtcResult {
             Ok(format!("MtcResult(model='{}', shape={shape})", self.model))
         } else {
             let names: Vec<String> = outputs.iter().map(|n| format!("'{n}'")).collect();
-            Ok(format!("MtcResult(model='{}', shape={shape}, outputs=({},))", self.model, names.join(", ")))
+            Ok(format!(
+                "MtcResult(model='{}', shape={shape}, outputs=({},))",
+                self.model,
+                names.join(", ")
+            ))
         }
     }
 }
@@ -503,9 +520,8 @@ pub fn evaluate<'py>(
     let m = *params.get().muscle();
     let result = {
         let mut it = real.iter_mut();
-        let r: [Option<&mut [f64]>; 7] = core::array::from_fn(|k| {
-            it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice())
-        });
+        let r: [Option<&mut [f64]>; 7] =
+            core::array::from_fn(|k| it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice()));
         let mut dest = Dest {
             real: r,
             branch: sel.has(7).then_some(branch.as_mut_slice()),

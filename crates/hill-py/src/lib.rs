@@ -28,9 +28,10 @@ fn flag_names(bits: u8) -> Vec<&'static str> {
 
 /// Every flag as (name, bit): hill-core's `Flags`, then `INVALID_INPUT` (errors="nan").
 fn flags() -> Vec<(&'static str, u8)> {
-    let core = (0..8).map(|k| 1u8 << k).filter(|&b| b != evaluate::INVALID_INPUT).filter_map(|bit| {
-        Flags::from_bits_truncate(bit).names().next().map(|name| (name, bit))
-    });
+    let core = (0..8)
+        .map(|k| 1u8 << k)
+        .filter(|&b| b != evaluate::INVALID_INPUT)
+        .filter_map(|bit| Flags::from_bits_truncate(bit).names().next().map(|name| (name, bit)));
     core.chain([("invalid_input", evaluate::INVALID_INPUT)]).collect()
 }
 
