@@ -152,11 +152,11 @@ def test_invalid_scenarios() -> None:
 
 def test_rhs_errors() -> None:
     arm = hill.ArmModel()
-    with pytest.raises(hill.HillError, match="state length = 3"):
+    with pytest.raises(hill.HillError, match="y has 3 components, expected 4"):
         arm.rhs(0.0, [0.0, 0.0, 0.09])
     y = arm.y0
     y[2] = 1.0  # l_CE,flex beyond l_MTC
-    with pytest.raises(hill.HillError, match=r"rhs at t = 0.5 s: invalid input l_CE = 1"):
+    with pytest.raises(hill.HillError, match=r"rhs at t = 0.5 s \(phi = .*, l_CE_flex = 1 m, .*\): invalid input l_CE = 1"):
         arm.rhs(0.5, y)
 
 
