@@ -88,14 +88,7 @@ pub fn _bench_batch<'py>(
     let mut real: Vec<Vec<f64>> = (0..7).map(|_| vec![0.0; n]).collect();
     let (mut branch, mut flags) = (vec![0u8; n], vec![0u8; n]);
     py.detach(|| {
-        let mut it = real.iter_mut();
-        let r: [Option<&mut [f64]>; 7] =
-            core::array::from_fn(|k| it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice()));
-        let mut dest = Dest {
-            real: r,
-            branch: sel.has(7).then_some(branch.as_mut_slice()),
-            flags: sel.has(8).then_some(flags.as_mut_slice()),
-        };
+        let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);
         (0..repeat)
             .map(|_| {
                 let start = Instant::now();

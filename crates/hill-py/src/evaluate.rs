@@ -120,7 +120,20 @@ pub struct Dest<'a> {
     pub flags: Option<&'a mut [u8]>,
 }
 
-impl Dest<'_> {
+impl<'a> Dest<'a> {
+    /// Borrow the selected columns of owned buffers (seven real, branch, flags).
+    pub fn select(
+        sel: Selection,
+        real: &'a mut [Vec<f64>],
+        branch: &'a mut [u8],
+        flags: &'a mut [u8],
+    ) -> Self {
+        let mut it = real.iter_mut();
+        let real =
+            core::array::from_fn(|k| it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice()));
+        Dest { real, branch: sel.has(7).then_some(branch), flags: sel.has(8).then_some(flags) }
+    }
+
     /// Write state `i` (a scalar result, or NaN + [`INVALID_INPUT`] for an error).
     fn set(&mut self, i: usize, o: Result<MtcOutput, CoreError>) {
         let (real, branch, flags) = match o {
@@ -494,14 +507,12 @@ pub fn evaluate<'py>(
         }
     }
     let mut len = None;
-    for s in &held {
-        if let Ok(a) = s {
-            let n = a.len();
-            if len.is_some_and(|l| l != n) {
-                return Ok(None); // different lengths: broadcasting rules decide
-            }
-            len = Some(n);
+    for a in held.iter().flatten() {
+        let n = a.len();
+        if len.is_some_and(|l| l != n) {
+            return Ok(None); // different lengths: broadcasting rules decide
         }
+        len = Some(n);
     }
     let zero_d = len.is_none();
     let n = len.unwrap_or(1);
@@ -519,14 +530,7 @@ pub fn evaluate<'py>(
     let [mut branch, mut flags] = [vec![0u8; size(7)], vec![0u8; size(8)]];
     let m = *params.get().muscle();
     let result = {
-        let mut it = real.iter_mut();
-        let r: [Option<&mut [f64]>; 7] =
-            core::array::from_fn(|k| it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice()));
-        let mut dest = Dest {
-            real: r,
-            branch: sel.has(7).then_some(branch.as_mut_slice()),
-            flags: sel.has(8).then_some(flags.as_mut_slice()),
-        };
+        let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);
         if n >= DETACH_MIN {
             py.detach(|| fill(&m, v, &src, n, &mut dest, threads, nan))
         } else {
