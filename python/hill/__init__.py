@@ -30,9 +30,9 @@ Main entry points:
 
 from __future__ import annotations
 
+import enum
 import os
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any, Literal, overload
 
 import numpy as np
@@ -56,6 +56,8 @@ from ._hill import (
     KINK_SEE_LINEAR,
     KINK_SEE_SLACK,
     KINK_TOLERANCE,
+    FLAG_INVALID_INPUT,
+    FLAGS,
     MODELS,
     PAPER,
     RESIDUAL_WRT,
@@ -90,6 +92,7 @@ __all__ = [
     "KINK_SEE_LINEAR",
     "KINK_SEE_SLACK",
     "KINK_TOLERANCE",
+    "FLAG_INVALID_INPUT",
     "MODELS",
     "PAPER",
     "RESIDUAL_WRT",
@@ -97,6 +100,8 @@ __all__ = [
     "ArmModel",
     "ArmResult",
     "ArmScenario",
+    "Branch",
+    "Flag",
     "HillError",
     "IntegrationError",
     "MtcResult",
@@ -120,12 +125,58 @@ FloatArray = NDArray[np.float64]
 UInt8Array = NDArray[np.uint8]
 
 
-def _as_float64(name: str, value: ArrayLike) -> FloatArray:
-    """Convert one input to a float64 array, rejecting non-real data with a message naming it."""
+class Branch(enum.IntEnum):
+    """The branch of the force-velocity relation a state is on (MtcResult.branch values).
+
+    CONCENTRIC (0): the concentric hyperbola, Eq. 3 (every state of the "previous"
+    model); ECCENTRIC (1): the eccentric hyperbola, Eq. 8 (2014 model, dl_CE/dt > 0).
+    """
+
+    CONCENTRIC = BRANCH_CONCENTRIC
+    ECCENTRIC = BRANCH_ECCENTRIC
+
+
+#: The flag bits of MtcResult.flags and the arm series (an enum.IntFlag): the
+#: numerical corner cases hill-core reports (hill._hill.FLAGS lists them), plus
+#: INVALID_INPUT, set by evaluate(..., errors="nan") on a state it replaced by NaN.
+#: Flag(bits) decodes a value, flag_names(bits) gives the names.
+Flag = enum.IntFlag("Flag", dict(FLAGS), module=__name__)  # type: ignore[misc]
+
+
+def _as_real(name: str, value: ArrayLike) -> NDArray[Any]:
+    """Return one input as an array of a real dtype float64 represents exactly.
+
+    Masked arrays and longdouble raise HillError (hill would silently drop the mask
+    or round); non-real dtypes raise TypeError. Nothing is copied or converted.
+    """
+    if isinstance(value, np.ma.MaskedArray):
+        raise HillError(
+            f"{name} is a masked array: hill does not skip masked states; pass "
+            f"{name}.filled(np.nan) with errors='nan', or the unmasked states only"
+        )
     a = np.asarray(value)
     if a.dtype.kind not in "iuf":
         raise TypeError(f"{name} must be real numbers, got dtype {a.dtype}")
-    return a.astype(np.float64, copy=False)
+    if a.dtype.kind == "f" and a.dtype.itemsize > 8:
+        raise HillError(
+            f"{name} has dtype {a.dtype} (longdouble): hill computes in float64 and would "
+            f"round it; convert explicitly with .astype(np.float64)"
+        )
+    return a
+
+
+def _as_float64(name: str, value: ArrayLike) -> FloatArray:
+    """Convert one input to a float64 array (checked as _as_real)."""
+    return _as_real(name, value).astype(np.float64, copy=False)
+
+
+def _broadcast_shape(arrays: Mapping[str, NDArray[Any]]) -> tuple[int, ...]:
+    """Return the broadcast shape of the inputs, or raise HillError naming their shapes."""
+    try:
+        return tuple(np.broadcast_shapes(*(a.shape for a in arrays.values())))
+    except ValueError:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in arrays.items())
+        raise HillError(f"inputs do not broadcast together: {shapes}") from None
 
 
 def _broadcast(
@@ -133,21 +184,21 @@ def _broadcast(
 ) -> tuple[tuple[int, ...], list[FloatArray]]:
     """Broadcast the inputs together; return the shape and flat C-contiguous float64 copies."""
     arrays = {name: _as_float64(name, v) for name, v in inputs.items()}
-    try:
-        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{n} {a.shape}" for n, a in arrays.items())
-        raise HillError(f"inputs do not broadcast together: {shapes}") from None
+    shape = _broadcast_shape(arrays)
     flat = [np.ascontiguousarray(np.broadcast_to(a, shape)).reshape(-1) for a in arrays.values()]
     return shape, flat
 
 
-def _located(err: HillError, shape: tuple[int, ...]) -> HillError:
-    """Add the multi-index to a batch error (attributes index, multi_index, reason)."""
+def _located(err: HillError, shape: tuple[int, ...], offset: int = 0) -> HillError:
+    """Add the multi-index to a batch error (attributes index, multi_index, reason).
+
+    offset is the flat index of the chunk the error's index counts from.
+    """
     index = getattr(err, "index", None)
     reason = getattr(err, "reason", None)
     if index is None or reason is None:
         return err
+    index += offset
     multi = tuple(int(i) for i in np.unravel_index(index, shape)) if shape else ()
     if len(shape) == 0:
         message = str(reason)
@@ -168,57 +219,10 @@ def _check_params(params: object) -> Params:
     return params
 
 
-@dataclass(frozen=True, eq=False)
-class MtcResult:
-    """The outputs of hill.evaluate: arrays of the inputs' broadcast shape (0-d for scalars).
+MtcResult = _hill.MtcResult
 
-    Attributes (SI units): dot_l_ce (m/s, Eq. 19), f_mtc = f_see + f_sde (N),
-    f_see (N, Eq. 14), f_pee (N, Eq. 12), f_isom (1, Eq. 2), f_ce (N, Eq. 3/8),
-    f_sde (N, Eq. 13) as float64; branch as uint8 (BRANCH_CONCENTRIC = 0,
-    BRANCH_ECCENTRIC = 1); flags as uint8 bit sets of the FLAG_* constants
-    (numerical corner cases, see flag_names); model, the model name.
-
-    With evaluate(..., jacobian=True) also d_dot_l_ce, d_f_mtc, d_f_see, d_f_ce:
-    float64 arrays of shape (..., 4), the exact partial derivatives with respect
-    to (l_ce, l_mtc, dot_l_mtc, q) (JACOBIAN_WRT); and kinks, uint8 bit sets of
-    the KINK_* constants (within KINK_TOLERANCE of a non-smooth point, where the
-    partials are one-sided, on the side the value uses). None otherwise.
-    """
-
-    dot_l_ce: FloatArray
-    f_mtc: FloatArray
-    f_see: FloatArray
-    f_pee: FloatArray
-    f_isom: FloatArray
-    f_ce: FloatArray
-    f_sde: FloatArray
-    branch: UInt8Array
-    flags: UInt8Array
-    model: str
-    d_dot_l_ce: FloatArray | None = None
-    d_f_mtc: FloatArray | None = None
-    d_f_see: FloatArray | None = None
-    d_f_ce: FloatArray | None = None
-    kinks: UInt8Array | None = None
-
-    FIELDS = ("dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde", "branch", "flags")
-    JACOBIAN_FIELDS = ("d_dot_l_ce", "d_f_mtc", "d_f_see", "d_f_ce", "kinks")
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """The broadcast shape of the inputs."""
-        return self.f_mtc.shape
-
-    def to_dict(self) -> dict[str, NDArray[Any]]:
-        """Return {name: array} for every output array (with the Jacobian's when computed)."""
-        names = self.FIELDS + (self.JACOBIAN_FIELDS if self.d_f_mtc is not None else ())
-        return {name: getattr(self, name) for name in names}
-
-    def __repr__(self) -> str:
-        if self.f_mtc.ndim == 0:
-            values = ", ".join(f"{n}={getattr(self, n).item()!r}" for n in self.FIELDS)
-            return f"MtcResult(model={self.model!r}, {values})"
-        return f"MtcResult(model={self.model!r}, shape={self.shape})"
+#: States per chunk when hill.evaluate must convert or broadcast its inputs.
+_CHUNK = 1 << 16
 
 
 def evaluate(
@@ -230,6 +234,8 @@ def evaluate(
     *,
     model: str = "haeufle2014",
     threads: int | None = None,
+    outputs: str | Sequence[str] | None = None,
+    errors: str = "raise",
     jacobian: bool = False,
 ) -> MtcResult:
     """Evaluate the MTC (model.md steps 1-10) at every broadcast state.
@@ -242,47 +248,48 @@ def evaluate(
         q: activity in [q_0, 1].
         model: "haeufle2014" (concentric and eccentric hyperbolas) or "previous"
             (the concentric hyperbola for every velocity, Guenther et al. 2007).
-        threads: None or 1 evaluates in the calling thread, n > 1 on n threads;
-            the results are identical.
+        threads: None uses every core; n in 1..1024 uses at most n (clamped to
+            the cores available). The results are identical for every value.
+        outputs: None (all of MtcResult.FIELDS) or the names to compute, e.g.
+            ("dot_l_ce", "f_mtc"); the result holds only those (others raise
+            AttributeError).
+        errors: "raise" (default): an invalid state raises HillError and
+            nothing is returned. "nan": an invalid state gets NaN outputs,
+            branch 0 and the flag Flag.INVALID_INPUT; every other state is
+            evaluated as usual.
         jacobian: also return the exact derivatives (d_dot_l_ce, d_f_mtc,
             d_f_see, d_f_ce of shape (..., 4), kinks; see MtcResult), from the
             implicit differentiation of Eq. 16 in the core (one thread).
 
-    The inputs are scalars or arrays of any real dtype and memory layout that
-    broadcast together; the GIL is released while computing.
+    The inputs are scalars or arrays of any real dtype up to float64 and any
+    memory layout that broadcast together. 1-D float64 arrays of one length
+    (and Python floats) go to Rust without conversion; anything else is
+    converted chunk by chunk, so broadcast inputs are never materialised.
+    The GIL is released while computing.
 
     Returns:
         An MtcResult whose arrays have the broadcast shape (0-d for scalar inputs).
 
     Raises:
         HillError: a state outside the model's domain (non-finite values,
-            l_CE >= l_MTC, q outside [q_0, 1], ...), with the flat index in the
-            message and as attribute index (multi_index holds the N-d index);
-            inputs that do not broadcast; an unknown model name; threads < 1.
+            l_CE >= l_MTC, q outside [q_0, 1], ...) with errors="raise", with the
+            flat index in the message and as attribute index (multi_index holds
+            the N-d index); inputs that do not broadcast; masked arrays and
+            longdouble inputs; an unknown model, output name or errors value;
+            threads outside 1..1024.
         TypeError: params is not a Params or an input is not real-valued.
     """
-    params = _check_params(params)
-    shape, (l_ce_, l_mtc_, dot_l_mtc_, q_) = _broadcast(
-        {"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}
-    )
     if jacobian:
-        return _evaluate_jacobian(params, shape, (l_ce_, l_mtc_, dot_l_mtc_, q_), model)
-    try:
-        out = _hill.evaluate_flat(params, l_ce_, l_mtc_, dot_l_mtc_, q_, model, threads)
-    except HillError as err:
-        raise _located(err, shape) from None
-    dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags = out
-    return MtcResult(
-        dot_l_ce=dot_l_ce.reshape(shape),
-        f_mtc=f_mtc.reshape(shape),
-        f_see=f_see.reshape(shape),
-        f_pee=f_pee.reshape(shape),
-        f_isom=f_isom.reshape(shape),
-        f_ce=f_ce.reshape(shape),
-        f_sde=f_sde.reshape(shape),
-        branch=branch.reshape(shape),
-        flags=flags.reshape(shape),
-        model=model,
+        if outputs is not None or errors != "raise":
+            raise HillError('evaluate(..., jacobian=True) computes every output: use outputs=None, errors="raise"')
+        params = _check_params(params)
+        shape, flat = _broadcast({"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q})
+        return _evaluate_jacobian(params, shape, flat, model)
+    out = _hill.evaluate(params, l_ce, l_mtc, dot_l_mtc, q, model, threads, outputs, errors)
+    if out is not None:
+        return out
+    return _evaluate_general(
+        params, {"l_CE": l_ce, "l_MTC": l_mtc, "dot_l_MTC": dot_l_mtc, "q": q}, model, threads, outputs, errors
     )
 
 
@@ -297,7 +304,7 @@ def _evaluate_jacobian(
         raise _located(err, shape) from None
     values = {name: a.reshape(shape) for name, a in zip(MtcResult.FIELDS, out[:9])}
     rows = {name: a.reshape(shape + (4,)) for name, a in zip(MtcResult.JACOBIAN_FIELDS, out[9:13])}
-    return MtcResult(**values, **rows, kinks=out[13].reshape(shape), model=model)
+    return MtcResult(model, shape, **values, **rows, kinks=out[13].reshape(shape))
 
 
 @overload
@@ -373,6 +380,44 @@ def residual(
     return value.reshape(shape)
 
 
+def _evaluate_general(
+    params: Params,
+    inputs: Mapping[str, ArrayLike],
+    model: str,
+    threads: int | None,
+    outputs: str | Sequence[str] | None,
+    errors: str,
+) -> MtcResult:
+    """hill.evaluate for inputs the fast path does not take: broadcast, convert in chunks."""
+    _check_params(params)
+    arrays = {name: _as_real(name, v) for name, v in inputs.items()}
+    shape = _broadcast_shape(arrays)
+    views = [np.broadcast_to(a, shape) for a in arrays.values()]
+    n = int(np.prod(shape, dtype=np.int64))
+    columns: dict[str, NDArray[Any]] = {}
+    for start in range(0, max(n, 1), _CHUNK):
+        stop = min(start + _CHUNK, n)
+        a, b, c, d = (_flat_chunk(v, start, stop) for v in views)
+        try:
+            part = _hill.evaluate(params, a, b, c, d, model, threads, outputs, errors)
+        except HillError as err:
+            raise _located(err, shape, start) from None
+        if part is None:  # pragma: no cover - 1-D contiguous float64 always takes the fast path
+            raise RuntimeError("hill._hill.evaluate rejected 1-D float64 chunks")
+        if not columns:
+            columns = {k: np.empty(n, dtype=v.dtype) for k, v in part.to_dict().items()}
+        for k, v in part.to_dict().items():
+            columns[k][start:stop] = v
+    return MtcResult(model, shape, **{k: v.reshape(shape) for k, v in columns.items()})
+
+
+def _flat_chunk(view: NDArray[Any], start: int, stop: int) -> FloatArray:
+    """Return flat states start:stop of a broadcast view as a contiguous float64 array."""
+    if view.flags.c_contiguous and view.dtype == np.float64:
+        return view.reshape(-1)[start:stop]
+    return np.ascontiguousarray(view.flat[start:stop], dtype=np.float64)
+
+
 def equilibrium_l_ce(params: Params, l_mtc: ArrayLike, q: ArrayLike) -> FloatArray:
     """Return the static-equilibrium CE length l_CE (m) (paper, section 2.6 step 1).
 
@@ -416,6 +461,9 @@ class ArmResult(ResultMapping):
             a stage left the muscle model's domain), flexor_flags and
             extensor_flags (lists of flag names: the union over every muscle
             evaluation of the integration, Runge-Kutta stages included).
+        t_events: [array of the reach time t_reach_s] as solve_ivp's t_events for
+            one terminal-free event: shape (1,) if the target was reached, (0,)
+            otherwise.
         model: the model name. nfev: right-hand-side evaluations.
         status: 0; message: the solver's message; success: True (failures raise
             IntegrationError instead).
@@ -456,6 +504,7 @@ class ArmResult(ResultMapping):
     extensor_branch: UInt8Array
     extensor_flags: UInt8Array
     summary: dict[str, Any]
+    t_events: list[FloatArray]
     model: str
     nfev: int
     status: int
@@ -468,6 +517,8 @@ class ArmResult(ResultMapping):
             setattr(self, key, value)
         self.model = str(self.summary["model"])
         self.nfev = int(self.summary["rhs_evals"])
+        reach = self.summary["t_reach_s"]
+        self.t_events = [np.array([] if reach is None else [float(reach)], dtype=np.float64)]
         self.status = 0
         self.message = "The solver successfully reached the end of the integration interval."
         self.success = True
@@ -507,8 +558,8 @@ def simulate_arm(
         model: "haeufle2014" or "previous".
         t_end: simulated time (s); None keeps the scenario's (default 1.0).
         rtol, atol: the integrator's tolerances (every state component).
-        t_eval: ascending sample times within [0, t_end] (dense output); None
-            samples t = 0 and every accepted step.
+        t_eval: non-decreasing sample times within [0, t_end] (dense output);
+            None samples t = 0 and every accepted step.
         activation: "none", "first-order" or "hatze"; None keeps the scenario's
             (default "none").
         params: the scenario: None (defaults), a hill.ArmScenario, a dict of
@@ -533,6 +584,12 @@ def simulate_arm(
         times = np.ascontiguousarray(_as_float64("t_eval", t_eval))
         if times.ndim != 1:
             raise HillError(f"t_eval must be 1-D, got shape {times.shape}")
+        down = np.flatnonzero(np.diff(times) < 0)
+        if down.size:
+            i = int(down[0]) + 1
+            raise HillError(
+                f"t_eval must be non-decreasing: t_eval[{i}] = {float(times[i])!r} < t_eval[{i - 1}] = {float(times[i - 1])!r}"
+            )
     return ArmResult(arm._run(rtol, atol, times))
 
 
@@ -579,7 +636,8 @@ def sweep_arm(
             parameters as "flexor.<code name>" / "extensor.<code name>"
             (e.g. "flexor.F_max").
         model: "haeufle2014" or "previous".
-        threads: worker threads; None uses every core.
+        threads: None uses every core; n in 1..1024 uses at most n (clamped
+            to the cores available), as for evaluate. Rows do not depend on it.
         rtol, atol: the integrator's tolerances.
         params: the base scenario the runs modify (as for simulate_arm).
 
@@ -599,12 +657,8 @@ def sweep_arm(
     if isinstance(runs, (str, os.PathLike)):
         runs = dict(zip(*_hill.read_grid(runs), strict=True))
     cols = _sweep_columns(runs)
-    if threads is None:
-        threads = os.cpu_count() or 1
-    if threads < 1:
-        raise HillError(f"invalid input threads = {threads}: must be >= 1")
     names = list(cols)
-    out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, int(threads), rtol, atol, params)
+    out = _hill.sweep_arm_flat(names, [cols[k] for k in names], model, threads, rtol, atol, params)
     result: dict[str, NDArray[Any]] = {k: cols[k] for k in names}
     for k in (*SUMMARY_KEYS, "error"):
         result[k] = _flag_lists(out[k]) if k.endswith("_flags") else np.asarray(out[k])
