@@ -91,7 +91,14 @@ fn every_mtc_row_matches_through_the_batch_path_at_every_level() {
             let input = MtcInput { l_ce: r[1], l_mtc: r[2], dot_l_mtc: r[3], q: r[4] };
             let scalar = table[which[i] as usize].evaluate(ModelVariant::Haeufle2014, &input);
             let want = scalar.unwrap().flags;
-            assert_eq!(o.flags, want, "{} row {i}: flags {} vs scalar {}", level.name(), o.flags, want);
+            assert_eq!(
+                o.flags,
+                want,
+                "{} row {i}: flags {} vs scalar {}",
+                level.name(),
+                o.flags,
+                want
+            );
             let got = [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
             for (k, (&g, &w)) in got.iter().zip(&r[5..]).enumerate() {
                 let e = rel_err(g, w, if k == 1 { 1e-12 } else { 1e-9 });
