@@ -30,11 +30,12 @@ use crate::threads::thread_count;
 pub const INVALID_INPUT: u8 = 0x80;
 
 /// Output names, in `MtcResult.FIELDS` order: seven real columns, then branch and flags.
-pub const NAMES: [&str;
-
-/// The derivative outputs of `evaluate(..., jacobian=True)`, in `MtcResult.JACOBIAN_FIELDS` order.
-pub const JACOBIAN_NAMES: [&str; 5] = ["d_dot_l_ce", "d_f_mtc", "d_f_see", "d_f_ce", "kinks"]; 9] =
+pub const NAMES: [&str; 9] =
     ["dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde", "branch", "flags"];
+
+/// The derivative outputs of `evaluate(..., jacobian=True)`, in `MtcResult.JACOBIAN_FIELDS`
+/// order: rows of 4 partials of `l̇_CE`, `F_MTC`, `F_SEE`, `F_CE`, then the kink bits.
+pub const JACOBIAN_NAMES: [&str; 5] = ["d_dot_l_ce", "d_f_mtc", "d_f_see", "d_f_ce", "kinks"];
 
 /// States per thread in one block (scratch columns are this long).
 const BLOCK: usize = 1 << 16;
@@ -471,7 +472,8 @@ impl MtcResult {
     /// Return {name: array} for every output this result holds.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        let all = NAMES.into_iter().zip(&self.cols).chain(JACOBIAN_NAMES.into_iter().zip(&self.jac));
+        let all =
+            NAMES.into_iter().zip(&self.cols).chain(JACOBIAN_NAMES.into_iter().zip(&self.jac));
         for (name, col) in all {
             if let Some(a) = col {
                 d.set_item(name, a.bind(py))?;
