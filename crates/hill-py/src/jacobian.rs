@@ -104,7 +104,7 @@ pub fn evaluate_jacobian_flat<'py>(
         }
         Ok(())
     })
-    .map_err(|(i, e)| state_error(py, i, e))?;
+    .map_err(|(i, e)| state_error(py, i, e, false))?;
     let Filled { real, branch, flags, rows, kinks } = f;
     let mut items: Vec<Bound<'py, PyAny>> =
         real.into_iter().map(|c| PyArray1::from_vec(py, c).into_any()).collect();
@@ -159,7 +159,7 @@ pub fn residual_flat<'py>(
         }
         Ok(())
     })
-    .map_err(|(i, e)| state_error(py, i, e))?;
+    .map_err(|(i, e)| state_error(py, i, e, false))?;
     let items = [
         PyArray1::from_vec(py, value).into_any(),
         matrix(py, grad, 5)?,
