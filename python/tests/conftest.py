@@ -1,4 +1,4 @@
-"""Shared fixtures: the golden data of the authors' Matlab code (tests/data/golden)."""
+"""Shared fixtures: the golden data of the authors' Matlab code (crates/hill-core/tests/data/golden)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 import hill
 
 ROOT = Path(__file__).resolve().parents[2]
-GOLDEN = ROOT / "tests" / "data" / "golden"
+GOLDEN = ROOT / "crates" / "hill-core" / "tests" / "data" / "golden"
 
 
 def _load(name: str) -> dict[str, np.ndarray]:

@@ -1,4 +1,4 @@
-"""Every row of the golden files (the authors' Matlab code, tests/data/golden) through hill."""
+"""Every row of the golden files (the authors' Matlab code, crates/hill-core/tests/data/golden) through hill."""
 
 from __future__ import annotations
 

@@ -85,7 +85,8 @@ fn nums(v: &Value) -> Vec<f64> {
 }
 
 fn golden(name: &str) -> Vec<Vec<String>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/golden").join(name);
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../hill-core/tests/data/golden").join(name);
     let text = std::fs::read_to_string(path).unwrap();
     text.lines().skip(1).map(|l| l.split(',').map(String::from).collect()).collect()
 }

@@ -1,6 +1,7 @@
 //! Files of the hill model, shared by the `hill` command line and the Python bindings:
-//! parameter files (the TOML format read by `hill --params`; below) and sweep grids
-//! (`hill sweep --grid`, `hill.sweep_arm(path)`: [`load_grid`], [`Grid`]).
+//! parameter files (the TOML format read by `hill --params`; below), sweep grids
+//! (`hill sweep --grid`, `hill.sweep_arm(path)`: [`load_grid`], [`Grid`]) and the CSV
+//! tables of states (`hill eval`: [`StatesReader`], on [`CsvTable`]).
 //!
 //! A file has up to three sections, each optional, each key optional; a missing key
 //! keeps the value of the scenario the file is applied to:
@@ -34,6 +35,8 @@ mod grid;
 mod keys;
 mod parse;
 mod render;
+mod states;
+mod table;
 
 pub use error::ParamsFileError;
 pub use grid::{
@@ -43,3 +46,5 @@ pub use grid::{
 pub use keys::{ARM_KEYS, MUSCLE_KEYS, SECTIONS, closest};
 pub use parse::{load_params, parse_params};
 pub use render::{render_muscle, render_params};
+pub use states::{MUSCLE, MUSCLE_NAMES, STATE_COLUMNS, State, StatesReader};
+pub use table::{CsvError, CsvTable, unknown_column};

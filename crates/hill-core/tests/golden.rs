@@ -1,9 +1,10 @@
-//! Conformance with the authors' own code: every row of `tests/data/golden/`.
+//! Conformance with the authors' own code: every row of `tests/data/golden/` (in this crate,
+//! so that the published package carries the test and its data).
 
 use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
 
 fn golden(name: &str) -> Vec<Vec<f64>> {
-    let path = format!("{}/../../tests/data/golden/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/tests/data/golden/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     text.lines().skip(1).map(|line| line.split(',').map(|v| v.parse().unwrap()).collect()).collect()
 }
