@@ -62,6 +62,8 @@ pub mod error;
 #[cfg(feature = "parallel")]
 mod parallel;
 pub mod params;
+#[cfg(feature = "serde")]
+mod serialization;
 #[cfg(feature = "alloc")]
 pub mod sweep;
 

@@ -2,7 +2,7 @@
 //! events, SciPy agreement, failure paths, step-wise API and work statistics.
 //!
 //! Expected values come from analytic solutions or from SciPy's `solve_ivp(RK45)`
-//! (`tests/scipy_reference/`), never from this integrator's own output.
+//! (`tests/data/scipy_reference/`), never from this integrator's own output.
 
 use core::convert::Infallible;
 use core::f64::consts::{FRAC_PI_2, PI};
@@ -421,9 +421,9 @@ fn events_after_a_terminal_event_in_the_same_step_are_not_reported() {
 
 // ---------------------------------------------------------------- SciPy agreement
 
-/// Read `tests/scipy_reference/<name>.csv` as rows `(t, y0, y1)`.
+/// Read `tests/data/scipy_reference/<name>.csv` as rows `(t, y0, y1)`.
 fn scipy_reference(name: &str) -> Vec<(f64, V2)> {
-    let path = format!("{}/../../tests/scipy_reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/tests/data/scipy_reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with('t'))

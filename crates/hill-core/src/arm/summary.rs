@@ -7,7 +7,11 @@ use crate::dopri5::SolveError;
 use crate::error::HillError;
 
 /// The summary of one run (arm-scenario.md "What a run reports").
+///
+/// With the `serde` feature it serializes with its field names (the [`Summary::KEYS`],
+/// `model` as its name, a never-reached `t_reach_s` as `null`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Summary {
     /// Model variant simulated.
     pub model: ModelVariant,

@@ -47,6 +47,11 @@ impl Flags {
         self.0 == 0
     }
 
+    /// Return the flag named `name` (as [`Flags::names`] spells it).
+    pub fn from_name(name: &str) -> Option<Flags> {
+        Self::NAMED.into_iter().find(|(_, n)| *n == name).map(|(f, _)| f)
+    }
+
     /// Iterate over the names of the set flags.
     pub fn names(self) -> impl Iterator<Item = &'static str> {
         Self::NAMED.into_iter().filter(move |(f, _)| self.contains(*f)).map(|(_, n)| n)

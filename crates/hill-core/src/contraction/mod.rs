@@ -61,33 +61,50 @@ impl Branch {
 
 /// The inputs of one MTC evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MtcInput {
     /// CE length `l_CE` (m), the state variable.
+    #[cfg_attr(feature = "serde", serde(rename = "l_CE"))]
     pub l_ce: f64,
     /// MTC length `l_MTC` (m).
+    #[cfg_attr(feature = "serde", serde(rename = "l_MTC"))]
     pub l_mtc: f64,
     /// MTC velocity `l̇_MTC` (m/s, positive = lengthening).
+    #[cfg_attr(feature = "serde", serde(rename = "dot_l_MTC"))]
     pub dot_l_mtc: f64,
     /// Activity `q` (1), in `[q_0, 1]`.
     pub q: f64,
 }
 
 /// Everything one MTC evaluation computes.
+///
+/// With the `serde` feature it serializes with the CLI's column names (`F_MTC`,
+/// `dot_l_CE`, …, `branch`, `flags` as a list of names), in the order of `hill eval`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MtcOutput {
     /// CE velocity `l̇_CE` (m/s), Eq. 19.
+    #[cfg_attr(feature = "serde", serde(rename = "dot_l_CE"))]
     pub dot_l_ce: f64,
     /// MTC force `F_MTC = F_SEE + F_SDE` (N).
+    #[cfg_attr(feature = "serde", serde(rename = "F_MTC"))]
     pub f_mtc: f64,
     /// SEE force (N), Eq. 14.
+    #[cfg_attr(feature = "serde", serde(rename = "F_SEE"))]
     pub f_see: f64,
     /// PEE force (N), Eq. 12.
+    #[cfg_attr(feature = "serde", serde(rename = "F_PEE"))]
     pub f_pee: f64,
     /// Normalised isometric force (1), Eq. 2.
+    #[cfg_attr(feature = "serde", serde(rename = "F_isom"))]
     pub f_isom: f64,
     /// CE force (N), Eq. 3 / 8.
+    #[cfg_attr(feature = "serde", serde(rename = "F_CE"))]
     pub f_ce: f64,
     /// SDE force (N), Eq. 13.
+    #[cfg_attr(feature = "serde", serde(rename = "F_SDE"))]
     pub f_sde: f64,
     /// The force–velocity branch taken.
     pub branch: Branch,

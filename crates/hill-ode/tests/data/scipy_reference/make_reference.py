@@ -6,7 +6,7 @@ implementation. It is run with tight tolerances (rtol=1e-10, atol=1e-12) so its
 values are close to the true solution; the Rust test compares to a tolerance
 consistent with that rtol. Regenerate with
 
-    python tests/scipy_reference/make_reference.py
+    python crates/hill-ode/tests/data/scipy_reference/make_reference.py
 
 from the repository root (writes the CSV files next to this script).
 """
