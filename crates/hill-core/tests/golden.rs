@@ -43,6 +43,16 @@ fn every_mtc_row_matches_the_authors_code() {
         }
     }
     println!("worst relative deviation over 2000 rows: {worst:e}");
+    // The repository's README states this figure (to two digits); the published crate has
+    // no README of the workspace, and skips the check.
+    let readme = format!("{}/../../README.md", env!("CARGO_MANIFEST_DIR"));
+    if let Ok(text) = std::fs::read_to_string(&readme) {
+        let figure = format!(
+            "worst relative deviation over all 2000 states and seven outputs is {worst:.1e}"
+        );
+        let stated = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(stated.contains(&figure), "README.md must say: {figure}");
+    }
 }
 
 #[test]
