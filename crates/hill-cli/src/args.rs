@@ -154,9 +154,10 @@ pub struct SweepArgs {
     /// The grid: FILE.toml (axes, cartesian product) or FILE.csv (one row per run).
     #[arg(long, value_name = "FILE")]
     pub grid: PathBuf,
-    /// Model variant.
-    #[arg(long, value_enum, default_value_t = Variant::Haeufle2014)]
-    pub model: Variant,
+    /// Which model(s) to simulate for each run (`both`: one row per model, 2014 model
+    /// first); a CSV grid's `model` column overrides it for its row.
+    #[arg(long, value_enum, default_value_t = ModelChoice::Haeufle2014)]
+    pub model: ModelChoice,
     /// Run on N threads; default: the available parallelism. The output is identical for
     /// every N.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS))]

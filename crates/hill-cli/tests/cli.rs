@@ -154,6 +154,8 @@ fn arm_json_2014_model_reaches_the_target_sooner_and_faster() {
     for run in runs {
         let mut keys: Vec<&str> = run.as_object().unwrap().keys().map(String::as_str).collect();
         let mut expected = SUMMARY_KEYS.to_vec();
+        // Every field of the CSV summary: the paper's figures too.
+        expected.extend(["paper_t_reach_s", "paper_omega_max_deg_s"]);
         keys.sort_unstable();
         expected.sort_unstable();
         assert_eq!(keys, expected);
@@ -469,7 +471,7 @@ fn eval_json_from_a_file_with_the_previous_model() {
         assert_eq!(r["branch"], "concentric", "the previous model has one branch");
         let sum = r["F_SEE"].as_f64().unwrap() + r["F_SDE"].as_f64().unwrap();
         assert!(close(r["F_MTC"].as_f64().unwrap(), sum, 1e-12, 1e-9));
-        assert!(r["flags"].is_string());
+        assert!(r["flags"].is_array(), "flags as a list of names");
     }
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -40,8 +40,8 @@ mod table;
 
 pub use error::ParamsFileError;
 pub use grid::{
-    Grid, GridError, GridFileError, MAX_RUNS, load_grid, parse_grid_csv, parse_grid_toml,
-    unknown_parameter,
+    Grid, GridError, GridFileError, MAX_RUNS, MODEL_COLUMN, RESULT_COLUMNS, load_grid,
+    parse_grid_csv, parse_grid_toml, unknown_parameter,
 };
 pub use keys::{ARM_KEYS, MUSCLE_KEYS, SECTIONS, closest};
 pub use parse::{load_params, parse_params};

@@ -2,16 +2,17 @@
 //! models and report it: a side-by-side table with the paper's figures, CSV or JSON
 //! (summary and optional time series), and the Fig. 5 look-alike as SVG.
 
-use std::fmt::Write as _;
 use std::io::Write;
 
 use hill_core::arm::{ArmError, Metric, MuscleSample, PAPER, Run, Sample, SampleTimes, Summary};
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
+use serde::Serialize;
+use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
 use crate::args::{ArmArgs, ArmFormat};
 use crate::error::{CliError, finite};
 use crate::render::svg::{self as plot, Line, Panel};
-use crate::render::{Json, emit, num, table};
+use crate::render::{csv as csv_out, emit, json_text, num, table};
 
 /// Most samples `--dt` may ask for per run.
 const MAX_GRID: f64 = 1e7;
@@ -23,6 +24,9 @@ const MAX_GRID: f64 = 1e7;
 pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.series && args.format == ArmFormat::Table {
         return Err(CliError::Usage("--series needs --format csv or --format json".into()));
+    }
+    if let Some(path) = &args.plot {
+        plot::check_svg_path("--plot", path)?;
     }
     let scenario = scenario(args)?;
     let tol = Tolerances { rtol: args.rtol, atol: args.atol };
@@ -42,9 +46,9 @@ pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let text = match args.format {
         ArmFormat::Table => table(&runs),
-        ArmFormat::Csv if args.series => series_csv(&runs),
-        ArmFormat::Csv => summary_csv(&runs),
-        ArmFormat::Json => json(&runs, args.series).render(),
+        ArmFormat::Csv if args.series => series_csv(&runs)?,
+        ArmFormat::Csv => summary_csv(&runs)?,
+        ArmFormat::Json => json(&runs, args.series)?,
     };
     emit(args.output.as_deref(), out, &text)
 }
@@ -60,7 +64,8 @@ fn scenario(args: &ArmArgs) -> Result<ArmScenario, CliError> {
     Ok(s)
 }
 
-/// Return the sample times `0, dt, 2 dt, … ≤ t_end`.
+/// Return the sample times `0, dt, 2 dt, … ≤ t_end`, each `k·dt` rounded to the decimals
+/// of `dt` as written (`0.3`, not `0.30000000000000004`, for `dt = 0.1`).
 fn grid(dt: f64, t_end: f64) -> Result<Vec<f64>, CliError> {
     let n = t_end / dt;
     if !(dt > 0.0 && dt.is_finite() && n.is_finite() && n <= MAX_GRID) {
@@ -69,7 +74,19 @@ fn grid(dt: f64, t_end: f64) -> Result<Vec<f64>, CliError> {
         )));
     }
     let last = (n * (1.0 + 1e-12)).floor() as u64;
-    Ok((0..=last).map(|k| (k as f64 * dt).min(t_end)).collect())
+    let digits = decimals(dt);
+    let round = |t: f64| format!("{t:.digits$}").parse::<f64>().unwrap_or(t);
+    Ok((0..=last).map(|k| round(k as f64 * dt).min(t_end)).collect())
+}
+
+/// Return the number of decimals of the shortest representation of `x` (`0.025` → 3,
+/// `1e-7` → 7, `2` → 0).
+fn decimals(x: f64) -> usize {
+    let s = format!("{x:e}");
+    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+    let fraction = mantissa.split_once('.').map_or(0, |(_, f)| f.len()) as i64;
+    let exponent: i64 = exponent.parse().unwrap_or(0);
+    (fraction - exponent).clamp(0, 400) as usize
 }
 
 fn simulate(
@@ -173,80 +190,118 @@ fn table_row(s: &Summary) -> Vec<String> {
     ]
 }
 
-fn summary_csv(runs: &[Run]) -> String {
-    let mut s = String::from(
-        "model,t_reach_s,paper_t_reach_s,omega_max_deg_s,paper_omega_max_deg_s,t_omega_max_s,\
-         phi_max_deg,phi_end_deg,rhs_evals,steps_accepted,steps_rejected\n",
-    );
-    for r in runs {
-        let m = &r.summary;
-        let (p_reach, p_omega) =
-            paper(m.model).map_or((String::new(), String::new()), |(t, w)| (num(t), num(w)));
-        let _ = writeln!(
-            s,
-            "{},{},{p_reach},{},{p_omega},{},{},{},{},{},{}",
-            m.model.name(),
-            m.t_reach_s.map_or(String::new(), num),
-            num(m.omega_max_deg_s),
-            num(m.t_omega_max_s),
-            num(m.phi_max_deg),
-            num(m.phi_end_deg),
-            m.rhs_evals,
-            m.steps_accepted,
-            m.steps_rejected
-        );
-    }
-    s
-}
-
-fn series_csv(runs: &[Run]) -> String {
-    let mut s = format!("model,{}\n", series_columns().join(","));
-    for r in runs {
-        for sample in &r.samples {
-            s.push_str(r.summary.model.name());
-            for cell in sample_cells(sample) {
-                s.push(',');
-                match cell {
-                    Cell::Num(x) => s.push_str(&num(x)),
-                    Cell::Branch(b) => s.push_str(b),
-                }
-            }
-            s.push('\n');
+/// The columns of `--format csv` (summaries): the model, the metrics with the paper's
+/// figures beside theirs.
+fn summary_columns() -> Vec<&'static str> {
+    let mut names = vec!["model"];
+    for key in Summary::KEYS {
+        names.push(key);
+        match key {
+            "t_reach_s" => names.push("paper_t_reach_s"),
+            "omega_max_deg_s" => names.push("paper_omega_max_deg_s"),
+            _ => {}
         }
     }
-    s
+    names
 }
 
-fn json(runs: &[Run], series: bool) -> Json {
-    let runs = runs
+fn summary_csv(runs: &[Run]) -> Result<String, CliError> {
+    let mut w = csv_out::writer(Vec::new());
+    w.write_record(summary_columns()).map_err(csv_out::error)?;
+    for r in runs {
+        let m = &r.summary;
+        let paper = paper(m.model);
+        let mut record = vec![m.model.name().to_owned()];
+        for (key, metric) in m.metrics() {
+            record.push(csv_out::metric_cell(metric));
+            match key {
+                "t_reach_s" => record.push(paper.map_or(String::new(), |p| num(p.0))),
+                "omega_max_deg_s" => record.push(paper.map_or(String::new(), |p| num(p.1))),
+                _ => {}
+            }
+        }
+        w.write_record(&record).map_err(csv_out::error)?;
+    }
+    csv_out::text(w)
+}
+
+fn series_csv(runs: &[Run]) -> Result<String, CliError> {
+    let mut w = csv_out::writer(Vec::new());
+    let columns = series_columns();
+    w.write_record(std::iter::once("model").chain(columns.iter().map(String::as_str)))
+        .map_err(csv_out::error)?;
+    for r in runs {
+        for sample in &r.samples {
+            let cells = sample_cells(sample).into_iter().map(|cell| match cell {
+                Cell::Num(x) => num(x),
+                Cell::Branch(b) => b.to_owned(),
+            });
+            let record = std::iter::once(r.summary.model.name().to_owned()).chain(cells);
+            w.write_record(record).map_err(csv_out::error)?;
+        }
+    }
+    csv_out::text(w)
+}
+
+/// One run of `--format json`: the summary's fields, the paper's figures and the series.
+#[derive(Serialize)]
+struct RunJson<'a> {
+    #[serde(flatten)]
+    summary: &'a Summary,
+    paper_t_reach_s: Option<f64>,
+    paper_omega_max_deg_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    series: Option<Series<'a>>,
+}
+
+/// The time series as an object of columns ([`series_columns`]), each an array.
+struct Series<'a>(&'a [Sample]);
+
+/// Column `i` of a [`Series`].
+struct Column<'a>(&'a [Sample], usize);
+
+impl Serialize for Series<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let columns = series_columns();
+        let mut map = s.serialize_map(Some(columns.len()))?;
+        for (i, name) in columns.iter().enumerate() {
+            map.serialize_entry(name, &Column(self.0, i))?;
+        }
+        map.end()
+    }
+}
+
+impl Serialize for Column<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for sample in self.0 {
+            match sample_cells(sample)[self.1] {
+                Cell::Num(x) => seq.serialize_element(&x)?,
+                Cell::Branch(b) => seq.serialize_element(b)?,
+            }
+        }
+        seq.end()
+    }
+}
+
+fn json(runs: &[Run], series: bool) -> Result<String, CliError> {
+    let runs: Vec<RunJson<'_>> = runs
         .iter()
         .map(|r| {
-            let mut fields = summary_json(&r.summary);
-            if series {
-                fields.push(("series".into(), series_json(&r.samples)));
+            let paper = paper(r.summary.model);
+            RunJson {
+                summary: &r.summary,
+                paper_t_reach_s: paper.map(|p| p.0),
+                paper_omega_max_deg_s: paper.map(|p| p.1),
+                series: series.then_some(Series(&r.samples)),
             }
-            Json::Obj(fields)
         })
         .collect();
-    Json::Obj(vec![("runs".into(), Json::Arr(runs))])
-}
-
-fn summary_json(s: &Summary) -> Vec<(String, Json)> {
-    let metrics = s.metrics().map(|(k, m)| (k.to_owned(), Json::metric(m)));
-    std::iter::once(("model".to_owned(), Json::Str(s.model.name().into()))).chain(metrics).collect()
-}
-
-fn series_json(samples: &[Sample]) -> Json {
-    let rows: Vec<Vec<Cell>> = samples.iter().map(sample_cells).collect();
-    let column = |i: usize| {
-        let cells = rows.iter().map(|r| match r[i] {
-            Cell::Num(x) => Json::Num(x),
-            Cell::Branch(b) => Json::Str(b.into()),
-        });
-        Json::Arr(cells.collect())
-    };
-    let fields = series_columns().into_iter().enumerate().map(|(i, name)| (name, column(i)));
-    Json::Obj(fields.collect())
+    #[derive(Serialize)]
+    struct Doc<'a> {
+        runs: Vec<RunJson<'a>>,
+    }
+    json_text(&Doc { runs })
 }
 
 fn model_label(v: ModelVariant) -> &'static str {
@@ -323,5 +378,18 @@ mod tests {
         assert!(grid(0.0, 1.0).is_err());
         assert!(grid(f64::NAN, 1.0).is_err());
         assert!(grid(1e-12, 1.0).is_err());
+    }
+
+    #[test]
+    fn grid_times_are_k_dt_rounded_to_the_decimals_of_dt() {
+        let g = grid(0.1, 1.0).unwrap();
+        let printed: Vec<String> = g.iter().map(|&t| num(t)).collect();
+        assert_eq!(
+            printed,
+            ["0", "0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8", "0.9", "1"]
+        );
+        assert_eq!(num(grid(0.025, 0.1).unwrap()[3]), "0.075");
+        assert_eq!(num(grid(1e-7, 1e-6).unwrap()[3]), "3e-7");
+        assert_eq!((decimals(0.1), decimals(0.025), decimals(2.0), decimals(1e-7)), (1, 3, 0, 7));
     }
 }

@@ -2,7 +2,6 @@
 //! force–length (Eq. 2), force–velocity on both branches (Eq. 3–11), PEE (Eq. 12),
 //! SEE (Eq. 14) and the SDE damping coefficient (Eq. 13), all evaluated by hill-core.
 
-use std::fmt::Write as _;
 use std::io::Write;
 
 use hill_core::force_velocity::{self, HillParameters};
@@ -12,7 +11,7 @@ use hill_core::{force_length, parallel_elastic, serial_damping, serial_elastic};
 use crate::args::{Curve, CurvesArgs, MuscleChoice};
 use crate::error::{CliError, finite};
 use crate::render::svg::{self as plot, Line, Panel};
-use crate::render::{emit, num};
+use crate::render::{csv as csv_out, emit, num};
 
 const ALL: [Curve; 5] = [Curve::Fl, Curve::Fv, Curve::Pee, Curve::See, Curve::Sde];
 
@@ -26,6 +25,9 @@ pub fn run(args: &CurvesArgs, out: &mut dyn Write) -> Result<(), CliError> {
         MuscleChoice::Flexor => s.flexor,
         MuscleChoice::Extensor => s.extensor,
     };
+    if let Some(path) = &args.plot {
+        plot::check_svg_path("--plot", path)?;
+    }
     let m = p.validate()?;
     let q = HillError::check_input("q", args.q, Allowed::Closed(p.q_0, 1.0))?;
     let l_ce =
@@ -42,7 +44,7 @@ pub fn run(args: &CurvesArgs, out: &mut dyn Write) -> Result<(), CliError> {
             );
             emit(Some(path), out, &plot::figure(&title, &panels, panels.len().min(2)))
         }
-        None => emit(args.output.as_deref(), out, &tables[0].csv()),
+        None => emit(args.output.as_deref(), out, &tables[0].csv()?),
     }
 }
 
@@ -67,14 +69,15 @@ struct CurveTable {
 }
 
 impl CurveTable {
-    fn csv(&self) -> String {
-        let names: Vec<&str> = self.columns.iter().map(|c| c.name).collect();
-        let mut s = format!("{},{}\n", self.x_name, names.join(","));
+    fn csv(&self) -> Result<String, CliError> {
+        let mut w = csv_out::writer(Vec::new());
+        let names = std::iter::once(self.x_name).chain(self.columns.iter().map(|c| c.name));
+        w.write_record(names).map_err(csv_out::error)?;
         for (i, x) in self.x.iter().enumerate() {
-            let ys: Vec<String> = self.columns.iter().map(|c| num(c.values[i])).collect();
-            let _ = writeln!(s, "{},{}", num(*x), ys.join(","));
+            let ys = self.columns.iter().map(|c| num(c.values[i]));
+            w.write_record(std::iter::once(num(*x)).chain(ys)).map_err(csv_out::error)?;
         }
-        s
+        csv_out::text(w)
     }
 
     fn panel(&self) -> Panel {

@@ -1,147 +1,265 @@
-//! `hill eval`: evaluate the MTC model (Eq. 16–19 per state, through hill-core's batch)
-//! for the states of a CSV file (`l_CE,l_MTC,dot_l_MTC,q[,muscle]`), as CSV or JSON.
+//! `hill eval`: evaluate the MTC model (Eq. 16–19 per state, through hill-core's batch) for the
+//! states of a CSV file (`l_CE,l_MTC,dot_l_MTC,q[,muscle]`), as CSV or JSON, streaming.
+//!
+//! The states are read record by record ([`hill_io::StatesReader`], RFC 4180 with the
+//! `csv` crate), evaluated in chunks of [`CHUNK`] rows with
+//! [`batch::evaluate_each_parallel`] and written chunk by chunk, so memory stays bounded
+//! by one chunk whatever the file's length. A chunk's rows are written only once the whole
+//! chunk has succeeded: an input of up to [`CHUNK`] rows gives all of its output or none,
+//! a longer one keeps the chunks before a bad row. The output repeats the input columns
+//! and adds [`OUTPUTS`]; since those columns are passed over when read, an output file
+//! reads back through `hill eval` unchanged.
 
-use std::fmt::Write as _;
-use std::io::{Read, Write};
+use std::fs::File;
+use std::io::{BufReader, BufWriter, Read, Write};
 use std::path::Path;
 
 use hill_core::batch;
 use hill_core::{ModelVariant, MtcInput, MtcOutput, Muscle};
+use hill_io::{CsvError, MUSCLE_NAMES, State, StatesReader};
+use serde::Serialize;
 
 use crate::args::{DataFormat, EvalArgs};
 use crate::error::{CliError, finite};
-use crate::render::{Json, emit, num};
+use crate::render::{csv as csv_out, num};
 
-/// The input columns every file must have.
-const INPUTS: [&str; 4] = ["l_CE", "l_MTC", "dot_l_MTC", "q"];
-/// The optional muscle column.
-const MUSCLE: &str = "muscle";
 /// The output columns, after the input columns.
-const OUTPUTS: [&str; 9] =
+pub const OUTPUTS: [&str; 9] =
     ["F_MTC", "dot_l_CE", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE", "branch", "flags"];
+
+/// States evaluated per batch call (the memory bound of a run).
+const CHUNK: usize = 1 << 14;
 
 /// Run `hill eval`.
 ///
 /// # Errors
 /// Unreadable input or parameter file, a bad header or row (with its line), write errors.
+/// The rows before a bad row have been written when its error is returned.
 pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let text = read_input(args.input.as_deref())?;
     let s = super::load_scenario(args.params.as_deref())?;
     let muscles = [s.flexor.validate()?, s.extensor.validate()?];
+    let input = open_input(args.input.as_deref())?;
+    let target = args.output.as_deref();
+    let mut file;
+    let mut stdout;
+    let sink: &mut dyn Write = match target {
+        Some(p) => {
+            let f = File::create(p).map_err(|source| write_error(Some(p), source))?;
+            file = BufWriter::new(f);
+            &mut file
+        }
+        None => {
+            stdout = BufWriter::new(out);
+            &mut stdout
+        }
+    };
     let variant = args.model.into();
-    let table = evaluate(&text, &muscles, variant, args.threads as usize)?;
-    let rendered = match args.format {
-        DataFormat::Csv => table.csv(),
-        DataFormat::Json => table.json(variant).render(),
-    };
-    emit(args.output.as_deref(), out, &rendered)
+    let result = evaluate(input, sink, args.format, &muscles, variant, args.threads as usize);
+    let flushed = sink.flush().map_err(|e| write_error(target, e));
+    result.and(flushed)
 }
 
-fn read_input(path: Option<&Path>) -> Result<String, CliError> {
-    let mut text = String::new();
-    let result = match path {
-        Some(p) if p != Path::new("-") => std::fs::read_to_string(p).map(|t| text = t),
-        _ => std::io::stdin().read_to_string(&mut text).map(|_| ()),
-    };
-    result.map_err(|source| CliError::Read {
-        path: path.filter(|p| *p != Path::new("-")).map(Path::to_path_buf),
-        source,
-    })?;
-    Ok(text)
+fn write_error(path: Option<&Path>, source: std::io::Error) -> CliError {
+    CliError::Write { path: path.map(Path::to_path_buf), source }
 }
 
-/// Where each column is.
-struct Header {
-    names: Vec<String>,
-    inputs: [usize; 4],
-    muscle: Option<usize>,
+fn open_input(path: Option<&Path>) -> Result<Box<dyn Read>, CliError> {
+    match path {
+        Some(p) if p != Path::new("-") => match File::open(p) {
+            Ok(f) => Ok(Box::new(BufReader::new(f))),
+            Err(source) => Err(CliError::Read { path: Some(p.to_path_buf()), source }),
+        },
+        _ => Ok(Box::new(std::io::stdin().lock())),
+    }
 }
 
-/// One evaluated row.
-struct Row {
-    line: usize,
+/// The rows of one chunk: the states and the echoed fields, flat.
+#[derive(Default)]
+struct Chunk {
+    states: Vec<State>,
+    /// The echoed fields of every row, `echo.len()` per row.
     fields: Vec<String>,
-    input: MtcInput,
-    muscle: &'static str,
-    out: MtcOutput,
 }
 
-/// The evaluated file.
-struct Table {
-    header: Header,
-    rows: Vec<Row>,
+/// Where the rows go: CSV or JSON, one row at a time into a buffer that
+/// [`Sink::commit`] passes on to `out` (the rows of one chunk at most).
+struct Sink<'w> {
+    out: &'w mut dyn Write,
+    format: Format,
 }
 
-fn csv_error(line: usize, message: String) -> CliError {
-    CliError::Csv { line, message }
+/// The row format with its buffer.
+enum Format {
+    Csv(csv::Writer<Vec<u8>>),
+    Json { buf: Vec<u8>, rows: usize },
 }
 
-/// Evaluate every row of the CSV `text` with `muscles` = [flexor, extensor] on `threads`
-/// threads.
-///
-/// The first bad row in file order is reported, whatever the thread count: rows are parsed
-/// up to the first one that does not parse, those before it are evaluated, and a failed
-/// evaluation or non-finite output before the unparsable row wins.
-fn evaluate(
-    text: &str,
-    muscles: &[Muscle; 2],
-    variant: ModelVariant,
-    threads: usize,
-) -> Result<Table, CliError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let Some((line, first)) = lines.next() else {
-        return Err(csv_error(
-            1,
-            format!("empty input: expected a header line {}", INPUTS.join(",")),
-        ));
-    };
-    let header = parse_header(line, first)?;
-    let mut parsed = Vec::new();
-    let mut unparsable = None;
-    for (line, l) in lines {
-        match parse_row(&header, line, l) {
-            Ok(r) => parsed.push(r),
-            Err(e) => {
-                unparsable = Some(e);
-                break;
+/// One row of the JSON output.
+#[derive(Serialize)]
+struct JsonRow<'a> {
+    line: u64,
+    muscle: &'a str,
+    #[serde(flatten)]
+    input: &'a MtcInput,
+    #[serde(flatten)]
+    output: &'a MtcOutput,
+}
+
+impl<'w> Sink<'w> {
+    fn start(
+        format: DataFormat,
+        out: &'w mut dyn Write,
+        header: &[&str],
+        variant: ModelVariant,
+    ) -> Result<Self, CliError> {
+        let format = match format {
+            DataFormat::Csv => {
+                let mut w = csv_out::writer(Vec::new());
+                w.write_record(header.iter().chain(&OUTPUTS)).map_err(csv_out::error)?;
+                Format::Csv(w)
+            }
+            DataFormat::Json => {
+                let model = serde_json::to_string(variant.name()).unwrap_or_default();
+                let buf = format!("{{\"model\": {model}, \"rows\": [").into_bytes();
+                Format::Json { buf, rows: 0 }
+            }
+        };
+        Ok(Sink { out, format })
+    }
+
+    fn row(&mut self, state: &State, fields: &[String], o: &MtcOutput) -> Result<(), CliError> {
+        match &mut self.format {
+            Format::Csv(w) => {
+                let numbers = [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
+                let cells = numbers.map(num);
+                let flags = o.flags.to_string();
+                let record = fields
+                    .iter()
+                    .map(String::as_str)
+                    .chain(cells.iter().map(String::as_str))
+                    .chain([o.branch.name(), flags.as_str()]);
+                w.write_record(record).map_err(csv_out::error)
+            }
+            Format::Json { buf, rows } => {
+                buf.extend_from_slice(if *rows == 0 { b"\n  " } else { b",\n  " });
+                *rows += 1;
+                let row = JsonRow {
+                    line: state.line,
+                    muscle: MUSCLE_NAMES[state.muscle],
+                    input: &state.input,
+                    output: o,
+                };
+                serde_json::to_writer(&mut *buf, &row).map_err(|e| write_error(None, e.into()))
             }
         }
     }
-    let (outputs, failed) = evaluate_rows(&parsed, muscles, variant, threads)?;
-    let mut rows = Vec::with_capacity(parsed.len());
-    for (p, out) in parsed.into_iter().zip(outputs) {
-        for (name, x) in OUTPUTS.iter().zip(numbers(&out)) {
-            finite(|| format!("line {}: {name}", p.line), x)?;
+
+    /// Take the buffered text.
+    fn take(&mut self) -> Result<Vec<u8>, CliError> {
+        match &mut self.format {
+            Format::Csv(w) => {
+                let full = std::mem::replace(w, csv_out::writer(Vec::new()));
+                full.into_inner().map_err(|e| write_error(None, e.into_error()))
+            }
+            Format::Json { buf, .. } => Ok(std::mem::take(buf)),
         }
-        rows.push(Row {
-            line: p.line,
-            fields: p.fields,
-            input: p.input,
-            muscle: MUSCLE_NAMES[p.muscle],
-            out,
-        });
     }
-    if let Some(e) = failed.or(unparsable) {
-        return Err(e);
+
+    /// Pass the buffered rows on to the output.
+    fn commit(&mut self) -> Result<(), CliError> {
+        let text = self.take()?;
+        self.out.write_all(&text).map_err(|e| write_error(None, e))
     }
-    Ok(Table { header, rows })
+
+    /// Drop the buffered rows (of a failed chunk).
+    fn discard(&mut self) {
+        let _ = self.take();
+    }
+
+    /// Write the end of the output.
+    fn finish(mut self) -> Result<(), CliError> {
+        if let Format::Json { buf, rows } = &mut self.format {
+            buf.extend_from_slice(if *rows == 0 { b"]}\n" } else { b"\n]}\n" });
+        }
+        self.commit()
+    }
 }
 
-/// The muscle column's values, in `muscles` order.
-const MUSCLE_NAMES: [&str; 2] = ["flexor", "extensor"];
+fn csv_error(e: CsvError) -> CliError {
+    CliError::Csv { line: e.line().map_or(1, |l| l as usize), message: strip_line(&e) }
+}
 
-/// Evaluate `rows` with [`batch::evaluate_each_parallel`] (serial for one thread or a small
-/// batch); return the outputs before the first failing row and that row's error.
-fn evaluate_rows(
-    rows: &[Parsed],
+/// Return the message of `e` without its `line N: ` prefix (the CLI adds its own).
+fn strip_line(e: &CsvError) -> String {
+    let m = e.to_string();
+    match e.line() {
+        Some(l) => m.strip_prefix(&format!("line {l}: ")).map_or(m.clone(), str::to_owned),
+        None => m,
+    }
+}
+
+/// Evaluate every state of `input` with `muscles` = [flexor, extensor] on `threads`
+/// threads and write the rows to `out` as `format`.
+///
+/// The first bad row in file order is reported, whatever the thread count: a chunk is
+/// read up to its first unparsable row, its rows before that are evaluated and written,
+/// and a failed evaluation or non-finite output before the unparsable row wins.
+fn evaluate(
+    input: impl Read,
+    out: &mut dyn Write,
+    format: DataFormat,
     muscles: &[Muscle; 2],
     variant: ModelVariant,
     threads: usize,
-) -> Result<(Vec<MtcOutput>, Option<CliError>), CliError> {
+) -> Result<(), CliError> {
+    let mut reader = StatesReader::new(input, &OUTPUTS).map_err(csv_error)?;
+    let header = reader.table().header();
+    let echo: Vec<usize> = (0..header.len()).filter(|&i| !reader.is_passed_over(i)).collect();
+    let names: Vec<&str> = echo.iter().map(|&i| header[i].as_str()).collect();
+    let mut sink = Sink::start(format, out, &names, variant)?;
+    let mut chunk = Chunk::default();
+    loop {
+        chunk.states.clear();
+        chunk.fields.clear();
+        let mut unparsable = None;
+        while chunk.states.len() < CHUNK {
+            match reader.next_state() {
+                Ok(Some(s)) => {
+                    chunk.states.push(s);
+                    let t = reader.table();
+                    chunk.fields.extend(echo.iter().map(|&i| t.field(i).to_owned()));
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    unparsable = Some(csv_error(e));
+                    break;
+                }
+            }
+        }
+        let done = chunk.states.len() < CHUNK || unparsable.is_some();
+        let failed = evaluate_chunk(&chunk, &echo, muscles, variant, threads, &mut sink)?;
+        if let Some(e) = failed.or(unparsable) {
+            sink.discard();
+            return Err(e);
+        }
+        if done {
+            return sink.finish();
+        }
+        sink.commit()?;
+    }
+}
+
+/// Evaluate one chunk and buffer its rows; return the error of its first failing row, if
+/// any.
+fn evaluate_chunk(
+    chunk: &Chunk,
+    echo: &[usize],
+    muscles: &[Muscle; 2],
+    variant: ModelVariant,
+    threads: usize,
+    sink: &mut Sink<'_>,
+) -> Result<Option<CliError>, CliError> {
+    let rows = &chunk.states;
     let n = rows.len();
     let column = |f: fn(&MtcInput) -> f64| rows.iter().map(|r| f(&r.input)).collect::<Vec<_>>();
     let (l_ce, l_mtc) = (column(|i| i.l_ce), column(|i| i.l_mtc));
@@ -149,117 +267,27 @@ fn evaluate_rows(
     let which: Vec<u32> = rows.iter().map(|r| r.muscle as u32).collect();
     let inputs = batch::Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
     let mut cols = batch::Columns::new(n);
-    let outputs = cols.outputs();
-    let result = batch::evaluate_each_parallel(muscles, &which, variant, &inputs, outputs, threads);
-    let (done, failed) = match result {
+    let result =
+        batch::evaluate_each_parallel(muscles, &which, variant, &inputs, cols.outputs(), threads);
+    let (good, mut failed) = match result {
         Ok(()) => (n, None),
-        Err(batch::BatchError::State { index, error }) => {
-            (index, Some(csv_error(rows[index].line, error.to_string())))
-        }
+        Err(batch::BatchError::State { index, error }) => (
+            index,
+            Some(CliError::Csv { line: rows[index].line as usize, message: error.to_string() }),
+        ),
         Err(e) => return Err(CliError::Usage(e.to_string())),
     };
-    let outputs = (0..done).map(|i| cols.row(i)).collect();
-    Ok((outputs, failed))
-}
-
-fn parse_header(line: usize, text: &str) -> Result<Header, CliError> {
-    let names: Vec<String> = text.split(',').map(|f| f.trim().to_owned()).collect();
-    let known = INPUTS.iter().copied().chain([MUSCLE]);
-    for (i, n) in names.iter().enumerate() {
-        if !known.clone().any(|k| k == n) {
-            let hint = hill_io::closest(n, known.clone())
-                .map_or(String::new(), |k| format!("; did you mean `{k}`?"));
-            let all = known.clone().collect::<Vec<_>>().join(", ");
-            return Err(csv_error(line, format!("unknown column `{n}`{hint} (columns: {all})")));
+    let width = echo.len();
+    for (i, state) in rows.iter().enumerate().take(good) {
+        let o = cols.row(i);
+        let numbers = [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
+        if let Some((name, x)) = OUTPUTS.iter().zip(numbers).find(|(_, x)| !x.is_finite()) {
+            failed = Some(finite(|| format!("line {}: {name}", state.line), x).unwrap_err());
+            break;
         }
-        if names[..i].contains(n) {
-            return Err(csv_error(line, format!("column `{n}` appears twice")));
-        }
+        sink.row(state, &chunk.fields[i * width..(i + 1) * width], &o)?;
     }
-    let find = |c: &str| names.iter().position(|n| n == c);
-    let mut inputs = [0; 4];
-    for (slot, c) in inputs.iter_mut().zip(INPUTS) {
-        *slot = find(c).ok_or_else(|| {
-            csv_error(
-                line,
-                format!(
-                    "missing column `{c}`: the header needs {} (and optionally muscle)",
-                    INPUTS.join(",")
-                ),
-            )
-        })?;
-    }
-    let muscle = find(MUSCLE);
-    Ok(Header { names, inputs, muscle })
-}
-
-/// One parsed input row, not yet evaluated.
-struct Parsed {
-    line: usize,
-    fields: Vec<String>,
-    input: MtcInput,
-    /// Index into [`MUSCLE_NAMES`].
-    muscle: usize,
-}
-
-fn parse_row(h: &Header, line: usize, text: &str) -> Result<Parsed, CliError> {
-    let fields: Vec<String> = text.split(',').map(|f| f.trim().to_owned()).collect();
-    if fields.len() != h.names.len() {
-        let msg =
-            format!("expected {} fields as in the header, found {}", h.names.len(), fields.len());
-        return Err(csv_error(line, msg));
-    }
-    let value = |c: usize| {
-        let f = &fields[h.inputs[c]];
-        f.parse::<f64>()
-            .map_err(|_| csv_error(line, format!("`{}` = `{f}` is not a number", INPUTS[c])))
-    };
-    let input = MtcInput { l_ce: value(0)?, l_mtc: value(1)?, dot_l_mtc: value(2)?, q: value(3)? };
-    let muscle = match h.muscle.map(|i| fields[i].as_str()) {
-        None | Some("flexor") => 0,
-        Some("extensor") => 1,
-        Some(other) => {
-            return Err(csv_error(
-                line,
-                format!("`muscle` = `{other}` must be flexor or extensor"),
-            ));
-        }
-    };
-    Ok(Parsed { line, fields, input, muscle })
-}
-
-fn numbers(o: &MtcOutput) -> [f64; 7] {
-    [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde]
-}
-
-impl Table {
-    fn csv(&self) -> String {
-        let mut s = format!("{},{}\n", self.header.names.join(","), OUTPUTS.join(","));
-        for r in &self.rows {
-            let values: Vec<String> = numbers(&r.out).into_iter().map(num).collect();
-            let (branch, flags) = (r.out.branch.name(), r.out.flags);
-            let _ = writeln!(s, "{},{},{branch},{flags}", r.fields.join(","), values.join(","));
-        }
-        s
-    }
-
-    fn json(&self, variant: ModelVariant) -> Json {
-        let rows = self.rows.iter().map(|r| {
-            let i = &r.input;
-            let inputs = INPUTS.iter().zip([i.l_ce, i.l_mtc, i.dot_l_mtc, i.q]);
-            let outputs = OUTPUTS.iter().zip(numbers(&r.out));
-            let mut fields = vec![("line".to_owned(), Json::Int(r.line as u64))];
-            fields.push((MUSCLE.into(), Json::Str(r.muscle.into())));
-            fields.extend(inputs.chain(outputs).map(|(k, x)| ((*k).to_owned(), Json::Num(x))));
-            fields.push(("branch".into(), Json::Str(r.out.branch.name().into())));
-            fields.push(("flags".into(), Json::Str(r.out.flags.to_string())));
-            Json::Obj(fields)
-        });
-        Json::Obj(vec![
-            ("model".into(), Json::Str(variant.name().into())),
-            ("rows".into(), Json::Arr(rows.collect())),
-        ])
-    }
+    Ok(failed)
 }
 
 #[cfg(test)]
@@ -271,6 +299,19 @@ mod tests {
         [MuscleParams::flexor_2014(), MuscleParams::extensor_2014()].map(|p| p.validate().unwrap())
     }
 
+    fn eval(text: &str, threads: usize) -> (String, Result<(), CliError>) {
+        let mut out = Vec::new();
+        let r = evaluate(
+            text.as_bytes(),
+            &mut out,
+            DataFormat::Csv,
+            &muscles(),
+            ModelVariant::Haeufle2014,
+            threads,
+        );
+        (String::from_utf8(out).unwrap(), r)
+    }
+
     fn csv_line(e: CliError) -> usize {
         match e {
             CliError::Csv { line, .. } => line,
@@ -280,61 +321,43 @@ mod tests {
 
     #[test]
     fn header_errors_name_the_column() {
-        let m = muscles();
-        let e =
-            evaluate("l_ce,l_MTC,dot_l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
+        let e = eval("l_ce,l_MTC,dot_l_MTC,q\n", 1).1.unwrap_err();
         assert!(e.to_string().contains("did you mean `l_CE`?"), "{e}");
-        let e = evaluate("\n# c\nl_CE,l_MTC,q\n", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
+        let e = eval("\n# c\nl_CE,l_MTC,q\n", 1).1.unwrap_err();
         assert!(e.to_string().starts_with("line 3: missing column `dot_l_MTC`"), "{e}");
-        let e = evaluate("", &m, ModelVariant::Haeufle2014, 1).err().unwrap();
-        assert_eq!(csv_line(e), 1);
+        assert_eq!(csv_line(eval("", 1).1.unwrap_err()), 1);
     }
 
     #[test]
-    fn rows_keep_their_line_numbers_and_columns_any_order() {
-        let text =
-            "q,muscle,l_MTC,l_CE,dot_l_MTC\n\n0.5,extensor,0.28,0.09,0\n0.5,flexor,0.264,x,0\n";
-        let e = evaluate(text, &muscles(), ModelVariant::Previous, 1).err().unwrap();
-        assert_eq!(csv_line(e), 4);
-        let t = evaluate(
-            &text[..text.rfind("0.5,flexor").unwrap()],
-            &muscles(),
-            ModelVariant::Previous,
-            1,
-        )
-        .unwrap();
-        assert_eq!(t.rows[0].line, 3);
-        assert_eq!(t.rows[0].muscle, "extensor");
-        assert_eq!(t.rows[0].input.l_ce, 0.09);
-    }
-
-    #[test]
-    fn threads_report_the_first_bad_row_in_file_order() {
-        let m = muscles();
-        let good = "0.09,0.28,0,0.5\n".repeat(3000);
+    fn threads_report_the_first_bad_row_in_file_order_across_chunks() {
+        // Two chunks and a bit: an invalid state in the second chunk, an unparsable line
+        // in the third; the chunks before the bad row's are written.
+        let n = 2 * CHUNK + 100;
         let header = "l_CE,l_MTC,dot_l_MTC,q\n";
-        let v = ModelVariant::Haeufle2014;
-        // An invalid state at line 2502 (evaluated on another thread), unparsable line 2999.
-        let mut text = format!("{header}{good}");
-        let mut lines: Vec<String> = text.lines().map(String::from).collect();
-        lines[2501] = "0.3,0.264,0,0.5".into();
-        lines[2998] = "0.09,x,0,0.5".into();
-        text = lines.join("\n");
+        let mut lines: Vec<String> = vec!["0.09,0.28,0,0.5".into(); n];
+        let bad_state = CHUNK + 7;
+        let unparsable = 2 * CHUNK + 50;
+        lines[bad_state] = "0.3,0.264,0,0.5".into();
+        lines[unparsable] = "0.09,x,0,0.5".into();
+        let text = format!("{header}{}\n", lines.join("\n"));
         for threads in [1, 2, 3] {
-            let e = evaluate(&text, &m, v, threads).err().unwrap();
-            assert_eq!(csv_line(e), 2502, "{threads} threads");
+            let (out, r) = eval(&text, threads);
+            assert_eq!(csv_line(r.unwrap_err()), bad_state + 2, "{threads} threads");
+            assert_eq!(out.lines().count(), 1 + CHUNK, "header and the first chunk");
         }
-        lines[2501] = "0.09,0.28,0,0.5".into();
-        text = lines.join("\n");
-        for threads in [1, 2] {
-            let e = evaluate(&text, &m, v, threads).err().unwrap();
-            assert_eq!(csv_line(e), 2999, "{threads} threads");
-        }
-        lines[2998] = "0.09,0.28,0,0.5".into();
-        text = lines.join("\n");
-        let one = evaluate(&text, &m, v, 1).unwrap();
-        let two = evaluate(&text, &m, v, 2).unwrap();
-        assert_eq!(one.csv(), two.csv());
-        assert_eq!(one.rows.len(), 3000);
+        lines[bad_state] = "0.09,0.28,0,0.5".into();
+        let text = format!("{header}{}\n", lines.join("\n"));
+        let (out, r) = eval(&text, 2);
+        assert_eq!(csv_line(r.unwrap_err()), unparsable + 2);
+        assert_eq!(out.lines().count(), 1 + 2 * CHUNK, "header and two chunks");
+        let (out, r) = eval(&format!("l_CE,l_MTC,dot_l_MTC,q\n0.09,0.28,0,0.5\n0.09,x,0,0.5\n"), 1);
+        assert!(r.is_err() && out.is_empty(), "one chunk: all or nothing");
+        lines[unparsable] = "0.09,0.28,0,0.5".into();
+        let text = format!("{header}{}\n", lines.join("\n"));
+        let (one, r1) = eval(&text, 1);
+        let (two, r2) = eval(&text, 2);
+        assert!(r1.is_ok() && r2.is_ok());
+        assert_eq!(one, two);
+        assert_eq!(one.lines().count(), n + 1);
     }
 }

@@ -2,12 +2,16 @@
 //!
 //! The grid file (TOML axes or CSV rows) is read by [`hill_io::load_grid`]; the runs go to
 //! [`hill_core::sweep::sweep_parallel`] in chunks, so that a progress bar can advance
-//! between them; the rows are those of one call. Output: one CSV row or JSON object per
-//! run with its parameters, the summary metrics and the error of a failed run.
+//! between them; the rows are those of one call, written as each chunk is done (a sweep
+//! of any size is never one `String`). Output: one CSV row or JSON object per run and
+//! model with its parameters, the model, the summary metrics and the error of a failed
+//! run. The CSV output is itself a grid (`hill_io::parse_grid_csv` passes over the result
+//! columns and reads the model column), so it reads back into the same runs.
 
-use std::fmt::Write as _;
-use std::io::Write;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::num::NonZeroUsize;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use hill_core::arm::{ArmError, Metric, Summary};
@@ -15,9 +19,12 @@ use hill_core::{ArmScenario, ModelVariant, Tolerances};
 use hill_io::{Grid, load_grid};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 
-use crate::args::{DataFormat, SweepArgs};
+use serde::Serialize;
+use serde::ser::{SerializeMap, Serializer};
+
+use crate::args::{DataFormat, ModelChoice, SweepArgs};
 use crate::error::CliError;
-use crate::render::{Json, csv, emit, num};
+use crate::render::{csv as csv_out, json, num};
 
 /// Runs per thread in one chunk (one progress-bar update per chunk).
 const CHUNK_PER_THREAD: usize = 64;
@@ -33,31 +40,86 @@ const SHOW_PROGRESS_AFTER: Duration = Duration::from_secs(1);
 pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let grid = load_grid(&args.grid)?;
     let base = super::load_scenario(args.params.as_deref())?;
-    let variant: ModelVariant = args.model.into();
     let tol = Tolerances { rtol: args.rtol, atol: args.atol };
     tol.validate()?;
     let threads = args.threads.map_or_else(
         || std::thread::available_parallelism().map_or(1, NonZeroUsize::get),
         |n| n as usize,
     );
-    let results = run_all(&grid, &base, variant, tol, threads)?;
-    let outcomes: Vec<Outcome> = results.into_iter().map(outcome).collect();
-    let text = match args.format {
-        DataFormat::Csv => csv(&grid, variant, &outcomes),
-        DataFormat::Json => json(&grid, variant, &outcomes).render(),
+    let jobs = Jobs { grid: &grid, variants: args.model.variants() };
+    let target = args.output.as_deref();
+    let mut file;
+    let mut stdout;
+    let sink: &mut dyn Write = match target {
+        Some(p) => {
+            let f = File::create(p).map_err(|source| write_error(target, source))?;
+            file = BufWriter::new(f);
+            &mut file
+        }
+        None => {
+            stdout = BufWriter::new(out);
+            &mut stdout
+        }
     };
-    emit(args.output.as_deref(), out, &text)
+    let mut rows = Rows::start(sink, args.format, &grid, model_label(args.model))?;
+    run_all(&jobs, &base, tol, threads, &mut |job, result| rows.row(sink, &grid, job, result))?;
+    rows.finish(sink)?;
+    sink.flush().map_err(|e| write_error(target, e))
 }
 
-/// Simulate every run of `grid` on `threads` threads, in chunks, with a progress bar.
-fn run_all(
-    grid: &Grid,
-    base: &ArmScenario,
+fn write_error(path: Option<&Path>, source: std::io::Error) -> CliError {
+    CliError::Write { path: path.map(Path::to_path_buf), source }
+}
+
+/// The name of `--model` in the JSON output.
+fn model_label(m: ModelChoice) -> &'static str {
+    match m {
+        ModelChoice::Both => "both",
+        other => other.variants()[0].name(),
+    }
+}
+
+/// The runs of a sweep: each grid run once per model (its `model` column's, or each of
+/// `variants`).
+struct Jobs<'a> {
+    grid: &'a Grid,
+    variants: &'a [ModelVariant],
+}
+
+/// One run of one model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Job {
+    /// The grid run.
+    run: usize,
+    /// The model.
     variant: ModelVariant,
+}
+
+impl Jobs<'_> {
+    fn len(&self) -> usize {
+        (0..self.grid.len()).map(|i| self.grid.model(i).map_or(self.variants.len(), |_| 1)).sum()
+    }
+
+    fn iter(&self) -> impl Iterator<Item = Job> + '_ {
+        (0..self.grid.len()).flat_map(move |run| {
+            let own = self.grid.model(run).map(|m| vec![m]);
+            own.unwrap_or_else(|| self.variants.to_vec())
+                .into_iter()
+                .map(move |variant| Job { run, variant })
+        })
+    }
+}
+
+/// Simulate every job on `threads` threads, in chunks, with a progress bar; hand each
+/// result to `emit` in job order as its chunk is done (memory bounded by one chunk).
+fn run_all(
+    jobs: &Jobs<'_>,
+    base: &ArmScenario,
     tol: Tolerances,
     threads: usize,
-) -> Result<Vec<Result<Summary, ArmError>>, CliError> {
-    let n = grid.len();
+    emit: &mut dyn FnMut(Job, Result<Summary, ArmError>) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    let n = jobs.len();
     let chunk = CHUNK_PER_THREAD * threads.max(1);
     let bar = ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::hidden());
     if let Ok(style) =
@@ -69,22 +131,42 @@ fn run_all(
     }
     let start = Instant::now();
     let mut shown = false;
-    let mut results = Vec::with_capacity(n);
-    let mut scenarios = Vec::with_capacity(chunk.min(n));
-    for first in (0..n).step_by(chunk) {
-        scenarios.clear();
-        for i in first..(first + chunk).min(n) {
-            scenarios.push(grid.scenario(base, i).map_err(|e| CliError::Usage(e.to_string()))?);
+    let mut done = 0;
+    let mut all = jobs.iter().peekable();
+    let mut batch: Vec<Job> = Vec::with_capacity(chunk.min(n));
+    while all.peek().is_some() {
+        batch.clear();
+        batch.extend(all.by_ref().take(chunk));
+        let mut results: Vec<Option<Result<Summary, ArmError>>> = vec![None; batch.len()];
+        for &variant in &ModelVariant::ALL {
+            let (index, scenarios): (Vec<usize>, Vec<ArmScenario>) = batch
+                .iter()
+                .enumerate()
+                .filter(|(_, j)| j.variant == variant)
+                .map(|(k, j)| Ok((k, jobs.grid.scenario(base, j.run)?)))
+                .collect::<Result<Vec<_>, hill_io::GridError>>()
+                .map_err(|e| CliError::Usage(e.to_string()))?
+                .into_iter()
+                .unzip();
+            let out = hill_core::sweep::sweep_parallel(&scenarios, variant, tol, threads);
+            for (k, r) in index.into_iter().zip(out) {
+                results[k] = Some(r);
+            }
         }
-        results.extend(hill_core::sweep::sweep_parallel(&scenarios, variant, tol, threads));
+        for (job, r) in batch.iter().zip(results) {
+            if let Some(r) = r {
+                emit(*job, r)?;
+            }
+        }
+        done += batch.len();
         if !shown && start.elapsed() >= SHOW_PROGRESS_AFTER {
             shown = true;
             bar.set_draw_target(ProgressDrawTarget::stderr());
         }
-        bar.set_position(results.len() as u64);
+        bar.set_position(done as u64);
     }
     bar.finish_and_clear();
-    Ok(results)
+    Ok(())
 }
 
 /// A run's summary, or why it failed.
@@ -100,48 +182,110 @@ fn outcome(result: Result<Summary, ArmError>) -> Outcome {
     non_finite.map_or(Ok(s), Err)
 }
 
-fn csv(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> String {
-    let mut s = format!("{},model,{},error\n", grid.names().join(","), Summary::KEYS.join(","));
-    for (i, o) in outcomes.iter().enumerate() {
-        for x in grid.values(i) {
-            s.push_str(&num(x));
-            s.push(',');
-        }
-        s.push_str(variant.name());
-        match o {
-            Ok(m) => {
-                for (_, metric) in m.metrics() {
-                    s.push(',');
-                    s.push_str(&csv::metric_cell(metric));
-                }
-                s.push_str(",\n");
-            }
-            Err(e) => {
-                let _ = writeln!(s, ",,,,,,,,,{}", csv::field(e));
-            }
-        }
-    }
-    s
+/// One run of the JSON output: parameters, model, metrics (null when failed), error.
+struct JsonRun<'a> {
+    grid: &'a Grid,
+    job: Job,
+    outcome: &'a Outcome,
 }
 
-fn json(grid: &Grid, variant: ModelVariant, outcomes: &[Outcome]) -> Json {
-    let runs = outcomes.iter().enumerate().map(|(i, o)| {
-        let params = grid.names().iter().cloned().zip(grid.values(i).into_iter().map(Json::Num));
-        let mut fields: Vec<(String, Json)> = params.collect();
-        fields.push(("model".into(), Json::Str(variant.name().into())));
-        let metrics = match o {
-            Ok(m) => m.metrics().map(|(_, v)| Json::metric(v)),
-            Err(_) => std::array::from_fn(|_| Json::Null),
-        };
-        fields.extend(Summary::KEYS.map(str::to_owned).into_iter().zip(metrics));
-        let error = o.as_ref().err().map_or(Json::Null, |e| Json::Str(e.clone()));
-        fields.push(("error".into(), error));
-        Json::Obj(fields)
-    });
-    Json::Obj(vec![
-        ("model".into(), Json::Str(variant.name().into())),
-        ("runs".into(), Json::Arr(runs.collect())),
-    ])
+impl Serialize for JsonRun<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let names = self.grid.names();
+        let mut map = s.serialize_map(Some(names.len() + Summary::KEYS.len() + 2))?;
+        for (name, x) in names.iter().zip(self.grid.values(self.job.run)) {
+            map.serialize_entry(name, &x)?;
+        }
+        map.serialize_entry("model", &self.job.variant)?;
+        for (i, key) in Summary::KEYS.iter().enumerate() {
+            match self.outcome {
+                Ok(m) => match m.metrics()[i].1 {
+                    Metric::Real(x) => map.serialize_entry(key, &x)?,
+                    Metric::Count(c) => map.serialize_entry(key, &c)?,
+                    Metric::Missing => map.serialize_entry(key, &None::<f64>)?,
+                },
+                Err(_) => map.serialize_entry(key, &None::<f64>)?,
+            }
+        }
+        map.serialize_entry("error", &self.outcome.as_ref().err())?;
+        map.end()
+    }
+}
+
+/// The output being written, row by row.
+enum Rows {
+    Csv(csv::Writer<Vec<u8>>),
+    Json(json::Rows),
+}
+
+impl Rows {
+    fn start(
+        out: &mut dyn Write,
+        format: DataFormat,
+        grid: &Grid,
+        model: &str,
+    ) -> Result<Rows, CliError> {
+        match format {
+            DataFormat::Csv => {
+                let mut w = csv_out::writer(Vec::new());
+                let header = grid.names().iter().map(String::as_str).chain(["model"]);
+                let header = header.chain(Summary::KEYS).chain(["error"]);
+                w.write_record(header).map_err(csv_out::error)?;
+                let mut rows = Rows::Csv(w);
+                rows.flush(out)?;
+                Ok(rows)
+            }
+            DataFormat::Json => Ok(Rows::Json(json::Rows::start(out, "model", &model, "runs")?)),
+        }
+    }
+
+    fn row(
+        &mut self,
+        out: &mut dyn Write,
+        grid: &Grid,
+        job: Job,
+        result: Result<Summary, ArmError>,
+    ) -> Result<(), CliError> {
+        let outcome = outcome(result);
+        match self {
+            Rows::Csv(w) => {
+                let mut record: Vec<String> = grid.values(job.run).into_iter().map(num).collect();
+                record.push(job.variant.name().to_owned());
+                match &outcome {
+                    Ok(m) => {
+                        record.extend(m.metrics().map(|(_, metric)| csv_out::metric_cell(metric)));
+                        record.push(String::new());
+                    }
+                    Err(e) => {
+                        record.extend(Summary::KEYS.map(|_| String::new()));
+                        record.push(e.clone());
+                    }
+                }
+                w.write_record(&record).map_err(csv_out::error)?;
+                self.flush(out)
+            }
+            Rows::Json(rows) => rows.row(out, &JsonRun { grid, job, outcome: &outcome }),
+        }
+    }
+
+    /// Pass the CSV writer's buffered text on to `out`.
+    fn flush(&mut self, out: &mut dyn Write) -> Result<(), CliError> {
+        if let Rows::Csv(w) = self {
+            let full = std::mem::replace(w, csv_out::writer(Vec::new()));
+            let bytes = full
+                .into_inner()
+                .map_err(|e| CliError::Write { path: None, source: e.into_error() })?;
+            out.write_all(&bytes).map_err(|source| CliError::Write { path: None, source })?;
+        }
+        Ok(())
+    }
+
+    fn finish(self, out: &mut dyn Write) -> Result<(), CliError> {
+        match self {
+            Rows::Csv(_) => Ok(()),
+            Rows::Json(rows) => rows.finish(out),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -162,8 +306,15 @@ mod tests {
         let (v, tol) = (ModelVariant::Haeufle2014, Tolerances::default());
         let one_call = hill_core::sweep::sweep_parallel(&all, v, tol, 2);
         assert!(one_call[48].is_err() && one_call[0].is_ok() && one_call[96].is_ok());
+        let jobs = Jobs { grid: &g, variants: &[v] };
         for threads in [1, 2, 3] {
-            assert_eq!(run_all(&g, &base, v, tol, threads).unwrap(), one_call);
+            let mut got = Vec::new();
+            run_all(&jobs, &base, tol, threads, &mut |_, r| {
+                got.push(r);
+                Ok(())
+            })
+            .unwrap();
+            assert_eq!(got, one_call);
         }
     }
 }

@@ -1,125 +1,78 @@
-//! A small JSON writer: [`Json`] values keep their object key order and are rendered
-//! with two-space indentation, containers of scalars on one line, numbers exact
-//! (shortest round-trip digits, [`num`]) and non-finite numbers as `null`.
+//! JSON output with `serde_json`: whole documents indented ([`text`]), and documents of
+//! many rows written row by row ([`Rows`]: `{"model": …, "rows": [` one compact object
+//! per line `]}`), so that a large sweep or evaluation is never one `String`. Numbers are
+//! exact in shortest round-trip form; non-finite numbers are written as `null`.
 
-use super::num;
+use std::io::Write;
 
-/// A JSON value; objects keep their key order.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Json {
-    /// `null`.
-    Null,
-    /// An integer.
-    Int(u64),
-    /// A finite number (written with [`num`]).
-    Num(f64),
-    /// A string.
-    Str(String),
-    /// An array.
-    Arr(Vec<Json>),
-    /// An object.
-    Obj(Vec<(String, Json)>),
+use serde::Serialize;
+
+use crate::error::CliError;
+
+fn error(e: serde_json::Error) -> CliError {
+    CliError::Write { path: None, source: e.into() }
 }
 
-impl Json {
-    /// Convert a summary metric (`null` when missing).
-    pub fn metric(m: hill_core::arm::Metric) -> Json {
-        match m {
-            hill_core::arm::Metric::Real(x) => Json::Num(x),
-            hill_core::arm::Metric::Missing => Json::Null,
-            hill_core::arm::Metric::Count(n) => Json::Int(n),
-        }
-    }
-
-    /// Build an array of numbers.
-    pub fn nums(xs: impl IntoIterator<Item = f64>) -> Json {
-        Json::Arr(xs.into_iter().map(Json::Num).collect())
-    }
-
-    /// Build an array of strings.
-    pub fn strs<S: Into<String>>(xs: impl IntoIterator<Item = S>) -> Json {
-        Json::Arr(xs.into_iter().map(|s| Json::Str(s.into())).collect())
-    }
-
-    /// Return the value indented with two spaces, containers of scalars on one line.
-    pub fn render(&self) -> String {
-        let mut s = String::new();
-        self.write(&mut s, 0);
-        s.push('\n');
-        s
-    }
-
-    fn is_scalar(&self) -> bool {
-        !matches!(self, Json::Arr(_) | Json::Obj(_))
-    }
-
-    fn write(&self, s: &mut String, indent: usize) {
-        match self {
-            Json::Null => s.push_str("null"),
-            Json::Int(i) => s.push_str(&i.to_string()),
-            Json::Num(x) if x.is_finite() => s.push_str(&num(*x)),
-            Json::Num(_) => s.push_str("null"),
-            Json::Str(t) => quote(s, t),
-            Json::Arr(items) => {
-                let one_line = items.iter().all(Json::is_scalar);
-                container(s, indent, ('[', ']'), one_line, items.iter().map(|v| (None, v)));
-            }
-            Json::Obj(fields) => {
-                let one_line = fields.iter().all(|(_, v)| v.is_scalar());
-                let entries = fields.iter().map(|(k, v)| (Some(k.as_str()), v));
-                container(s, indent, ('{', '}'), one_line, entries);
-            }
-        }
-    }
+/// Return `value` as indented JSON with a final newline.
+///
+/// # Errors
+/// [`CliError::Write`] if `value` cannot be serialized.
+pub fn text(value: &impl Serialize) -> Result<String, CliError> {
+    let mut text = serde_json::to_string_pretty(value).map_err(error)?;
+    text.push('\n');
+    Ok(text)
 }
 
-fn container<'a>(
-    s: &mut String,
-    indent: usize,
-    (open, close): (char, char),
-    one_line: bool,
-    entries: impl ExactSizeIterator<Item = (Option<&'a str>, &'a Json)>,
-) {
-    let empty = entries.len() == 0;
-    s.push(open);
-    let pad = " ".repeat(indent + 2);
-    for (i, (key, value)) in entries.enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        if one_line {
-            if i > 0 {
-                s.push(' ');
-            }
-        } else {
-            s.push('\n');
-            s.push_str(&pad);
-        }
-        if let Some(k) = key {
-            quote(s, k);
-            s.push_str(": ");
-        }
-        value.write(s, indent + 2);
-    }
-    if !one_line && !empty {
-        s.push('\n');
-        s.push_str(&" ".repeat(indent));
-    }
-    s.push(close);
+/// An object `{"<key>": <value>, "<array>": [rows…]}` written one row at a time.
+#[derive(Debug)]
+pub struct Rows {
+    rows: usize,
 }
 
-fn quote(s: &mut String, t: &str) {
-    s.push('"');
-    for c in t.chars() {
-        match c {
-            '"' => s.push_str("\\\""),
-            '\\' => s.push_str("\\\\"),
-            '\n' => s.push_str("\\n"),
-            c if (c as u32) < 0x20 => s.push_str(&format!("\\u{:04x}", c as u32)),
-            c => s.push(c),
-        }
+impl Rows {
+    /// Write the start of the object, with one `key: value` field before the array.
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if `out` fails.
+    pub fn start(
+        out: &mut (impl Write + ?Sized),
+        key: &str,
+        value: &impl Serialize,
+        array: &str,
+    ) -> Result<Rows, CliError> {
+        let head = format!(
+            "{{{}: {}, {}: [",
+            serde_json::to_string(key).map_err(error)?,
+            serde_json::to_string(value).map_err(error)?,
+            serde_json::to_string(array).map_err(error)?
+        );
+        out.write_all(head.as_bytes()).map_err(|source| CliError::Write { path: None, source })?;
+        Ok(Rows { rows: 0 })
     }
-    s.push('"');
+
+    /// Write one row (compact, on its own line).
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if `out` fails or `row` cannot be serialized.
+    pub fn row(
+        &mut self,
+        out: &mut (impl Write + ?Sized),
+        row: &impl Serialize,
+    ) -> Result<(), CliError> {
+        let sep: &[u8] = if self.rows == 0 { b"\n  " } else { b",\n  " };
+        self.rows += 1;
+        out.write_all(sep).map_err(|source| CliError::Write { path: None, source })?;
+        serde_json::to_writer(&mut *out, row).map_err(error)
+    }
+
+    /// Write the end of the object.
+    ///
+    /// # Errors
+    /// [`CliError::Write`] if `out` fails.
+    pub fn finish(self, out: &mut (impl Write + ?Sized)) -> Result<(), CliError> {
+        let end: &[u8] = if self.rows == 0 { b"]}\n" } else { b"\n]}\n" };
+        out.write_all(end).map_err(|source| CliError::Write { path: None, source })
+    }
 }
 
 #[cfg(test)]
@@ -127,15 +80,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn json_layout_and_escaping() {
-        let v = Json::Obj(vec![
-            ("a".into(), Json::nums([1.0, 0.5])),
-            ("b".into(), Json::Obj(vec![("c\"".into(), Json::Null)])),
-            ("d".into(), Json::Arr(vec![])),
-        ]);
-        assert_eq!(
-            v.render(),
-            "{\n  \"a\": [1, 0.5],\n  \"b\": {\"c\\\"\": null},\n  \"d\": []\n}\n"
-        );
+    fn rows_make_one_json_document() {
+        let mut out = Vec::new();
+        let mut rows = Rows::start(&mut out, "model", &"previous", "rows").unwrap();
+        rows.row(&mut out, &serde_json::json!({"x": 0.1, "flags": ["a"]})).unwrap();
+        rows.row(&mut out, &serde_json::json!({"x": f64::NAN})).unwrap();
+        rows.finish(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["model"], "previous");
+        assert_eq!(v["rows"][0]["x"], 0.1);
+        assert!(v["rows"][1]["x"].is_null());
+        assert_eq!(text.lines().count(), 4, "{text}");
+        let mut out = Vec::new();
+        Rows::start(&mut out, "model", &"m", "rows").unwrap().finish(&mut out).unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), "{\"model\": \"m\", \"rows\": []}\n");
     }
 }

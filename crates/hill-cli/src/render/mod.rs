@@ -1,6 +1,7 @@
 //! How results are written: exact number formatting ([`num`]), the output destination
 //! ([`emit`]: a file or stdout), and the formats — `table` (aligned text columns),
-//! `csv` (quoting and metric cells), `json` (a small ordered JSON writer) and `svg`
+//! `csv` (the csv crate's writer and metric cells), `json` (serde_json, whole or row by
+//! row) and `svg`
 //! (hand-written line charts). Commands build their rows; these modules only format.
 
 use std::io::Write;
@@ -13,7 +14,7 @@ pub mod json;
 pub mod svg;
 pub mod table;
 
-pub use json::Json;
+pub use json::text as json_text;
 
 /// Format `x` with the shortest digits that parse back to exactly `x`.
 ///

@@ -48,6 +48,22 @@ pub struct Panel {
     pub lines: Vec<Line>,
 }
 
+/// Check that the plot file `path` (of option `option`) ends in `.svg`, the only format
+/// written.
+///
+/// # Errors
+/// [`CliError::Usage`] naming the option, the path and the allowed extension.
+pub fn check_svg_path(option: &str, path: &std::path::Path) -> Result<(), crate::error::CliError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if ext.as_deref() == Some("svg") {
+        return Ok(());
+    }
+    Err(crate::error::CliError::Usage(format!(
+        "{option} {}: the plot is written as SVG, so the file name must end in .svg",
+        path.display()
+    )))
+}
+
 /// Return an SVG document with `panels` in a grid of `columns` columns under `title`.
 pub fn figure(title: &str, panels: &[Panel], columns: usize) -> String {
     let columns = columns.max(1);

@@ -87,6 +87,20 @@ pub enum GridError {
         /// The header's line.
         header_line: usize,
     },
+    /// A CSV grid's `model` field that names no model.
+    UnknownModel {
+        /// The row's line.
+        line: usize,
+        /// The field.
+        value: String,
+    },
+    /// The CSV itself is malformed (e.g. invalid UTF-8).
+    MalformedCsv {
+        /// Where, if known.
+        line: Option<usize>,
+        /// The CSV reader's message (with its line).
+        message: String,
+    },
     /// More than [`MAX_RUNS`] runs.
     TooLarge {
         /// The number of runs.
@@ -104,8 +118,11 @@ impl GridError {
             | GridError::WrongType { line, .. }
             | GridError::FieldCount { line, .. }
             | GridError::NotANumber { line, .. }
+            | GridError::UnknownModel { line, .. }
             | GridError::NoRows { header_line: line } => Some(line),
-            GridError::UnknownParameter { line, .. } | GridError::Duplicate { line, .. } => line,
+            GridError::UnknownParameter { line, .. }
+            | GridError::Duplicate { line, .. }
+            | GridError::MalformedCsv { line, .. } => line,
             GridError::NoParameters | GridError::NoHeader | GridError::TooLarge { .. } => None,
         }
     }
@@ -148,6 +165,14 @@ impl fmt::Display for GridError {
             GridError::NoRows { .. } => {
                 write!(f, "empty sweep: no rows of values after the header")
             }
+            GridError::UnknownModel { value, .. } => {
+                write!(f, "`model` = `{value}` must be haeufle2014 or previous")
+            }
+            GridError::MalformedCsv { line: Some(line), message } => {
+                let m = message.strip_prefix(&format!("line {line}: ")).unwrap_or(message);
+                write!(f, "{m}")
+            }
+            GridError::MalformedCsv { line: None, message } => write!(f, "{message}"),
             GridError::TooLarge { runs } => write!(
                 f,
                 "sweep too large: {runs} runs (at most {MAX_RUNS}); split it into several grids"

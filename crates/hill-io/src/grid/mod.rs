@@ -19,10 +19,10 @@ mod parse;
 
 use std::path::Path;
 
-use hill_core::ArmScenario;
+use hill_core::{ArmScenario, ModelVariant};
 
 pub use error::{GridError, GridFileError, unknown_parameter};
-pub use parse::{parse_grid_csv, parse_grid_toml};
+pub use parse::{MODEL_COLUMN, RESULT_COLUMNS, parse_grid_csv, parse_grid_toml};
 
 /// The most runs one grid may describe.
 pub const MAX_RUNS: usize = 10_000_000;
@@ -34,6 +34,8 @@ pub struct Grid {
     names: Vec<String>,
     /// The values of each run.
     runs: Runs,
+    /// The model of each run (a CSV grid's `model` column), or empty.
+    models: Vec<ModelVariant>,
 }
 
 /// How the runs' values are stored.
@@ -80,6 +82,11 @@ impl Grid {
                 v
             }
         }
+    }
+
+    /// Return the model run `i` names (a CSV grid's `model` column), if the grid has one.
+    pub fn model(&self, i: usize) -> Option<ModelVariant> {
+        self.models.get(i).copied()
     }
 
     /// Return one column per name with the values of every run (run order).

@@ -1,13 +1,15 @@
 //! Parsing the two grid formats: a TOML file of axes (a number or an array of numbers
 //! per key; `[arm]` keys unprefixed, `[flexor]` / `[extensor]` keys or dotted keys
 //! `flexor.F_max` for the muscles) and a CSV file (a header of names, one row per run;
-//! blank lines and `#` comments skipped). Every error names its line.
+//! RFC 4180 through [`CsvTable`], blank lines and `#` comments skipped, an optional
+//! `model` column). Every error names its line.
 
-use hill_core::ArmScenario;
+use hill_core::{ArmScenario, ModelVariant};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
 use super::{Grid, GridError, MAX_RUNS, Runs};
+use crate::table::{CsvError, CsvTable};
 
 /// Check that `name` is a parameter [`ArmScenario::set`] knows.
 fn check_name(name: &str, line: Option<usize>) -> Result<(), GridError> {
@@ -29,55 +31,91 @@ fn check_unique(names: &[String], line: impl Fn(usize) -> Option<usize>) -> Resu
     Ok(())
 }
 
-/// Parse a CSV grid: a header of names, one row of values per run.
+/// The columns of a sweep's own output that a CSV grid passes over (so that the output of
+/// `hill sweep` reads back as a grid): the summary metrics and `error`. A `model` column,
+/// also written by `hill sweep`, is read: it sets the model of its row.
+pub const RESULT_COLUMNS: [&str; 9] = [
+    "t_reach_s",
+    "omega_max_deg_s",
+    "t_omega_max_s",
+    "phi_max_deg",
+    "phi_end_deg",
+    "rhs_evals",
+    "steps_accepted",
+    "steps_rejected",
+    "error",
+];
+
+/// The optional model column of a CSV grid.
+pub const MODEL_COLUMN: &str = "model";
+
+/// Translate a CSV reading error.
+fn csv_error(e: CsvError) -> GridError {
+    let line = e.line().map(|l| l as usize);
+    match e {
+        CsvError::Empty { .. } => GridError::NoHeader,
+        CsvError::EmptyColumn { line, .. } => GridError::EmptyName { line: line as usize },
+        CsvError::DuplicateColumn { line, column } => {
+            let line = Some(line as usize);
+            GridError::Duplicate { line, name: column, first_line: line }
+        }
+        CsvError::FieldCount { line, header_line, expected, found } => GridError::FieldCount {
+            line: line as usize,
+            expected,
+            header_line: header_line as usize,
+            found,
+        },
+        CsvError::NotANumber { line, column, value } => {
+            GridError::NotANumber { line: line as usize, name: column, field: value }
+        }
+        other => GridError::MalformedCsv { line, message: other.to_string() },
+    }
+}
+
+/// Parse a CSV grid: a header of names, one row of values per run (RFC 4180 with the
+/// `csv` crate: quoted fields, CRLF, a byte order mark; blank lines and `#` comments
+/// skipped). Columns of [`RESULT_COLUMNS`] are passed over and a [`MODEL_COLUMN`] sets
+/// each row's model, so that a sweep's CSV output is itself a grid of the same runs.
 ///
 /// # Errors
 /// The [`GridError`] of the first problem: no header, an empty, unknown or repeated
-/// name, a row of another length, a field that is not a number, no rows, too many rows.
+/// name, a row of another length, a field that is not a number, an unknown model, no
+/// rows, too many rows, malformed CSV.
 pub fn parse_grid_csv(text: &str) -> Result<Grid, GridError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let Some((header_line, header)) = lines.next() else {
-        return Err(GridError::NoHeader);
-    };
-    let names: Vec<String> = header.split(',').map(|f| f.trim().to_owned()).collect();
-    for n in &names {
-        if n.is_empty() {
-            return Err(GridError::EmptyName { line: header_line });
+    let mut t = CsvTable::new(text.as_bytes(), "of parameter names").map_err(csv_error)?;
+    let header_line = t.header_line() as usize;
+    let mut names = Vec::new();
+    let mut columns = Vec::new();
+    let mut model = None;
+    for (i, n) in t.header().iter().enumerate() {
+        if n == MODEL_COLUMN {
+            model = Some(i);
+        } else if !RESULT_COLUMNS.contains(&n.as_str()) {
+            check_name(n, Some(header_line))?;
+            names.push(n.clone());
+            columns.push(i);
         }
-        check_name(n, Some(header_line))?;
     }
-    check_unique(&names, |_| Some(header_line))?;
     let mut rows = Vec::new();
-    for (line, text) in lines {
-        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-        if fields.len() != names.len() {
-            let (expected, found) = (names.len(), fields.len());
-            return Err(GridError::FieldCount { line, expected, header_line, found });
+    let mut models = Vec::new();
+    while t.next_record().map_err(csv_error)? {
+        let row = columns.iter().map(|&i| t.number(i)).collect::<Result<Vec<f64>, _>>();
+        rows.push(row.map_err(csv_error)?);
+        if let Some(i) = model {
+            let m = ModelVariant::from_name(t.field(i)).ok_or_else(|| GridError::UnknownModel {
+                line: t.line() as usize,
+                value: t.field(i).to_owned(),
+            })?;
+            models.push(m);
         }
-        let row = names
-            .iter()
-            .zip(&fields)
-            .map(|(n, f)| {
-                f.parse::<f64>().map_err(|_| GridError::NotANumber {
-                    line,
-                    name: n.clone(),
-                    field: (*f).to_owned(),
-                })
-            })
-            .collect::<Result<Vec<f64>, _>>()?;
-        rows.push(row);
+        if rows.len() > MAX_RUNS {
+            return Err(GridError::TooLarge { runs: rows.len() as f64 });
+        }
     }
     if rows.is_empty() {
         return Err(GridError::NoRows { header_line });
     }
-    if rows.len() > MAX_RUNS {
-        return Err(GridError::TooLarge { runs: rows.len() as f64 });
-    }
-    Ok(Grid { names, runs: Runs::Rows(rows) })
+    Ok(Grid { names, runs: Runs::Rows(rows), models })
 }
 
 /// One `name = value(s)` of a TOML grid.
@@ -122,7 +160,7 @@ pub fn parse_grid_toml(text: &str) -> Result<Grid, GridError> {
         let product: f64 = axes.iter().map(|a| a.len() as f64).product();
         return Err(GridError::TooLarge { runs: product });
     }
-    Ok(Grid { names, runs: Runs::Product(axes) })
+    Ok(Grid { names, runs: Runs::Product(axes), models: Vec::new() })
 }
 
 /// Collect the non-table values of `table` with their dotted names (`[arm]` keys unprefixed).
@@ -215,6 +253,20 @@ mod tests {
         .unwrap();
         assert_eq!(g.names, ["extensor.l_SEE0", "flexor.F_max", "t_end", "I", "extensor.F_max"]);
         assert_eq!(g.values(3), [0.1, 2.0, 0.5, 16.0, 4000.0]);
+    }
+
+    #[test]
+    fn csv_grids_are_rfc_4180_and_read_a_sweeps_own_output() {
+        let text = "\u{feff}\"q_flex\",model,t_reach_s,error\r\n# c\r\n0.5,previous,,\"a, \"\"b\"\"\"\r\n\
+                    0.6,haeufle2014,0.2,\r\n";
+        let g = parse_grid_csv(text).unwrap();
+        assert_eq!(g.names(), ["q_flex"]);
+        assert_eq!((g.values(0), g.values(1)), (vec![0.5], vec![0.6]));
+        assert_eq!(g.model(0), Some(ModelVariant::Previous));
+        assert_eq!(g.model(1), Some(ModelVariant::Haeufle2014));
+        let e = err(parse_grid_csv("q_flex,model\n0.5,hill1938\n"));
+        assert_eq!(e, (Some(2), "`model` = `hill1938` must be haeufle2014 or previous".into()));
+        assert_eq!(parse_grid_csv("q_flex\n0.5\n").unwrap().model(0), None);
     }
 
     #[test]
