@@ -5,7 +5,7 @@
 
 use core::fmt;
 
-pub use hill_ode::Allowed;
+pub use hill_ode::{Allowed, Num};
 
 /// Everything that can go wrong in hill-core.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,31 +108,46 @@ impl fmt::Display for HillError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             HillError::InvalidParameter { name, value, allowed } => {
-                write!(f, "invalid parameter {name} = {value}: {allowed}")
+                write!(f, "invalid parameter {name} = {}: {allowed}", Num(value))
             }
             HillError::InvalidInput { name, value, allowed } => {
-                write!(f, "invalid input {name} = {value}: {allowed}")
+                write!(f, "invalid input {name} = {}: {allowed}", Num(value))
             }
             HillError::SingularContraction { l_ce, l_mtc } => write!(
                 f,
-                "singular contraction dynamics at l_CE = {l_ce} m, l_MTC = {l_mtc} m: \
-                 C_2 and C_1 of Eq. 16 both vanish"
+                "singular contraction dynamics at l_CE = {} m, l_MTC = {} m: \
+                 C_2 and C_1 of Eq. 16 both vanish",
+                Num(l_ce),
+                Num(l_mtc)
             ),
             HillError::NonFiniteOutput { name, l_ce, l_mtc, dot_l_mtc, q } => write!(
                 f,
-                "{name} is not finite at l_CE = {l_ce} m, l_MTC = {l_mtc} m, \
-                 dot_l_MTC = {dot_l_mtc} m/s, q = {q}: the state is outside the model's numerical range"
+                "{name} is not finite at l_CE = {} m, l_MTC = {} m, \
+                 dot_l_MTC = {} m/s, q = {}: the state is outside the model's numerical range",
+                Num(l_ce),
+                Num(l_mtc),
+                Num(dot_l_mtc),
+                Num(q)
             ),
             HillError::NoEquilibrium { l_mtc, q, lo, hi, f_lo, f_hi } => write!(
                 f,
-                "no static equilibrium for l_MTC = {l_mtc} m, q = {q}: force imbalance \
-                 {f_lo} N at l_CE = {lo} m and {f_hi} N at l_CE = {hi} m have the same sign \
-                 (slack tendon needs l_MTC > l_SEE0)"
+                "no static equilibrium for l_MTC = {} m, q = {}: force imbalance \
+                 {} N at l_CE = {} m and {} N at l_CE = {} m have the same sign \
+                 (slack tendon needs l_MTC > l_SEE0)",
+                Num(l_mtc),
+                Num(q),
+                Num(f_lo),
+                Num(lo),
+                Num(f_hi),
+                Num(hi)
             ),
             HillError::EquilibriumNotConverged { l_mtc, q, iterations, width } => write!(
                 f,
-                "static equilibrium for l_MTC = {l_mtc} m, q = {q} did not converge in \
-                 {iterations} iterations (bracket width {width} m)"
+                "static equilibrium for l_MTC = {} m, q = {} did not converge in \
+                 {iterations} iterations (bracket width {} m)",
+                Num(l_mtc),
+                Num(q),
+                Num(width)
             ),
         }
     }

@@ -77,9 +77,7 @@ pub(crate) fn number(x: f64) -> String {
     if x.is_infinite() {
         return if x > 0.0 { "inf" } else { "-inf" }.into();
     }
-    let abs = x.abs();
-    let mut s =
-        if abs != 0.0 && !(1e-5..1e16).contains(&abs) { format!("{x:e}") } else { format!("{x}") };
+    let mut s = hill_core::Num(x).to_string();
     if !s.contains(['.', 'e']) {
         s.push_str(".0");
     }

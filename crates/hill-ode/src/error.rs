@@ -5,6 +5,8 @@
 
 use core::fmt;
 
+use crate::number::Num;
+
 /// The values a quantity may take, as printed in error messages.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -27,11 +29,13 @@ impl fmt::Display for Allowed {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Allowed::Finite => write!(f, "must be finite"),
-            Allowed::Above(b) => write!(f, "must be finite and > {b}"),
-            Allowed::AtLeast(b) => write!(f, "must be finite and >= {b}"),
-            Allowed::Below(b) => write!(f, "must be finite and < {b}"),
-            Allowed::Closed(lo, hi) => write!(f, "must be in [{lo}, {hi}]"),
-            Allowed::BelowQuantity(name, v) => write!(f, "must be finite and < {name} = {v}"),
+            Allowed::Above(b) => write!(f, "must be finite and > {}", Num(b)),
+            Allowed::AtLeast(b) => write!(f, "must be finite and >= {}", Num(b)),
+            Allowed::Below(b) => write!(f, "must be finite and < {}", Num(b)),
+            Allowed::Closed(lo, hi) => write!(f, "must be in [{}, {}]", Num(lo), Num(hi)),
+            Allowed::BelowQuantity(name, v) => {
+                write!(f, "must be finite and < {name} = {}", Num(v))
+            }
         }
     }
 }
@@ -144,28 +148,33 @@ impl<E: fmt::Display> fmt::Display for SolveError<E> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SolveError::InvalidOption { name, value, allowed } => {
-                write!(f, "invalid integrator option {name} = {value}: {allowed}")
+                write!(f, "invalid integrator option {name} = {}: {allowed}", Num(*value))
             }
             SolveError::InvalidTime { name, value, allowed } => {
-                write!(f, "invalid time {name} = {value}: {allowed}")
+                write!(f, "invalid time {name} = {}: {allowed}", Num(*value))
             }
             SolveError::StepSizeUnderflow { t, h } => {
-                write!(f, "step size underflow at t = {t}: h = {h} is below 16 eps |t|")
+                write!(
+                    f,
+                    "step size underflow at t = {}: h = {} is below 16 eps |t|",
+                    Num(*t),
+                    Num(*h)
+                )
             }
             SolveError::StepBudgetExhausted { t, max_steps } => {
-                write!(f, "step budget of {max_steps} attempts exhausted at t = {t}")
+                write!(f, "step budget of {max_steps} attempts exhausted at t = {}", Num(*t))
             }
             SolveError::NonFiniteState { t, component } => {
-                write!(f, "non-finite state component y[{component}] at t = {t}")
+                write!(f, "non-finite state component y[{component}] at t = {}", Num(*t))
             }
             SolveError::NonFiniteDerivative { t, component } => {
-                write!(f, "non-finite derivative component dy[{component}] at t = {t}")
+                write!(f, "non-finite derivative component dy[{component}] at t = {}", Num(*t))
             }
             SolveError::NonFiniteEvent { t, index } => {
-                write!(f, "non-finite value of event function {index} at t = {t}")
+                write!(f, "non-finite value of event function {index} at t = {}", Num(*t))
             }
             SolveError::System { t, error } => {
-                write!(f, "right-hand side failed at t = {t}: {error}")
+                write!(f, "right-hand side failed at t = {}: {error}", Num(*t))
             }
         }
     }
@@ -195,7 +204,7 @@ pub struct InvalidTolerance {
 impl fmt::Display for InvalidTolerance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let InvalidTolerance { name, value, allowed } = self;
-        write!(f, "invalid parameter {name} = {value}: {allowed}")
+        write!(f, "invalid parameter {name} = {}: {allowed}", Num(*value))
     }
 }
 

@@ -70,7 +70,9 @@ fn grid(dt: f64, t_end: f64) -> Result<Vec<f64>, CliError> {
     let n = t_end / dt;
     if !(dt > 0.0 && dt.is_finite() && n.is_finite() && n <= MAX_GRID) {
         return Err(CliError::Usage(format!(
-            "--dt {dt}: must be > 0 and give at most {MAX_GRID} samples up to t_end = {t_end} s"
+            "--dt {}: must be > 0 and give at most {MAX_GRID} samples up to t_end = {} s",
+            num(dt),
+            num(t_end)
         )));
     }
     let last = (n * (1.0 + 1e-12)).floor() as u64;

@@ -130,7 +130,7 @@ impl Ctx<'_> {
         };
         for c in &t.columns {
             for (x, y) in t.x.iter().zip(&c.values) {
-                finite(|| format!("{} at {} = {x}", c.name, t.x_name), *y)?;
+                finite(|| format!("{} at {} = {}", c.name, t.x_name, num(*x)), *y)?;
             }
         }
         Ok(t)

@@ -20,12 +20,7 @@ pub use json::text as json_text;
 ///
 /// Plain decimals for `1e-5 ≤ |x| < 1e16` (and 0), scientific notation otherwise.
 pub fn num(x: f64) -> String {
-    let abs = x.abs();
-    if abs == 0.0 || (1e-5..1e16).contains(&abs) || !x.is_finite() {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+    hill_core::Num(x).to_string()
 }
 
 /// Write `text` to the file `path`, or to `out` when there is none.

@@ -110,9 +110,11 @@ impl core::fmt::Display for ArmError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             ArmError::Setup(e) => write!(f, "{e}"),
-            ArmError::Model { t, error } => write!(f, "muscle model failed at t = {t} s: {error}"),
+            ArmError::Model { t, error } => {
+                write!(f, "muscle model failed at t = {} s: {error}", crate::error::Num(*t))
+            }
             ArmError::Integration { t, reason } => {
-                write!(f, "integration failed at t = {t} s: {reason}")
+                write!(f, "integration failed at t = {} s: {reason}", crate::error::Num(*t))
             }
         }
     }
