@@ -215,6 +215,8 @@ struct Lines<R> {
     last: Option<u8>,
     /// The final LF was added (or was not needed).
     finished: bool,
+    /// Bytes passed on.
+    total: u64,
 }
 
 impl<R: Read> Read for Lines<R> {
@@ -230,6 +232,7 @@ impl<R: Read> Read for Lines<R> {
                     return Ok(0);
                 }
                 self.finished = true;
+                self.total += 1;
                 buf[0] = b'\n';
                 return Ok(1);
             }
@@ -245,6 +248,7 @@ impl<R: Read> Read for Lines<R> {
             }
             if out > 0 {
                 self.last = Some(buf[out - 1]);
+                self.total += out as u64;
                 return Ok(out);
             }
         }
@@ -270,7 +274,7 @@ impl<R: Read> CsvTable<R> {
     /// [`CsvError::Empty`] if there is no header, [`CsvError::EmptyColumn`] and
     /// [`CsvError::DuplicateColumn`] for bad names, read and syntax errors.
     pub fn new(input: R, expected: &str) -> Result<Self, CsvError> {
-        let lines = Lines { inner: input, after_cr: false, last: None, finished: false };
+        let lines = Lines { inner: input, after_cr: false, last: None, finished: false, total: 0 };
         let reader = ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
@@ -303,7 +307,13 @@ impl<R: Read> CsvTable<R> {
             }
             let inner_breaks =
                 self.record.iter().map(|f| f.matches('\n').count() as u64).sum::<u64>();
-            self.line = self.reader.position().line().saturating_sub(1 + inner_breaks);
+            // A quoted field still open at the end of the input took in the final LF, which
+            // then ends no line of its own.
+            let lines = self.reader.get_ref();
+            let at_end = lines.finished && self.reader.position().byte() == lines.total;
+            let open = at_end && self.record.iter().last().is_some_and(|f| f.ends_with('\n'));
+            let end = if open { 0 } else { 1 };
+            self.line = self.reader.position().line().saturating_sub(end + inner_breaks).max(1);
             self.record.trim();
             let blank = self.record.len() == 1 && self.record[0].is_empty();
             if !blank {

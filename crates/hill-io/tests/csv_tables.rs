@@ -117,3 +117,12 @@ fn input_is_streamed_record_by_record() {
         assert_eq!(s.line, k + 2);
     }
 }
+
+#[test]
+fn a_quoted_field_left_open_at_the_end_keeps_its_line() {
+    let mut t = CsvTable::new("x\n\"open\nfield".as_bytes(), "x").unwrap();
+    assert!(t.next_record().unwrap());
+    assert_eq!(t.line(), 2);
+    let t = CsvTable::new("# c\n\"a\nb".as_bytes(), "x").unwrap();
+    assert_eq!(t.header_line(), 2);
+}

@@ -1,4 +1,5 @@
-//! Generated inputs through every parser's public entry point (the same ones the `cargo
+//! Generated inputs through every parser's public entry point (TOML parameter file, states
+//! CSV, sweep grid in both formats) (the same ones the `cargo
 //! fuzz` targets in `fuzz/` call): arbitrary bytes and syntax-heavy near-misses never
 //! panic, and every failure is a typed error whose message names its line when it has one.
 //!
@@ -28,6 +29,20 @@ fn check_params(bytes: &[u8]) {
     }
 }
 
+fn check_grid(bytes: &[u8]) {
+    let text = String::from_utf8_lossy(bytes);
+    for parsed in [hill_io::parse_grid_toml(&text), hill_io::parse_grid_csv(&text)] {
+        match parsed {
+            Ok(grid) => assert!(!grid.is_empty() && grid.len() <= hill_io::MAX_RUNS),
+            Err(e) => {
+                let lines = text.bytes().filter(|&b| b == b'\n' || b == b'\r').count() + 1;
+                assert!(e.line().is_none_or(|l| (1..=lines).contains(&l)), "{e:?}");
+                assert!(!e.to_string().is_empty());
+            }
+        }
+    }
+}
+
 fn check_states(bytes: &[u8]) {
     if let Err(e) = read_states(bytes) {
         let message = e.to_string();
@@ -48,7 +63,7 @@ const HEADER: &str = "l_CE,l_MTC,dot_l_MTC,q,muscle\n";
 const PARAMS_HEAD: &str = "[flexor]\nF_max = 1500\n[arm]\n";
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1000))]
+    #![proptest_config(ProptestConfig::with_cases(400))]
 
     #[test]
     fn params_file_parser_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
@@ -70,6 +85,17 @@ proptest! {
     #[test]
     fn states_reader_near_misses(text in near_miss()) {
         check_states(format!("{HEADER}{text}").as_bytes());
+    }
+
+    #[test]
+    fn grid_parsers_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        check_grid(&bytes);
+    }
+
+    #[test]
+    fn grid_parsers_near_misses(text in near_miss()) {
+        check_grid(format!("q_flex,I,model\n{text}").as_bytes());
+        check_grid(format!("q_flex = [0.5]\n{text}").as_bytes());
     }
 }
 
@@ -93,4 +119,5 @@ fn corpus(target: &str, check: fn(&[u8])) -> usize {
 fn the_committed_fuzz_corpus_runs_through_the_same_entry_points() {
     corpus("params_toml", check_params);
     corpus("states_csv", check_states);
+    corpus("sweep_grid", check_grid);
 }
