@@ -40,7 +40,7 @@ mod table;
 
 pub use error::ParamsFileError;
 pub use grid::{
-    Grid, GridError, GridFileError, MAX_RUNS, MODEL_COLUMN, RESULT_COLUMNS, load_grid,
+    Grid, GridError, GridFileError, MAX_RUNS, MODEL_COLUMN, is_result_column, load_grid,
     parse_grid_csv, parse_grid_toml, unknown_parameter,
 };
 pub use keys::{ARM_KEYS, MUSCLE_KEYS, SECTIONS, closest};

@@ -22,7 +22,7 @@ use std::path::Path;
 use hill_core::{ArmScenario, ModelVariant};
 
 pub use error::{GridError, GridFileError, unknown_parameter};
-pub use parse::{MODEL_COLUMN, RESULT_COLUMNS, parse_grid_csv, parse_grid_toml};
+pub use parse::{MODEL_COLUMN, is_result_column, parse_grid_csv, parse_grid_toml};
 
 /// The most runs one grid may describe.
 pub const MAX_RUNS: usize = 10_000_000;

@@ -4,6 +4,7 @@
 //! RFC 4180 through [`CsvTable`], blank lines and `#` comments skipped, an optional
 //! `model` column). Every error names its line.
 
+use hill_core::arm::Summary;
 use hill_core::{ArmScenario, ModelVariant};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
@@ -31,20 +32,13 @@ fn check_unique(names: &[String], line: impl Fn(usize) -> Option<usize>) -> Resu
     Ok(())
 }
 
-/// The columns of a sweep's own output that a CSV grid passes over (so that the output of
-/// `hill sweep` reads back as a grid): the summary metrics and `error`. A `model` column,
-/// also written by `hill sweep`, is read: it sets the model of its row.
-pub const RESULT_COLUMNS: [&str; 9] = [
-    "t_reach_s",
-    "omega_max_deg_s",
-    "t_omega_max_s",
-    "phi_max_deg",
-    "phi_end_deg",
-    "rhs_evals",
-    "steps_accepted",
-    "steps_rejected",
-    "error",
-];
+/// Return whether `name` is a column of a sweep's own output that a CSV grid passes over
+/// (so that the output of `hill sweep` reads back as a grid): a summary metric
+/// ([`Summary::KEYS`]) or `error`. A `model` column, also written by `hill sweep`, is
+/// read: it sets the model of its row.
+pub fn is_result_column(name: &str) -> bool {
+    name == "error" || Summary::KEYS.contains(&name)
+}
 
 /// The optional model column of a CSV grid.
 pub const MODEL_COLUMN: &str = "model";
@@ -74,7 +68,7 @@ fn csv_error(e: CsvError) -> GridError {
 
 /// Parse a CSV grid: a header of names, one row of values per run (RFC 4180 with the
 /// `csv` crate: quoted fields, CRLF, a byte order mark; blank lines and `#` comments
-/// skipped). Columns of [`RESULT_COLUMNS`] are passed over and a [`MODEL_COLUMN`] sets
+/// skipped). Result columns ([`is_result_column`]) are passed over and a [`MODEL_COLUMN`] sets
 /// each row's model, so that a sweep's CSV output is itself a grid of the same runs.
 ///
 /// # Errors
@@ -90,7 +84,7 @@ pub fn parse_grid_csv(text: &str) -> Result<Grid, GridError> {
     for (i, n) in t.header().iter().enumerate() {
         if n == MODEL_COLUMN {
             model = Some(i);
-        } else if !RESULT_COLUMNS.contains(&n.as_str()) {
+        } else if !is_result_column(n) {
             check_name(n, Some(header_line))?;
             names.push(n.clone());
             columns.push(i);
