@@ -65,11 +65,9 @@ const ISOMETRIC: &str = "0.0840122266,0.264,0,0.5";
 
 #[test]
 fn eval_reads_rfc_4180_quoting_crlf_a_bom_and_comments() {
-    let input = format!(
-        "\u{feff}# measured\r\n\"l_CE\",\"l_MTC\",dot_l_MTC,\"q\",muscle\r\n\r\n\
-         \"0.0840122266\",0.264,\"0\",0.5,\"flexor\"\r\n# done\r\n"
-    );
-    let out = ok(&["eval"], Some(&input));
+    let input = "\u{feff}# measured\r\n\"l_CE\",\"l_MTC\",dot_l_MTC,\"q\",muscle\r\n\r\n\
+                 \"0.0840122266\",0.264,\"0\",0.5,\"flexor\"\r\n# done\r\n";
+    let out = ok(&["eval"], Some(input));
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 2, "{out}");
     assert!(lines[0].starts_with("l_CE,l_MTC,dot_l_MTC,q,muscle,F_MTC,"), "{out}");

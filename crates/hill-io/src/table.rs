@@ -311,7 +311,7 @@ impl<R: Read> CsvTable<R> {
             // then ends no line of its own.
             let lines = self.reader.get_ref();
             let at_end = lines.finished && self.reader.position().byte() == lines.total;
-            let open = at_end && self.record.iter().last().is_some_and(|f| f.ends_with('\n'));
+            let open = at_end && self.record.iter().next_back().is_some_and(|f| f.ends_with('\n'));
             let end = if open { 0 } else { 1 };
             self.line = self.reader.position().line().saturating_sub(end + inner_breaks).max(1);
             self.record.trim();

@@ -90,7 +90,7 @@ struct Sink<'w> {
 
 /// The row format with its buffer.
 enum Format {
-    Csv(csv::Writer<Vec<u8>>),
+    Csv(Box<csv::Writer<Vec<u8>>>),
     Json { buf: Vec<u8>, rows: usize },
 }
 
@@ -116,7 +116,7 @@ impl<'w> Sink<'w> {
             DataFormat::Csv => {
                 let mut w = csv_out::writer(Vec::new());
                 w.write_record(header.iter().chain(&OUTPUTS)).map_err(csv_out::error)?;
-                Format::Csv(w)
+                Format::Csv(Box::new(w))
             }
             DataFormat::Json => {
                 let model = serde_json::to_string(variant.name()).unwrap_or_default();
@@ -158,7 +158,7 @@ impl<'w> Sink<'w> {
     fn take(&mut self) -> Result<Vec<u8>, CliError> {
         match &mut self.format {
             Format::Csv(w) => {
-                let full = std::mem::replace(w, csv_out::writer(Vec::new()));
+                let full = std::mem::replace(&mut **w, csv_out::writer(Vec::new()));
                 full.into_inner().map_err(|e| write_error(None, e.into_error()))
             }
             Format::Json { buf, .. } => Ok(std::mem::take(buf)),
@@ -350,7 +350,7 @@ mod tests {
         let (out, r) = eval(&text, 2);
         assert_eq!(csv_line(r.unwrap_err()), unparsable + 2);
         assert_eq!(out.lines().count(), 1 + 2 * CHUNK, "header and two chunks");
-        let (out, r) = eval(&format!("l_CE,l_MTC,dot_l_MTC,q\n0.09,0.28,0,0.5\n0.09,x,0,0.5\n"), 1);
+        let (out, r) = eval("l_CE,l_MTC,dot_l_MTC,q\n0.09,0.28,0,0.5\n0.09,x,0,0.5\n", 1);
         assert!(r.is_err() && out.is_empty(), "one chunk: all or nothing");
         lines[unparsable] = "0.09,0.28,0,0.5".into();
         let text = format!("{header}{}\n", lines.join("\n"));

@@ -214,7 +214,7 @@ impl Serialize for JsonRun<'_> {
 
 /// The output being written, row by row.
 enum Rows {
-    Csv(csv::Writer<Vec<u8>>),
+    Csv(Box<csv::Writer<Vec<u8>>>),
     Json(json::Rows),
 }
 
@@ -231,7 +231,7 @@ impl Rows {
                 let header = grid.names().iter().map(String::as_str).chain(["model"]);
                 let header = header.chain(Summary::KEYS).chain(["error"]);
                 w.write_record(header).map_err(csv_out::error)?;
-                let mut rows = Rows::Csv(w);
+                let mut rows = Rows::Csv(Box::new(w));
                 rows.flush(out)?;
                 Ok(rows)
             }
@@ -271,7 +271,7 @@ impl Rows {
     /// Pass the CSV writer's buffered text on to `out`.
     fn flush(&mut self, out: &mut dyn Write) -> Result<(), CliError> {
         if let Rows::Csv(w) = self {
-            let full = std::mem::replace(w, csv_out::writer(Vec::new()));
+            let full = std::mem::replace(&mut **w, csv_out::writer(Vec::new()));
             let bytes = full
                 .into_inner()
                 .map_err(|e| CliError::Write { path: None, source: e.into_error() })?;
