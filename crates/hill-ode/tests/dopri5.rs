@@ -515,7 +515,11 @@ fn step_size_underflow_near_a_singularity() {
     assert!(h < 16.0 * f64::EPSILON * t.abs() || t + h == t);
     assert_eq!(err.t(), Some(t));
     assert!(
-        err.to_string().starts_with(&format!("step size underflow at t = {t}: h = {h}")),
+        err.to_string().starts_with(&format!(
+            "step size underflow at t = {}: h = {}",
+            hill_ode::Num(t),
+            hill_ode::Num(h)
+        )),
         "{err}"
     );
 }
@@ -617,7 +621,7 @@ fn invalid_options_are_rejected_with_messages() {
     let cases: [(Options<2>, &str); 8] = [
         (
             Options { rtol: Tolerance::scalar(-1e-6), ..base },
-            "invalid integrator option rtol = -0.000001: must be finite and >= 0",
+            "invalid integrator option rtol = -1e-6: must be finite and >= 0",
         ),
         (
             Options { atol: Tolerance::scalar(f64::NAN), ..base },
