@@ -28,7 +28,7 @@ pub const OUTPUTS: [&str; 9] =
     ["F_MTC", "dot_l_CE", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE", "branch", "flags"];
 
 /// States evaluated per batch call (the memory bound of a run).
-const CHUNK: usize = 1 << 14;
+pub const CHUNK: usize = 1 << 14;
 
 /// Run `hill eval`.
 ///

@@ -52,7 +52,8 @@ pub struct Panel {
 /// written.
 ///
 /// # Errors
-/// [`CliError::Usage`] naming the option, the path and the allowed extension.
+/// [`CliError::Usage`](crate::error::CliError::Usage) naming the option, the path and the
+/// allowed extension.
 pub fn check_svg_path(option: &str, path: &std::path::Path) -> Result<(), crate::error::CliError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if ext.as_deref() == Some("svg") {
