@@ -17,7 +17,8 @@ SUMMARY_KEYS = {
     "model", "t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg",
     "rhs_evals", "steps_accepted", "steps_rejected", "stage_retries", "flexor_flags", "extensor_flags",
 }  # fmt: skip
-REFERENCE = Path(__file__).resolve().parents[2] / "tests" / "scipy_reference" / "arm.csv"
+REPO = Path(__file__).resolve().parents[2]
+REFERENCE = REPO / "crates" / "hill-core" / "tests" / "data" / "scipy_reference" / "arm.csv"
 DEG = 180.0 / np.pi
 
 
@@ -48,7 +49,7 @@ def test_result_layout(run: hill.ArmResult) -> None:
 
 
 def scipy_reference() -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
-    """tests/scipy_reference/arm.csv: SciPy's RK45 (rtol 1e-10) on an independent model."""
+    """The arm reference (REFERENCE): SciPy's RK45 (rtol 1e-10) on an independent model."""
     out: dict[str, list[list[float]]] = {}
     summaries: dict[str, np.ndarray] = {}
     for line in REFERENCE.read_text().splitlines():

@@ -1,4 +1,4 @@
-//! The elbow-arm runs pinned to SciPy: `tests/scipy_reference/arm.csv` holds the arm of
+//! The elbow-arm runs pinned to SciPy: `tests/data/scipy_reference/arm.csv` holds the arm of
 //! arm-scenario.md integrated by `solve_ivp(RK45, rtol = 1e-10, atol = 1e-12)` on an
 //! independent Python implementation of model.md (`arm_model.py`, itself checked against
 //! the golden rows). Both the states at fixed times and the summary metrics must agree.
@@ -10,7 +10,7 @@ use hill_core::{ArmScenario, ModelVariant, Summary, Tolerances};
 type Reference = (ModelVariant, Vec<(f64, [f64; 4])>, [f64; 5]);
 
 fn reference() -> Vec<Reference> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/scipy_reference/arm.csv");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/scipy_reference/arm.csv");
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let mut out: Vec<Reference> = Vec::new();
     for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {

@@ -1,6 +1,7 @@
 //! Files of the hill model, shared by the `hill` command line and the Python bindings:
-//! parameter files (the TOML format read by `hill --params`; below) and sweep grids
-//! (`hill sweep --grid`, `hill.sweep_arm(path)`: [`load_grid`], [`Grid`]).
+//! parameter files (the TOML format read by `hill --params`; below), sweep grids
+//! (`hill sweep --grid`, `hill.sweep_arm(path)`: [`load_grid`], [`Grid`]) and the CSV
+//! tables of states (`hill eval`: [`StatesReader`], on [`CsvTable`]).
 //!
 //! A file has up to three sections, each optional, each key optional; a missing key
 //! keeps the value of the scenario the file is applied to:
@@ -36,13 +37,17 @@ mod keys;
 mod parse;
 mod render;
 pub mod signals;
+mod states;
+mod table;
 
 pub use driven::{DrivenParamsFile, load_driven_params, parse_driven_params};
 pub use error::ParamsFileError;
 pub use grid::{
-    Grid, GridError, GridFileError, MAX_RUNS, load_grid, parse_grid_csv, parse_grid_toml,
-    unknown_parameter,
+    Grid, GridError, GridFileError, MAX_RUNS, MODEL_COLUMN, is_result_column, load_grid,
+    parse_grid_csv, parse_grid_toml, unknown_parameter,
 };
 pub use keys::{ARM_KEYS, ENERGY_KEYS, MUSCLE_KEYS, SECTIONS, closest};
 pub use parse::{load_params, parse_params};
 pub use render::{render_muscle, render_params};
+pub use states::{MUSCLE, MUSCLE_NAMES, STATE_COLUMNS, State, StatesReader};
+pub use table::{CsvError, CsvTable, unknown_column};

@@ -2,7 +2,7 @@
 //! events, SciPy agreement, failure paths, step-wise API and work statistics.
 //!
 //! Expected values come from analytic solutions or from SciPy's `solve_ivp(RK45)`
-//! (`tests/scipy_reference/`), never from this integrator's own output.
+//! (`tests/data/scipy_reference/`), never from this integrator's own output.
 
 use core::convert::Infallible;
 use core::f64::consts::{FRAC_PI_2, PI};
@@ -423,9 +423,9 @@ fn events_after_a_terminal_event_in_the_same_step_are_not_reported() {
 
 // ---------------------------------------------------------------- SciPy agreement
 
-/// Read `tests/scipy_reference/<name>.csv` as rows `(t, y0, y1)`.
+/// Read `tests/data/scipy_reference/<name>.csv` as rows `(t, y0, y1)`.
 fn scipy_reference(name: &str) -> Vec<(f64, V2)> {
-    let path = format!("{}/../../tests/scipy_reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/tests/data/scipy_reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     text.lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with('t'))
@@ -517,7 +517,11 @@ fn step_size_underflow_near_a_singularity() {
     assert!(h < 16.0 * f64::EPSILON * t.abs() || t + h == t);
     assert_eq!(err.t(), Some(t));
     assert!(
-        err.to_string().starts_with(&format!("step size underflow at t = {t}: h = {h}")),
+        err.to_string().starts_with(&format!(
+            "step size underflow at t = {}: h = {}",
+            hill_ode::Num(t),
+            hill_ode::Num(h)
+        )),
         "{err}"
     );
 }
@@ -619,7 +623,7 @@ fn invalid_options_are_rejected_with_messages() {
     let cases: [(Options<2>, &str); 8] = [
         (
             Options { rtol: Tolerance::scalar(-1e-6), ..base },
-            "invalid integrator option rtol = -0.000001: must be finite and >= 0",
+            "invalid integrator option rtol = -1e-6: must be finite and >= 0",
         ),
         (
             Options { atol: Tolerance::scalar(f64::NAN), ..base },

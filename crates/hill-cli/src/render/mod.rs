@@ -1,6 +1,7 @@
 //! How results are written: exact number formatting ([`num`]), the output destination
 //! ([`emit`]: a file or stdout), and the formats — `table` (aligned text columns),
-//! `csv` (quoting and metric cells), `json` (a small ordered JSON writer) and `svg`
+//! `csv` (the csv crate's writer and metric cells), `json` (serde_json, whole or row by
+//! row) and `svg`
 //! (hand-written line charts). Commands build their rows; these modules only format.
 
 use std::io::Write;
@@ -13,18 +14,13 @@ pub mod json;
 pub mod svg;
 pub mod table;
 
-pub use json::Json;
+pub use json::{Json, text as json_text};
 
 /// Format `x` with the shortest digits that parse back to exactly `x`.
 ///
 /// Plain decimals for `1e-5 ≤ |x| < 1e16` (and 0), scientific notation otherwise.
 pub fn num(x: f64) -> String {
-    let abs = x.abs();
-    if abs == 0.0 || (1e-5..1e16).contains(&abs) || !x.is_finite() {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+    hill_core::Num(x).to_string()
 }
 
 /// Write `text` to the file `path`, or to `out` when there is none.

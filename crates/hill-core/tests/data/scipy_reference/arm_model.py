@@ -4,7 +4,7 @@ An independent implementation of shared/reference/model.md ("Evaluation order",
 steps 1-10, and the derived constants) and arm-scenario.md (Eq. 20, the path
 polynomials, the initial static equilibrium), in plain Python floats. It shares
 no code with hill: `make_reference.py` checks it against the authors' golden
-rows (tests/data/golden/mtc_reference.csv) before it integrates the arm with
+rows (crates/hill-core/tests/data/golden/mtc_reference.csv) before it integrates the arm with
 SciPy's ``solve_ivp``, and the Rust tests in crates/hill-core/tests/arm_scipy.rs
 compare hill's arm runs with the values it writes.
 """

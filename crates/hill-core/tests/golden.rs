@@ -1,10 +1,11 @@
-//! Conformance with the authors' own code: every row of `tests/data/golden/`.
+//! Conformance with the authors' own code: every row of `tests/data/golden/` (in this crate,
+//! so that the published package carries the test and its data).
 
 use hill_core::batch::{self, Columns, Inputs, Level};
 use hill_core::{Flags, ModelVariant, MtcInput, Muscle, MuscleParams};
 
 fn golden(name: &str) -> Vec<Vec<f64>> {
-    let path = format!("{}/../../tests/data/golden/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/tests/data/golden/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     text.lines().skip(1).map(|line| line.split(',').map(|v| v.parse().unwrap()).collect()).collect()
 }
@@ -59,6 +60,16 @@ fn every_mtc_row_matches_the_authors_code() {
     println!("worst relative deviation over 2000 rows: {worst:e}");
     println!("rows flagged negative_force: {}, see_slack: {}", flagged[0], flagged[1]);
     assert!(flagged[0] > 0 && flagged[1] > 0, "the golden domain has both kinds of rows");
+    // The repository's README states this figure (to two digits); the published crate has
+    // no README of the workspace, and skips the check.
+    let readme = format!("{}/../../README.md", env!("CARGO_MANIFEST_DIR"));
+    if let Ok(text) = std::fs::read_to_string(&readme) {
+        let figure = format!(
+            "worst relative deviation over all 2000 states and seven outputs is {worst:.1e}"
+        );
+        let stated = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(stated.contains(&figure), "README.md must say: {figure}");
+    }
 }
 
 /// The same rows through the batch path (one table of both muscles), at every dispatch
@@ -91,7 +102,14 @@ fn every_mtc_row_matches_through_the_batch_path_at_every_level() {
             let input = MtcInput { l_ce: r[1], l_mtc: r[2], dot_l_mtc: r[3], q: r[4] };
             let scalar = table[which[i] as usize].evaluate(ModelVariant::Haeufle2014, &input);
             let want = scalar.unwrap().flags;
-            assert_eq!(o.flags, want, "{} row {i}: flags {} vs scalar {}", level.name(), o.flags, want);
+            assert_eq!(
+                o.flags,
+                want,
+                "{} row {i}: flags {} vs scalar {}",
+                level.name(),
+                o.flags,
+                want
+            );
             let got = [o.f_mtc, o.dot_l_ce, o.f_see, o.f_pee, o.f_isom, o.f_ce, o.f_sde];
             for (k, (&g, &w)) in got.iter().zip(&r[5..]).enumerate() {
                 let e = rel_err(g, w, if k == 1 { 1e-12 } else { 1e-9 });
