@@ -9,7 +9,7 @@
 //! a longer one keeps the chunks before a bad row. The output repeats the input columns
 //! and adds the output columns ([`OUTPUTS`], or those `--outputs` names, in its order,
 //! computed alone through [`batch::evaluate_selected_each_parallel`]) and with
-//! `--jacobian` the partial derivatives ([`jacobian`]); since all those columns are passed
+//! `--jacobian` the partial derivatives (`eval/jacobian.rs`); since all those columns are passed
 //! over when read, an output file reads back through `hill eval` unchanged.
 
 use std::fs::File;
