@@ -64,6 +64,8 @@ pub mod error;
 #[cfg(feature = "parallel")]
 mod parallel;
 pub mod params;
+#[cfg(feature = "serde")]
+mod serialization;
 #[cfg(feature = "alloc")]
 pub mod sweep;
 
@@ -78,7 +80,7 @@ pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
 pub use elements::{
     force_length, force_velocity, parallel_elastic, serial_damping, serial_elastic,
 };
-pub use error::{Allowed, HillError};
+pub use error::{Allowed, HillError, Num};
 pub use params::{Muscle, MuscleParams};
 
 /// The README's Rust example, compiled and run as a doctest.

@@ -7,7 +7,11 @@ use crate::dopri5::SolveError;
 use crate::error::HillError;
 
 /// The summary of one run (arm-scenario.md "What a run reports").
+///
+/// With the `serde` feature it serializes with its field names (the [`Summary::KEYS`],
+/// `model` as its name, a never-reached `t_reach_s` as `null`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Summary {
     /// Model variant simulated.
     pub model: ModelVariant,
@@ -129,9 +133,11 @@ impl core::fmt::Display for ArmError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             ArmError::Setup(e) => write!(f, "{e}"),
-            ArmError::Model { t, error } => write!(f, "muscle model failed at t = {t} s: {error}"),
+            ArmError::Model { t, error } => {
+                write!(f, "muscle model failed at t = {} s: {error}", crate::error::Num(*t))
+            }
             ArmError::Integration { t, reason } => {
-                write!(f, "integration failed at t = {t} s: {reason}")
+                write!(f, "integration failed at t = {} s: {reason}", crate::error::Num(*t))
             }
         }
     }

@@ -2,7 +2,7 @@
 //! Eq. 19, a vanishing `C_2` of Eq. 17, …), as a bit set with names for display.
 
 /// Implement the bit-set methods (`bits`, `from_bits_truncate`, `contains`, `is_empty`,
-/// `names`), `|`, `|=` and `Display` (names joined by `|`) for a `struct T(u8)` with a
+/// `from_name`, `names`), `|`, `|=` and `Display` (names joined by `|`) for a `struct T(u8)` with a
 /// `NAMED: [(T, &str); _]` table; `$mask` keeps the known bits. Shared by [`Flags`] and
 /// [`Kinks`](super::jacobian::Kinks).
 macro_rules! named_bits {
@@ -26,6 +26,11 @@ macro_rules! named_bits {
             #[doc = concat!("Return whether no ", $what, " is set.")]
             pub const fn is_empty(self) -> bool {
                 self.0 == 0
+            }
+
+            #[doc = concat!("Return the ", $what, " named `name` (as `names` spells it).")]
+            pub fn from_name(name: &str) -> Option<$t> {
+                Self::NAMED.into_iter().find(|(_, n)| *n == name).map(|(f, _)| f)
             }
 
             #[doc = concat!("Iterate over the names of the set ", $what, "s.")]

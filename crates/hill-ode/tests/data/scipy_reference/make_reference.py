@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""Reference solutions for crates/hill-core/tests/dopri5.rs from SciPy's RK45.
+"""Reference solutions for crates/hill-ode/tests/dopri5.rs from SciPy's RK45, and the
+arm reference crates/hill-core/tests/data/scipy_reference/arm.csv.
 
 SciPy's ``solve_ivp(method="RK45")`` is an independent Dormand-Prince 5(4)
 implementation. It is run with tight tolerances (rtol=1e-10, atol=1e-12) so its
 values are close to the true solution; the Rust test compares to a tolerance
 consistent with that rtol. Regenerate with
 
-    python tests/scipy_reference/make_reference.py
+    python crates/hill-ode/tests/data/scipy_reference/make_reference.py
 
 from the repository root (writes the CSV files next to this script).
 """
@@ -20,6 +21,9 @@ import scipy
 from scipy.integrate import solve_ivp
 
 HERE = Path(__file__).resolve().parent
+# The arm reference (arm_model.py, arm.csv) lives in hill-core, whose tests read it.
+CORE_DATA = HERE.parents[2].parent / "hill-core" / "tests" / "data"
+ARM_DIR = CORE_DATA / "scipy_reference"
 RTOL, ATOL = 1e-10, 1e-12
 
 
@@ -65,7 +69,7 @@ def check_arm_model_against_golden():
     """The Python model of arm_model.py must reproduce the authors' golden rows."""
     import arm_model
 
-    path = HERE.parent / "data" / "golden" / "mtc_reference.csv"
+    path = CORE_DATA / "golden" / "mtc_reference.csv"
     worst = 0.0
     with path.open() as f:
         for row in csv.DictReader(f):
@@ -131,7 +135,7 @@ def write_arm():
         rows.append((name, "summary", s["t_reach_s"], s["omega_max_deg_s"], s["t_omega_max_s"],
                      s["phi_max_deg"], s["phi_end_deg"]))
         print(f"{name}: {s}")
-    path = HERE / "arm.csv"
+    path = ARM_DIR / "arm.csv"
     with path.open("w") as f:
         f.write(f"# scipy {scipy.__version__} numpy {np.__version__}: solve_ivp RK45 rtol={RTOL} "
                 f"atol={ATOL} on arm_model.py (golden rows matched to {worst:.1e}); "
@@ -147,7 +151,7 @@ def write_arm():
 if __name__ == "__main__":
     import sys
 
-    sys.path.insert(0, str(HERE))
+    sys.path.insert(0, str(ARM_DIR))
     for name, (rhs, y0, times) in PROBLEMS.items():
         write(name, rhs, y0, times)
     write_arm()
