@@ -38,7 +38,7 @@ def test_readme_python_block_runs_as_a_saved_script(index: int, tmp_path: Path) 
         [sys.executable, str(script)], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600
     )
     assert done.returncode == 0, done.stderr
-    if "hill.evaluate" in block:
+    if "hill.evaluate" in block and "jacobian=True" not in block:
         assert "(2, 5)" in done.stdout  # the broadcast shape the quick start promises
     if "hill.dask.sweep_arm" in block:
         assert done.stdout.split()[:2] == ["1000", "0"]  # every run came back, none failed

@@ -79,6 +79,12 @@ impl System<DIM> for SegmentSystem<'_> {
     ) -> Result<(), HillError> {
         derivatives(self.model, &self.segment, self.a0, self.monitor, (t, y, dy))
     }
+
+    /// A trial stage outside the muscle model's domain (e.g. an activation overshooting
+    /// below `q_0`) is cured by a shorter step; invalid parameters are not.
+    fn is_recoverable(&self, error: &HillError) -> bool {
+        error.is_recoverable()
+    }
 }
 
 /// The right-hand side over the whole input: the interval containing `t` is looked up.
@@ -117,5 +123,10 @@ impl System<DIM> for Continuous<'_> {
     ) -> Result<(), HillError> {
         let seg = Segment::new(self.model, self.inputs, self.interval(t));
         derivatives(self.model, &seg, self.a0, self.monitor, (t, y, dy))
+    }
+
+    /// As for [`SegmentSystem`]: out-of-domain trial stages are retried with a shorter step.
+    fn is_recoverable(&self, error: &HillError) -> bool {
+        error.is_recoverable()
     }
 }
