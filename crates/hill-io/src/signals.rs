@@ -1,6 +1,6 @@
 //! Sampled signals for driven simulations: a CSV table of named numeric columns, plain
 //! or gzip-compressed (recognised by its magic bytes), and the plantarflexion data of
-//! Haeufle et al. (2020) shipped in `tests/data/plantarflexion/` (BSD, see its `LICENSE-data`).
+//! Haeufle et al. (2020) shipped in `crates/hill-io/data/plantarflexion/` (BSD, see its `LICENSE-data`).
 //!
 //! The format: one header line of column names, then one row of numbers per sample,
 //! comma-separated; blank lines and lines starting with `#` are skipped, cells are
@@ -182,12 +182,12 @@ pub mod plantarflexion {
     /// `signals_60s.csv.gz`: `time_s, ankle_angle_deg, gm_norm_MVC` at 4 kHz, 0–60 s.
     const SIGNALS_GZ: &[u8] = include_bytes!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/plantarflexion/signals_60s.csv.gz"
+        "/data/plantarflexion/signals_60s.csv.gz"
     ));
     /// `energy_measured.csv`: `matlab_index_into_exp_data, exp_data_time_s, Energy_exp_J_per_kg`.
     const MEASURED_CSV: &[u8] = include_bytes!(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/plantarflexion/energy_measured.csv"
+        "/data/plantarflexion/energy_measured.csv"
     ));
 
     /// Time column (s).
