@@ -127,6 +127,119 @@ impl Hatze {
     }
 }
 
+/// Activation dynamics with its constants: the one place that turns a stimulation `u`
+/// and an activation state into the activity `q` a muscle sees, for the arm scenario
+/// and for co-simulation ([`crate::cosim`]) alike.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActivationDynamics {
+    /// Which dynamics.
+    pub model: ActivationModel,
+    /// First-order constants (used with [`ActivationModel::FirstOrder`]).
+    pub first_order: FirstOrder,
+    /// Hatze constants (used with [`ActivationModel::Hatze`]).
+    pub hatze: Hatze,
+}
+
+impl Default for ActivationDynamics {
+    /// No dynamics; `τ = 0.01 s` and [`Hatze::KISTEMAKER_2006`] when switched on.
+    fn default() -> Self {
+        ActivationDynamics {
+            model: ActivationModel::None,
+            first_order: FirstOrder { tau: 0.01 },
+            hatze: Hatze::KISTEMAKER_2006,
+        }
+    }
+}
+
+impl ActivationDynamics {
+    /// Return the dynamics `model` with the default constants.
+    pub fn new(model: ActivationModel) -> Self {
+        ActivationDynamics { model, ..Self::default() }
+    }
+
+    /// Check the constants of the selected model.
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `tau_act` or a `hatze_*` constant.
+    pub fn validate(&self) -> Result<(), HillError> {
+        match self.model {
+            ActivationModel::None => Ok(()),
+            ActivationModel::FirstOrder => self.first_order.validate(),
+            ActivationModel::Hatze => self.hatze.validate(),
+        }
+    }
+
+    /// Return the resting activation state: `q_0`, or `γ = 0` for Hatze.
+    pub fn resting(&self, q_0: f64) -> f64 {
+        match self.model {
+            ActivationModel::Hatze => 0.0,
+            _ => q_0,
+        }
+    }
+
+    /// Return the activity `q` (1) for stimulation `u`, activation state `act` and CE
+    /// length `l_ce` (m) of a muscle with `q_0` and `l_CE,opt` (m): `u` itself without
+    /// dynamics, the clamped state for first order, Hatze's `q(γ, l_CE/l_CE,opt)`.
+    ///
+    /// # Errors
+    /// Hatze's [`HillError::InvalidInput`] for `l_CE/l_CE,opt` outside `(0, k)`.
+    #[inline]
+    pub fn activity(
+        &self,
+        u: f64,
+        act: f64,
+        l_ce: f64,
+        q_0: f64,
+        l_ce_opt: f64,
+    ) -> Result<f64, HillError> {
+        match self.model {
+            ActivationModel::None => Ok(u),
+            ActivationModel::FirstOrder => Ok(self.first_order.activity(act, q_0)),
+            ActivationModel::Hatze => self.hatze.activity(act, l_ce / l_ce_opt),
+        }
+    }
+
+    /// Return the activation state's rate (1/s) for stimulation `u` and state `act`
+    /// (0 without dynamics).
+    #[inline]
+    pub fn rate(&self, u: f64, act: f64) -> f64 {
+        match self.model {
+            ActivationModel::None => 0.0,
+            ActivationModel::FirstOrder => self.first_order.rate(u, act),
+            ActivationModel::Hatze => self.hatze.rate(u, act),
+        }
+    }
+
+    /// Return the static-equilibrium CE length (m) at MTC length `l_mtc` (m) for
+    /// stimulation `u` and activation state `act`: with Hatze's length-dependent `q`,
+    /// the fixed point `q(l_CE) ↔ l_CE(q)` iterated to round-off.
+    ///
+    /// # Errors
+    /// The equilibrium's errors ([`HillError::NoEquilibrium`], …), Hatze's input errors.
+    pub fn equilibrium_l_ce(
+        &self,
+        muscle: &crate::params::Muscle,
+        l_mtc: f64,
+        u: f64,
+        act: f64,
+    ) -> Result<f64, HillError> {
+        let (q_0, l_opt) = (muscle.params().q_0, muscle.params().l_ce_opt);
+        let mut l_ce = muscle.equilibrium_l_ce(l_mtc, self.activity(u, act, l_opt, q_0, l_opt)?)?;
+        if self.model == ActivationModel::Hatze {
+            for _ in 0..50 {
+                let q = self.activity(u, act, l_ce, q_0, l_opt)?;
+                let next = muscle.equilibrium_l_ce(l_mtc, q)?;
+                let done = math::abs(next - l_ce) <= 4.0 * f64::EPSILON * l_ce;
+                l_ce = next;
+                if done {
+                    break;
+                }
+            }
+        }
+        Ok(l_ce)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -56,6 +56,7 @@ pub mod activation;
 pub mod arm;
 pub mod batch;
 pub mod contraction;
+pub mod cosim;
 pub mod elements;
 pub mod equilibrium;
 pub mod error;
@@ -68,7 +69,7 @@ pub mod sweep;
 /// The Dormand–Prince 5(4) integrator: the `hill-ode` crate, re-exported.
 pub use hill_ode as dopri5;
 
-pub use activation::ActivationModel;
+pub use activation::{ActivationDynamics, ActivationModel};
 pub use arm::{ArmModel, ArmParams, ArmScenario, Summary, Tolerances};
 pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
 pub use elements::{

@@ -1,0 +1,323 @@
+//! Haeufle et al. (2014) muscle–tendon complexes attached to [rapier](https://rapier.rs)
+//! rigid bodies (`rapier3d-f64`, double precision).
+//!
+//! Each muscle is a straight line between two attachment points (a body and a point in
+//! that body's frame). Its MTC length is their distance, its velocity the rate of that
+//! distance from the bodies' point velocities; its tension `F_MTC ≥ 0` pulls both points
+//! towards each other — equal and opposite forces along the line, applied with
+//! `RigidBody::add_force_at_point` to the dynamic bodies after resetting their user
+//! forces. The CE lengths (and activation states) are advanced over each rapier step by
+//! hill-core's co-simulation stepper ([`hill_core::cosim`]: Dormand–Prince 5(4) over
+//! `[t, t + dt]` with `l_MTC` Hermite-interpolated between the step's ends; the tension
+//! is held over the step, like any actuator signal). Vectors at the boundary are glam's
+//! `DVec3`, which is what rapier's `math::Vector` is since its 0.3x releases.
+//!
+//! ```no_run
+//! use hill_core::{ActivationDynamics, ModelVariant, MuscleParams};
+//! use hill_rapier::{Attachment, MuscleSet};
+//! use rapier3d_f64::prelude::*;
+//!
+//! let mut world = PhysicsWorld::new();
+//! world.gravity = Vector::ZERO;
+//! let ground = world.insert_body(RigidBodyBuilder::fixed());
+//! let arm = world.insert_body(RigidBodyBuilder::dynamic());
+//! let mut muscles = MuscleSet::new(ModelVariant::Haeufle2014, ActivationDynamics::default());
+//! muscles.add(
+//!     "flexor",
+//!     MuscleParams::flexor_2014(),
+//!     Attachment::new(ground, Vector::new(-0.25, 0.0, 0.0)),
+//!     Attachment::new(arm, Vector::new(0.03, 0.0, 0.0)),
+//! )?;
+//! muscles.reset(&world.bodies, &[0.66])?;
+//! for _ in 0..10_000 {
+//!     muscles.step(&mut world, &[0.66])?;
+//! }
+//! # Ok::<(), hill_rapier::Error>(())
+//! ```
+
+use hill_core::cosim::{BatchCosimError, CoupledMuscle, reset_all};
+use hill_core::{ActivationDynamics, Allowed, HillError, ModelVariant, MuscleParams};
+use rapier3d_f64::prelude::*;
+
+pub mod elbow;
+
+/// A point fixed in a rigid body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attachment {
+    /// The body.
+    pub body: RigidBodyHandle,
+    /// The point in the body's local frame (m).
+    pub local: Vector,
+}
+
+impl Attachment {
+    /// The point `local` (m, in the body's frame) of `body`.
+    pub fn new(body: RigidBodyHandle, local: Vector) -> Self {
+        Attachment { body, local }
+    }
+
+    /// Return the point's world position (m) and velocity (m/s).
+    fn kinematics(&self, bodies: &RigidBodySet) -> Result<(Vector, Vector), Error> {
+        let rb = bodies.get(self.body).ok_or(Error::MissingBody)?;
+        let p = rb.position() * self.local;
+        Ok((p, rb.velocity_at_point(p)))
+    }
+}
+
+/// Why a [`MuscleSet`] call failed.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// A muscle parameter or an input (stimulation, tolerance) is invalid.
+    Invalid(HillError),
+    /// A muscle's reset or step failed (index and name in the message).
+    Muscle {
+        /// The muscle's name.
+        name: String,
+        /// What went wrong.
+        error: BatchCosimError,
+    },
+    /// An attachment refers to a body that is not in the set.
+    MissingBody,
+    /// `u` has the wrong number of entries.
+    Stimulation {
+        /// Entries given.
+        got: usize,
+        /// Muscles in the set.
+        expected: usize,
+    },
+    /// [`MuscleSet::step`] or [`MuscleSet::apply_forces`] before [`MuscleSet::reset`].
+    NotReset,
+}
+
+impl core::fmt::Display for Error {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Error::Invalid(e) => write!(f, "{e}"),
+            Error::Muscle { name, error } => write!(f, "muscle {name:?}: {}", error.error),
+            Error::MissingBody => write!(f, "a muscle attachment refers to a body not in the set"),
+            Error::Stimulation { got, expected } => {
+                write!(f, "stimulation has {got} entries, the set has {expected} muscles")
+            }
+            Error::NotReset => write!(f, "MuscleSet::reset must be called before stepping"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<HillError> for Error {
+    fn from(e: HillError) -> Self {
+        Error::Invalid(e)
+    }
+}
+
+/// Muscles attached to rapier bodies, advanced together step by step.
+#[derive(Debug, Clone)]
+pub struct MuscleSet {
+    names: Vec<String>,
+    ends: Vec<[Attachment; 2]>,
+    muscles: Vec<CoupledMuscle>,
+    variant: ModelVariant,
+    activation: ActivationDynamics,
+    tolerances: (f64, f64),
+    l_mtc: Vec<f64>,
+    dot_l_mtc: Vec<f64>,
+    f_mtc: Vec<f64>,
+    t: f64,
+    reset: bool,
+}
+
+impl MuscleSet {
+    /// An empty set: every muscle will use `variant` and `activation`.
+    pub fn new(variant: ModelVariant, activation: ActivationDynamics) -> Self {
+        MuscleSet {
+            names: Vec::new(),
+            ends: Vec::new(),
+            muscles: Vec::new(),
+            variant,
+            activation,
+            tolerances: (hill_core::cosim::RTOL, hill_core::cosim::ATOL),
+            l_mtc: Vec::new(),
+            dot_l_mtc: Vec::new(),
+            f_mtc: Vec::new(),
+            t: 0.0,
+            reset: false,
+        }
+    }
+
+    /// Set the muscle ODE's tolerances for muscles added afterwards (default
+    /// [`hill_core::cosim::RTOL`], [`hill_core::cosim::ATOL`]).
+    pub fn with_tolerances(mut self, rtol: f64, atol: f64) -> Self {
+        self.tolerances = (rtol, atol);
+        self
+    }
+
+    /// Add a muscle from `origin` to `insertion`; return its index. The set must be
+    /// [`Self::reset`] again before stepping.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for invalid parameters, activation constants or tolerances.
+    pub fn add(
+        &mut self,
+        name: &str,
+        params: MuscleParams,
+        origin: Attachment,
+        insertion: Attachment,
+    ) -> Result<usize, Error> {
+        self.activation.validate()?;
+        let m = CoupledMuscle::new(params.validate()?, self.variant, self.activation)
+            .with_tolerances(self.tolerances.0, self.tolerances.1)?;
+        self.names.push(name.to_owned());
+        self.ends.push([origin, insertion]);
+        self.muscles.push(m);
+        self.l_mtc.push(0.0);
+        self.dot_l_mtc.push(0.0);
+        self.f_mtc.push(0.0);
+        self.reset = false;
+        Ok(self.muscles.len() - 1)
+    }
+
+    /// Read every muscle's `l_MTC` and `l̇_MTC` from the bodies.
+    fn measure(&mut self, bodies: &RigidBodySet) -> Result<(), Error> {
+        for (i, [o, ins]) in self.ends.iter().enumerate() {
+            let ((po, vo), (pi, vi)) = (o.kinematics(bodies)?, ins.kinematics(bodies)?);
+            let d = pi - po;
+            let l = d.length();
+            self.l_mtc[i] = l;
+            self.dot_l_mtc[i] = if l > 0.0 { d.dot(vi - vo) / l } else { 0.0 };
+        }
+        Ok(())
+    }
+
+    fn check_u(&self, u: &[f64]) -> Result<(), Error> {
+        if u.len() == self.muscles.len() {
+            Ok(())
+        } else {
+            Err(Error::Stimulation { got: u.len(), expected: self.muscles.len() })
+        }
+    }
+
+    fn muscle_error(&self, error: BatchCosimError) -> Error {
+        Error::Muscle { name: self.names[error.index].clone(), error }
+    }
+
+    /// Start at time 0 from the bodies' current poses and velocities: each muscle's
+    /// activation at rest and `l_CE` from the static equilibrium at its `l_MTC`, under
+    /// stimulation `u` (one entry per muscle, in [`Self::add`] order).
+    ///
+    /// # Errors
+    /// [`Error::Stimulation`], [`Error::MissingBody`], or the failing muscle's error
+    /// (e.g. no equilibrium for a slack tendon).
+    pub fn reset(&mut self, bodies: &RigidBodySet, u: &[f64]) -> Result<(), Error> {
+        self.check_u(u)?;
+        self.measure(bodies)?;
+        self.t = 0.0;
+        reset_all(&mut self.muscles, 0.0, &self.l_mtc, &self.dot_l_mtc, u)
+            .map_err(|e| self.muscle_error(e))?;
+        for (f, m) in self.f_mtc.iter_mut().zip(&self.muscles) {
+            *f = m.output().f_mtc;
+        }
+        self.reset = true;
+        Ok(())
+    }
+
+    /// Reset the user forces of every dynamic body a muscle is attached to, then add each
+    /// muscle's current tension at both ends, equal and opposite along its line.
+    ///
+    /// # Errors
+    /// [`Error::NotReset`], [`Error::MissingBody`].
+    pub fn apply_forces(&self, bodies: &mut RigidBodySet) -> Result<(), Error> {
+        if !self.reset {
+            return Err(Error::NotReset);
+        }
+        for [o, i] in &self.ends {
+            for a in [o, i] {
+                bodies.get_mut(a.body).ok_or(Error::MissingBody)?.reset_forces(false);
+            }
+        }
+        for (&f, [o, i]) in self.f_mtc.iter().zip(&self.ends) {
+            let (po, pi) = (o.kinematics(bodies)?.0, i.kinematics(bodies)?.0);
+            let e = (pi - po).normalize_or_zero();
+            for (a, p, sign) in [(o, po, 1.0), (i, pi, -1.0)] {
+                let rb = bodies.get_mut(a.body).ok_or(Error::MissingBody)?;
+                if rb.is_dynamic() {
+                    rb.add_force_at_point(e * (sign * f), p, true);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Advance every muscle over the step of `dt` (s) the bodies have just taken, under
+    /// stimulation `u` held over the step: one batch call into hill-core.
+    ///
+    /// # Errors
+    /// [`Error::NotReset`], [`Error::Stimulation`], [`Error::MissingBody`], or the failing
+    /// muscle's error (with the time).
+    pub fn advance(&mut self, bodies: &RigidBodySet, dt: f64, u: &[f64]) -> Result<(), Error> {
+        if !self.reset {
+            return Err(Error::NotReset);
+        }
+        self.check_u(u)?;
+        HillError::check_input("dt", dt, Allowed::Above(0.0))?;
+        self.measure(bodies)?;
+        hill_core::cosim::advance_all(
+            &mut self.muscles,
+            dt,
+            &self.l_mtc,
+            &self.dot_l_mtc,
+            u,
+            &mut self.f_mtc,
+        )
+        .map_err(|e| self.muscle_error(e))?;
+        self.t += dt;
+        Ok(())
+    }
+
+    /// One rapier step driven by the muscles: [`Self::apply_forces`], `world.step()`,
+    /// [`Self::advance`] over `world.integration_parameters.dt`.
+    ///
+    /// # Errors
+    /// As [`Self::apply_forces`] and [`Self::advance`].
+    pub fn step(&mut self, world: &mut PhysicsWorld, u: &[f64]) -> Result<(), Error> {
+        self.apply_forces(&mut world.bodies)?;
+        world.step();
+        self.advance(&world.bodies, world.integration_parameters.dt, u)
+    }
+
+    /// Return the number of muscles.
+    pub fn len(&self) -> usize {
+        self.muscles.len()
+    }
+
+    /// Return whether the set has no muscles.
+    pub fn is_empty(&self) -> bool {
+        self.muscles.is_empty()
+    }
+
+    /// Return the muscle names, in [`Self::add`] order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Return the time since [`Self::reset`] (s).
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Return each muscle's tension `F_MTC` (N) applied over the next step.
+    pub fn f_mtc(&self) -> &[f64] {
+        &self.f_mtc
+    }
+
+    /// Return each muscle's MTC length (m) at the last reset or step.
+    pub fn l_mtc(&self) -> &[f64] {
+        &self.l_mtc
+    }
+
+    /// Return the coupled muscles (CE length, activity, full MTC output of each).
+    pub fn muscles(&self) -> &[CoupledMuscle] {
+        &self.muscles
+    }
+}

@@ -1,0 +1,269 @@
+"""Haeufle muscles driving MuJoCo tendon actuators: ``hill.mujoco.MuscleSet``.
+
+Each muscle is a MuJoCo actuator on a tendon (a spatial tendon between sites, possibly
+wrapping over geometry, or a fixed tendon with a user offset): the muscle-tendon length
+and velocity are the actuator's ``data.actuator_length`` and ``data.actuator_velocity``
+(``l_MTC = offset + scale * length``, ``dl_MTC/dt = scale * velocity``), and its tension
+``F_MTC >= 0`` enters MuJoCo as actuator force ``-scale * F_MTC`` written to
+``data.ctrl`` (a pulling muscle shortens its tendon; MuJoCo's actuator force is positive
+when it lengthens it). The actuator must therefore be a gain-1, bias-free, unfiltered,
+unlimited ``<general>`` actuator with gear 1; anything else is rejected with an error
+naming the actuator.
+
+Scheme of one ``MuscleSet.step`` (hill-core's ``cosim`` module; the same for rapier):
+
+1. ``data.ctrl`` holds ``-F_MTC(t)`` from the muscle state at ``t``, constant over the
+   step (like any actuator control);
+2. ``mujoco.mj_step`` advances the bodies from ``t`` to ``t + dt`` with the model's
+   integrator (RK4 in the tests);
+3. ``mj_fwdPosition`` and ``mj_fwdVelocity`` give ``l_MTC`` and ``dl_MTC/dt`` at ``t + dt``;
+4. one batch call into the core integrates every muscle's ODE (``dl_CE/dt`` of Eq. 19, plus
+   the activation state's rate with activation dynamics) over ``[t, t + dt]`` with
+   Dormand-Prince 5(4) to ``rtol``/``atol`` (default 1e-9/1e-12), the path ``l_MTC(s)``
+   being the cubic Hermite interpolant of both ends' lengths and velocities, and
+   evaluates ``F_MTC(t + dt)``, which is written to ``data.ctrl`` for the next step.
+
+No MuJoCo callback is installed (they are process-global): any number of ``MuscleSet``
+objects on any number of ``MjModel``/``MjData`` pairs can coexist; each set drives the
+``MjData`` passed to its ``step``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+import mujoco
+
+from . import HillError, Params, _hill
+
+__all__ = ["MuscleSet", "params_from_muscle_actuator"]
+
+
+def _check_actuator(model: Any, name: str) -> int:
+    """Return the id of actuator `name` if it is a muscle-ready tendon actuator."""
+    aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+    if aid < 0:
+        names = [model.actuator(i).name for i in range(model.nu)]
+        raise HillError(f"actuator {name!r} not found in the model (actuators: {names})")
+    problems = []
+    if model.actuator_trntype[aid] != mujoco.mjtTrn.mjTRN_TENDON:
+        trn = mujoco.mjtTrn(model.actuator_trntype[aid]).name
+        problems.append(f"it must act on a tendon, not through {trn}")
+    if model.actuator_dyntype[aid] != mujoco.mjtDyn.mjDYN_NONE:
+        problems.append(f"dyntype must be none, got {mujoco.mjtDyn(model.actuator_dyntype[aid]).name}")
+    gain = model.actuator_gainprm[aid]
+    if model.actuator_gaintype[aid] != mujoco.mjtGain.mjGAIN_FIXED or gain[0] != 1.0 or np.any(gain[1:] != 0):
+        problems.append(f"it must have gaintype fixed with gainprm 1 (got {gain[:3].tolist()}...)")
+    if model.actuator_biastype[aid] != mujoco.mjtBias.mjBIAS_NONE and np.any(model.actuator_biasprm[aid] != 0):
+        problems.append("it must have no bias (biastype none)")
+    gear = model.actuator_gear[aid]
+    if gear[0] != 1.0 or np.any(gear[1:] != 0):
+        problems.append(f"gear must be 1, got {gear[0]}")
+    if model.actuator_ctrllimited[aid]:
+        problems.append("ctrllimited must be false (the control is the force)")
+    if model.actuator_forcelimited[aid]:
+        problems.append("forcelimited must be false")
+    if problems:
+        raise HillError(
+            f"actuator {name!r} cannot carry a hill muscle: " + "; ".join(problems)
+            + ' (use <general name=... tendon=... gainprm="1" biastype="none" ctrllimited="false"/>)'
+        )
+    return int(aid)
+
+
+def _per_muscle(name: str, value: ArrayLike | Mapping[str, float] | None, names: Sequence[str], default: float) -> NDArray[np.float64]:
+    """Return `value` as an array in set order (a mapping by actuator name or an array)."""
+    if value is None:
+        return np.full(len(names), default)
+    if isinstance(value, Mapping):
+        unknown = set(value) - set(names)
+        if unknown:
+            raise HillError(f"{name}: unknown actuator names {sorted(unknown)} (set: {list(names)})")
+        missing = [n for n in names if n not in value]
+        if missing and default != default:  # NaN default: every entry required
+            raise HillError(f"{name}: missing entries for {missing}")
+        return np.array([float(value.get(n, default)) for n in names])
+    arr = np.ascontiguousarray(value, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = np.full(len(names), float(arr))
+    if arr.shape != (len(names),):
+        raise HillError(f"{name} must have one entry per muscle ({len(names)}), got shape {arr.shape}")
+    return arr
+
+
+class MuscleSet:
+    """Haeufle muscles on MuJoCo tendon actuators (see the module docstring for the scheme).
+
+    Args:
+        model: the ``mujoco.MjModel``.
+        muscles: ``{actuator name: hill.Params}``; the set's order is this mapping's order.
+        variant: ``"haeufle2014"`` or ``"previous"``.
+        activation: ``None``/``"none"`` (``q`` is the activity), ``"first-order"`` or
+            ``"hatze"`` (``q`` is the stimulation ``u``).
+        tau_act: first-order activation time constant (s).
+        offset, scale: per muscle (mapping or array), ``l_MTC = offset + scale * length``
+            (m); defaults 0 and 1 (spatial tendons measure absolute lengths; fixed
+            tendons need an offset).
+        rtol, atol: tolerances of the muscle ODE over one step.
+
+    Raises:
+        HillError: an unknown actuator, one that is not a gain-1 bias-free tendon
+            ``general`` actuator (the message names it and says why), bad options.
+    """
+
+    def __init__(
+        self,
+        model: Any,
+        muscles: Mapping[str, Params],
+        variant: str = "haeufle2014",
+        activation: str | None = None,
+        *,
+        tau_act: float = 0.01,
+        offset: ArrayLike | Mapping[str, float] | None = None,
+        scale: ArrayLike | Mapping[str, float] | None = None,
+        rtol: float = 1e-9,
+        atol: float = 1e-12,
+    ) -> None:
+        if not muscles:
+            raise HillError("a MuscleSet needs at least one muscle")
+        self.model = model
+        self.names: tuple[str, ...] = tuple(muscles)
+        for n, p in muscles.items():
+            if not isinstance(p, Params):
+                raise TypeError(f"muscle {n!r}: expected hill.Params, got {type(p).__name__}")
+        ids = np.array([_check_actuator(model, n) for n in self.names], dtype=np.intp)
+        if len(set(ids.tolist())) != len(ids):
+            raise HillError("each actuator may carry only one muscle")
+        self.actuator_ids = ids
+        # A contiguous ascending block is read and written through a slice (no copy).
+        lo = int(ids[0])
+        self._sel: slice | NDArray[np.intp] = (
+            slice(lo, lo + len(ids)) if np.array_equal(ids, np.arange(lo, lo + len(ids))) else ids
+        )
+        self.offset = _per_muscle("offset", offset, self.names, 0.0)
+        self.scale = _per_muscle("scale", scale, self.names, 1.0)
+        if np.any(self.scale <= 0) or not np.all(np.isfinite(self.scale)):
+            raise HillError(f"scale must be > 0 and finite, got {self.scale.tolist()}")
+        self.variant = variant
+        self.activation = activation or "none"
+        self._core = _hill.CoupledSet(list(muscles.values()), variant, self.activation, tau_act, rtol, atol)
+        self._dt = float(model.opt.timestep)
+        self._f = np.zeros(len(ids))
+        self._ctrl = np.zeros(len(ids))
+        self._reset = False
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def _u(self, q: ArrayLike | Mapping[str, float]) -> NDArray[np.float64]:
+        return _per_muscle("q", q, self.names, float("nan"))
+
+    def _measure(self, data: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        length = self.offset + self.scale * data.actuator_length[self._sel]
+        velocity = self.scale * data.actuator_velocity[self._sel]
+        return length, velocity
+
+    def write_ctrl(self, data: Any) -> None:
+        """Write the current tensions into ``data.ctrl`` as actuator forces ``-scale * F_MTC``."""
+        np.multiply(self.scale, self._f, out=self._ctrl)
+        np.negative(self._ctrl, out=self._ctrl)
+        data.ctrl[self._sel] = self._ctrl
+
+    def reset(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
+        """Start from ``data``'s state: ``mj_forward``, then each ``l_CE`` from the static
+        equilibrium at its ``l_MTC`` (activation at rest), and write the forces to ``data.ctrl``.
+
+        Args:
+            data: the ``mujoco.MjData``.
+            q: activity (or stimulation with activation dynamics) per muscle: a mapping
+                by actuator name or an array in set order.
+        """
+        mujoco.mj_forward(self.model, data)
+        length, velocity = self._measure(data)
+        self._core.reset(float(data.time), length, velocity, self._u(q))
+        self._f[:] = self._core.column("f_mtc")
+        self._reset = True
+        self.write_ctrl(data)
+
+    def advance(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
+        """Advance the muscles over the step ``data`` has just taken (``model.opt.timestep``):
+        recompute lengths and velocities at the new state, integrate the muscles, write
+        the new forces to ``data.ctrl``. ``step`` is ``mj_step`` followed by this."""
+        if not self._reset:
+            raise HillError("MuscleSet.reset(data, q) must be called before stepping")
+        mujoco.mj_fwdPosition(self.model, data)
+        mujoco.mj_fwdVelocity(self.model, data)
+        length, velocity = self._measure(data)
+        self._core.advance(self._dt, length, velocity, self._u(q), self._f)
+        self.write_ctrl(data)
+
+    def step(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
+        """Take one MuJoCo step (``mj_step``) driven by the muscles, then advance them.
+
+        Args:
+            data: the ``mujoco.MjData`` (of the set's model).
+            q: as in ``reset``; held over the step.
+
+        Raises:
+            HillError: a bad ``q``; IntegrationError: a muscle state the model rejects.
+        """
+        if not self._reset:
+            raise HillError("MuscleSet.reset(data, q) must be called before stepping")
+        data.ctrl[self._sel] = self._ctrl
+        mujoco.mj_step(self.model, data)
+        self.advance(data, q)
+
+    @property
+    def f_mtc(self) -> NDArray[np.float64]:
+        """MTC tension ``F_MTC`` (N) per muscle, applied over the next step."""
+        return self._f.copy()
+
+    @property
+    def l_ce(self) -> NDArray[np.float64]:
+        """CE length (m) per muscle."""
+        return self._core.column("l_ce")
+
+    @property
+    def flags(self) -> NDArray[np.uint8]:
+        """Flag bits (hill.FLAG_*) of each muscle's last evaluation."""
+        return self._core.column("flags").astype(np.uint8)
+
+    def column(self, name: str) -> NDArray[np.float64]:
+        """One quantity per muscle: l_ce, q, act, f_mtc, f_see, f_pee, f_ce, f_sde, dot_l_ce,
+        t, branch, flags, rhs_evals."""
+        return self._core.column(name)
+
+
+def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | None = None) -> Params:
+    """Map a MuJoCo ``<muscle>`` actuator to Haeufle parameters.
+
+    MuJoCo's muscle (rigid tendon) has peak force ``F0`` (``force``, or ``scale/acc0``
+    when ``force < 0``), operating range ``[r0, r1]`` of normalised fibre length and the
+    actuator length range ``[L_min, L_max]`` (``lengthrange``), from which it derives
+    the optimal fibre length ``L0 = (L_max - L_min)/(r1 - r0)`` and the tendon length
+    ``LT = L_min - r0 L0``. The mapping is::
+
+        F_max = F0,   l_CEopt = L0,   l_SEE0 = LT,   DeltaF_SEE0 = 0.4 F0
+
+    (``DeltaF_SEE0/F_max = 0.4`` as in both 2014 presets); every dimensionless parameter
+    keeps ``base``'s value (default ``Params.flexor_2014()``).
+    """
+    aid = actuator if isinstance(actuator, int) else mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator)
+    if aid < 0 or aid >= model.nu:
+        raise HillError(f"actuator {actuator!r} not found in the model")
+    if model.actuator_gaintype[aid] != mujoco.mjtGain.mjGAIN_MUSCLE:
+        raise HillError(f"actuator {actuator!r} is not a MuJoCo <muscle> (gaintype muscle)")
+    g = model.actuator_gainprm[aid]
+    r0, r1, force, scale = float(g[0]), float(g[1]), float(g[2]), float(g[3])
+    f0 = force if force > 0 else scale / float(model.actuator_acc0[aid])
+    lmin, lmax = (float(v) for v in model.actuator_lengthrange[aid])
+    if not lmax > lmin:
+        raise HillError(f"actuator {actuator!r}: lengthrange {lmin, lmax} is empty (compile with lengthrange computed)")
+    l0 = (lmax - lmin) / (r1 - r0)
+    lt = lmin - r0 * l0
+    base = base or Params.flexor_2014()
+    return base.replace(F_max=f0, l_CEopt=l0, l_SEE0=lt, DeltaF_SEE0=0.4 * f0)
