@@ -45,6 +45,32 @@ pub fn sqrt(x: f64) -> f64 {
     }
 }
 
+/// `sin x` (x in rad).
+#[inline(always)]
+pub fn sin(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.sin()
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::sin(x)
+    }
+}
+
+/// `cos x` (x in rad).
+#[inline(always)]
+pub fn cos(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.cos()
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::cos(x)
+    }
+}
+
 /// `|x|` (in `core`).
 #[inline(always)]
 pub fn abs(x: f64) -> f64 {

@@ -14,7 +14,7 @@ pub use crate::dopri5::Tolerances;
 pub use driver::Run;
 pub use driver::{Sample, SampleTimes};
 pub use motion::{ArmModel, MuscleSample};
-pub use params::{ArmParams, ArmScenario, state};
+pub use params::{ArmParams, ArmScenario, Geometry, sites, state};
 pub use summary::{ArmError, Metric, PAPER, Summary};
 
 /// Degrees per radian.

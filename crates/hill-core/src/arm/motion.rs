@@ -5,27 +5,47 @@
 //! [`ArmModel::rhs`] is the ODE right-hand side and [`ArmModel::initial_state`] the
 //! static equilibrium start.
 
-use crate::activation::{ActivationModel, FirstOrder};
+use crate::activation::{ActivationDynamics, ActivationModel};
 use crate::contraction::{ModelVariant, MtcInput, MtcOutput};
 use crate::error::{Allowed, HillError};
+use crate::numeric::math;
 use crate::params::Muscle;
 
 use super::DEG;
-use super::params::{ArmParams, ArmScenario, state};
+use super::params::{ArmParams, ArmScenario, Geometry, sites, state};
 
-/// One muscle of the arm: validated parameters, path polynomial and stimulation.
+/// A muscle's path: `l_MTC` as a function of the elbow angle φ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Path {
+    /// arm-scenario.md: `l_MTC = c0 + c1 φ + c2 φ²` (m, φ in rad).
+    Polynomial([f64; 3]),
+    /// elbow-sites.md: a straight line from the upper-arm point `(−a, 0, 0)` to the
+    /// forearm point `(c, 0, 0)` rotated by φ about z: `l² = a² + c² + 2ac cos φ` (m).
+    Line { a: f64, c: f64 },
+}
+
+/// One muscle of the arm: validated parameters, path and stimulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ArmMuscle {
     muscle: Muscle,
-    lmtc: [f64; 3],
+    path: Path,
     u: f64,
 }
 
 impl ArmMuscle {
     /// `l_MTC(φ)` (m) and `dl_MTC/dφ` (m/rad); the lever arm is `r = −dl_MTC/dφ`.
+    ///
+    /// ```text
+    /// line: l = √(a² + c² + 2ac cos φ),  dl/dφ = −a c sin φ / l
+    /// ```
     fn path(&self, phi: f64) -> (f64, f64) {
-        let [c0, c1, c2] = self.lmtc;
-        (c0 + c1 * phi + c2 * phi * phi, c1 + 2.0 * c2 * phi)
+        match self.path {
+            Path::Polynomial([c0, c1, c2]) => (c0 + c1 * phi + c2 * phi * phi, c1 + 2.0 * c2 * phi),
+            Path::Line { a, c } => {
+                let l = math::sqrt(a * a + c * c + 2.0 * a * c * math::cos(phi));
+                (l, -a * c * math::sin(phi) / l)
+            }
+        }
     }
 }
 
@@ -86,6 +106,7 @@ pub struct ArmModel {
     flexor: ArmMuscle,
     extensor: ArmMuscle,
     pub(super) arm: ArmParams,
+    dynamics: ActivationDynamics,
     pub(super) variant: ModelVariant,
 }
 
@@ -111,15 +132,22 @@ impl ArmScenario {
                 check(name, v, Allowed::Finite)?;
             }
         }
-        match a.activation {
-            ActivationModel::None => {}
-            ActivationModel::FirstOrder => FirstOrder { tau: a.tau_act }.validate()?,
-            ActivationModel::Hatze => a.hatze.validate()?,
-        }
+        // The extensor's origin must lie beyond its insertion's reach (l_MTC > 0 at every φ).
+        check("a_e", a.a_e, Allowed::Above(-sites::EXTENSOR_INSERTION))?;
+        let (flex_path, ext_path) = match a.geometry {
+            Geometry::Polynomials => (Path::Polynomial(a.flex_lmtc), Path::Polynomial(a.ext_lmtc)),
+            Geometry::Sites => (
+                Path::Line { a: sites::FLEXOR_ORIGIN, c: sites::FLEXOR_INSERTION },
+                Path::Line { a: a.a_e, c: sites::EXTENSOR_INSERTION },
+            ),
+        };
+        let dynamics = a.activation_dynamics();
+        dynamics.validate()?;
         Ok(ArmModel {
-            flexor: ArmMuscle { muscle: flexor, lmtc: a.flex_lmtc, u: a.q_flex },
-            extensor: ArmMuscle { muscle: extensor, lmtc: a.ext_lmtc, u: a.q_ext },
+            flexor: ArmMuscle { muscle: flexor, path: flex_path, u: a.q_flex },
+            extensor: ArmMuscle { muscle: extensor, path: ext_path, u: a.q_ext },
             arm: *a,
+            dynamics,
             variant,
         })
     }
@@ -144,34 +172,11 @@ impl ArmModel {
         &self.arm
     }
 
-    /// Return the initial activation state: the resting value (`q_0`, or `γ = 0` for Hatze).
-    fn resting_activation(&self, m: &ArmMuscle) -> f64 {
-        match self.arm.activation {
-            ActivationModel::Hatze => 0.0,
-            _ => m.muscle.params().q_0,
-        }
-    }
-
     /// Return the activity seen by muscle `m` for activation state `act` at CE length `l_ce`.
+    #[inline]
     fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
-        match self.arm.activation {
-            ActivationModel::None => Ok(m.u),
-            ActivationModel::FirstOrder => {
-                Ok(FirstOrder { tau: self.arm.tau_act }.activity(act, m.muscle.params().q_0))
-            }
-            ActivationModel::Hatze => {
-                self.arm.hatze.activity(act, l_ce / m.muscle.params().l_ce_opt)
-            }
-        }
-    }
-
-    /// Return the activation state's rate for muscle `m`.
-    fn activation_rate(&self, m: &ArmMuscle, act: f64) -> f64 {
-        match self.arm.activation {
-            ActivationModel::None => 0.0,
-            ActivationModel::FirstOrder => FirstOrder { tau: self.arm.tau_act }.rate(m.u, act),
-            ActivationModel::Hatze => self.arm.hatze.rate(m.u, act),
-        }
+        let p = m.muscle.params();
+        self.dynamics.activity(m.u, act, l_ce, p.q_0, p.l_ce_opt)
     }
 
     /// Write the initial state into `y` (length [`Self::dim`]): `φ(0) = phi0_deg`, `φ̇(0) = 0`,
@@ -185,21 +190,9 @@ impl ArmModel {
         y[state::PHI] = phi;
         y[state::OMEGA] = 0.0;
         for (m, l_idx, a_idx) in self.muscles() {
-            let act = self.resting_activation(m);
+            let act = self.dynamics.resting(m.muscle.params().q_0);
             let l_mtc = m.path(phi).0;
-            let q_guess = self.activity(m, act, m.muscle.params().l_ce_opt)?;
-            let mut l_ce = m.muscle.equilibrium_l_ce(l_mtc, q_guess)?;
-            if self.arm.activation == ActivationModel::Hatze {
-                // q depends on l_CE: iterate the fixed point q(l_CE) ↔ l_CE(q) to convergence.
-                for _ in 0..50 {
-                    let next = m.muscle.equilibrium_l_ce(l_mtc, self.activity(m, act, l_ce)?)?;
-                    let done = crate::numeric::math::abs(next - l_ce) <= 4.0 * f64::EPSILON * l_ce;
-                    l_ce = next;
-                    if done {
-                        break;
-                    }
-                }
-            }
+            let l_ce = self.dynamics.equilibrium_l_ce(&m.muscle, l_mtc, m.u, act)?;
             y[l_idx] = l_ce;
             if self.dim() == 6 {
                 y[a_idx] = act;
@@ -272,8 +265,8 @@ impl ArmModel {
         dy[state::L_CE_FLEX] = f.mtc.dot_l_ce;
         dy[state::L_CE_EXT] = e.mtc.dot_l_ce;
         if y.len() == 6 {
-            dy[state::ACT_FLEX] = self.activation_rate(&self.flexor, y[state::ACT_FLEX]);
-            dy[state::ACT_EXT] = self.activation_rate(&self.extensor, y[state::ACT_EXT]);
+            dy[state::ACT_FLEX] = self.dynamics.rate(self.flexor.u, y[state::ACT_FLEX]);
+            dy[state::ACT_EXT] = self.dynamics.rate(self.extensor.u, y[state::ACT_EXT]);
         }
         Ok(())
     }

@@ -3,7 +3,7 @@
 //! time, activation dynamics), the full [`ArmScenario`] with both muscles' parameters,
 //! and the index of each component of the state vector ([`state`]).
 
-use crate::activation::{ActivationModel, Hatze};
+use crate::activation::{ActivationDynamics, ActivationModel, FirstOrder, Hatze};
 use crate::params::MuscleParams;
 
 /// The scenario's numbers (arm-scenario.md "Field names"); every one a default that may be overridden.
@@ -33,6 +33,53 @@ pub struct ArmParams {
     pub tau_act: f64,
     /// Hatze constants `hatze_m`, `hatze_c`, `hatze_eta`, `hatze_k`, `hatze_q0`, `hatze_nu`.
     pub hatze: Hatze,
+    /// `geometry`: how `l_MTC(φ)` is defined ([`Geometry::Polynomials`] by default).
+    pub geometry: Geometry,
+    /// `a_e` (m): distance of the extensor origin behind the hinge on the upper arm,
+    /// used by [`Geometry::Sites`] (elbow-sites.md).
+    pub a_e: f64,
+}
+
+/// How the scenario defines the muscles' lengths `l_MTC(φ)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Geometry {
+    /// arm-scenario.md: the polynomials `flex_lmtc`, `ext_lmtc` (the paper's arm).
+    #[default]
+    Polynomials,
+    /// elbow-sites.md: straight lines between attachment points ([`sites`]), the elbow
+    /// a multibody engine can express (MuJoCo sites, rapier body points).
+    Sites,
+}
+
+impl Geometry {
+    /// Every geometry, in declaration order.
+    pub const ALL: [Geometry; 2] = [Geometry::Polynomials, Geometry::Sites];
+
+    /// Return the name used by files and front ends (`polynomials`, `sites`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Geometry::Polynomials => "polynomials",
+            Geometry::Sites => "sites",
+        }
+    }
+
+    /// Parse a name as returned by [`Self::name`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|g| g.name() == name)
+    }
+}
+
+/// The attachment points of elbow-sites.md along the x axis of their body (m): the
+/// upper arm lies along −x, the forearm along +x at φ = 0, the hinge at the origin.
+pub mod sites {
+    /// Flexor origin on the upper arm: `(−FLEXOR_ORIGIN, 0, 0)` (m).
+    pub const FLEXOR_ORIGIN: f64 = 0.25;
+    /// Flexor insertion on the forearm: `(FLEXOR_INSERTION, 0, 0)` (m).
+    pub const FLEXOR_INSERTION: f64 = 0.03;
+    /// Extensor insertion on the forearm, behind the hinge (olecranon) (m).
+    pub const EXTENSOR_INSERTION: f64 = -0.025;
+    /// Default extensor origin distance `a_e` (m): static equilibrium near φ ≈ 135°.
+    pub const A_E: f64 = 0.2655;
 }
 
 impl Default for ArmParams {
@@ -50,6 +97,8 @@ impl Default for ArmParams {
             activation: ActivationModel::None,
             tau_act: 0.01,
             hatze: Hatze::KISTEMAKER_2006,
+            geometry: Geometry::Polynomials,
+            a_e: sites::A_E,
         }
     }
 }
@@ -58,7 +107,7 @@ impl ArmParams {
     /// The arm-scenario.md field names, in its order: as keys of the `[arm]` section of
     /// a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are 3-element
     /// polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
-    pub const KEYS: [&'static str; 17] = [
+    pub const KEYS: [&'static str; 19] = [
         "I",
         "q_flex",
         "q_ext",
@@ -76,11 +125,13 @@ impl ArmParams {
         "hatze_k",
         "hatze_q0",
         "hatze_nu",
+        "geometry",
+        "a_e",
     ];
 
     /// Names of the scalar fields reachable by [`Self::get_mut`]: the scalar [`Self::KEYS`]
     /// and the polynomial coefficients `flex_lmtc[0]` … `ext_lmtc[2]`.
-    pub const NAMES: [&'static str; 20] = [
+    pub const NAMES: [&'static str; 21] = [
         "I",
         "q_flex",
         "q_ext",
@@ -101,6 +152,7 @@ impl ArmParams {
         "hatze_k",
         "hatze_q0",
         "hatze_nu",
+        "a_e",
     ];
 
     /// Return a mutable reference to the scalar field named `name` (one of [`Self::NAMES`]).
@@ -126,8 +178,18 @@ impl ArmParams {
             "hatze_k" => &mut self.hatze.k,
             "hatze_q0" => &mut self.hatze.q0,
             "hatze_nu" => &mut self.hatze.nu,
+            "a_e" => &mut self.a_e,
             _ => return None,
         })
+    }
+
+    /// Return the activation dynamics with this scenario's constants.
+    pub fn activation_dynamics(&self) -> ActivationDynamics {
+        ActivationDynamics {
+            model: self.activation,
+            first_order: FirstOrder { tau: self.tau_act },
+            hatze: self.hatze,
+        }
     }
 
     /// Return the value of the scalar field named `name`.

@@ -124,7 +124,7 @@ impl From<HillError> for ArmError {
 
 impl ArmError {
     /// Translate an integrator failure (time in s).
-    pub(super) fn from_solve(e: SolveError<HillError>) -> Self {
+    pub(crate) fn from_solve(e: SolveError<HillError>) -> Self {
         match e {
             SolveError::System { t, error } => ArmError::Model { t, error },
             SolveError::InvalidOption { name, value, allowed }
