@@ -172,6 +172,39 @@ class ArmScenario:
     def hatze_q0(self) -> float: ...
     @property
     def hatze_nu(self) -> float: ...
+    @property
+    def geometry(self) -> str: ...
+    @property
+    def a_e(self) -> float: ...
+
+@final
+class CoupledSet:
+    def __new__(
+        cls,
+        params: list[Params],
+        model: str = "haeufle2014",
+        activation: str = "none",
+        tau_act: float = 0.01,
+        rtol: float = 1e-9,
+        atol: float = 1e-12,
+    ) -> CoupledSet: ...
+    def __len__(self) -> int: ...
+    def reset(
+        self,
+        t: float,
+        l_mtc: NDArray[np.float64],
+        dot_l_mtc: NDArray[np.float64],
+        u: NDArray[np.float64],
+    ) -> None: ...
+    def advance(
+        self,
+        dt: float,
+        l_mtc: NDArray[np.float64],
+        dot_l_mtc: NDArray[np.float64],
+        u: NDArray[np.float64],
+        f_mtc: NDArray[np.float64],
+    ) -> None: ...
+    def column(self, name: str) -> NDArray[np.float64]: ...
 
 @final
 class ArmModel:

@@ -40,7 +40,7 @@ import mujoco
 
 from . import HillError, Params, _hill
 
-__all__ = ["MuscleSet", "params_from_muscle_actuator"]
+__all__ = ["MuscleSet", "params_from_muscle_actuator", "site_elbow_xml"]
 
 
 def _check_actuator(model: Any, name: str) -> int:
@@ -267,3 +267,36 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
     lt = lmin - r0 * l0
     base = base or Params.flexor_2014()
     return base.replace(F_max=f0, l_CEopt=l0, l_SEE0=lt, DeltaF_SEE0=0.4 * f0)
+
+
+def site_elbow_xml(a_e: float = 0.2655, *, timestep: float = 1e-4, integrator: str = "RK4") -> str:
+    """Return the MJCF of the site elbow (elbow-sites.md) with Haeufle-ready actuators.
+
+    The upper arm is the world (along -x), the forearm a body on a hinge about +z at the
+    origin (1 kg at the hinge, I = 0.05 kg m^2), gravity off; spatial tendons ``flexor``
+    ((-0.25, 0, 0) to the forearm's (0.03, 0, 0)) and ``extensor`` ((-a_e, 0, 0) to
+    (-0.025, 0, 0)), each with a gain-1 bias-free ``general`` actuator of the same name.
+    ``qpos[0]`` is the elbow angle phi (rad).
+    """
+    return f"""<mujoco model="hill site elbow">
+  <option timestep="{timestep!r}" integrator="{integrator}" gravity="0 0 0"/>
+  <worldbody>
+    <site name="flexor_origin" pos="-0.25 0 0"/>
+    <site name="extensor_origin" pos="{-a_e!r} 0 0"/>
+    <body name="forearm">
+      <joint name="elbow" type="hinge" axis="0 0 1"/>
+      <inertial pos="0 0 0" mass="1" diaginertia="0.05 0.05 0.05"/>
+      <site name="flexor_insertion" pos="0.03 0 0"/>
+      <site name="extensor_insertion" pos="-0.025 0 0"/>
+    </body>
+  </worldbody>
+  <tendon>
+    <spatial name="flexor"><site site="flexor_origin"/><site site="flexor_insertion"/></spatial>
+    <spatial name="extensor"><site site="extensor_origin"/><site site="extensor_insertion"/></spatial>
+  </tendon>
+  <actuator>
+    <general name="flexor" tendon="flexor" gainprm="1" biastype="none" ctrllimited="false"/>
+    <general name="extensor" tendon="extensor" gainprm="1" biastype="none" ctrllimited="false"/>
+  </actuator>
+</mujoco>
+"""

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use hill_core::arm::Geometry;
 use hill_core::{ActivationModel, ModelVariant};
 
 /// The Haeufle et al. (2014) Hill-type muscle model: arm scenario, MTC evaluation,
@@ -118,6 +119,13 @@ pub struct ArmArgs {
     /// Activation dynamics; default activation of the parameters (none).
     #[arg(long, value_enum)]
     pub activation: Option<Activation>,
+    /// Muscle paths; default geometry of the parameters (polynomials).
+    #[arg(long, value_enum)]
+    pub geometry: Option<GeometryChoice>,
+    /// Extensor origin behind the hinge for --geometry sites (m); default a_e of the
+    /// parameters (0.2655).
+    #[arg(long, value_name = "M")]
+    pub a_e: Option<f64>,
 }
 
 /// Options of `hill eval`.
@@ -314,6 +322,24 @@ impl From<Activation> for ActivationModel {
             Activation::None => ActivationModel::None,
             Activation::FirstOrder => ActivationModel::FirstOrder,
             Activation::Hatze => ActivationModel::Hatze,
+        }
+    }
+}
+
+/// How the arm scenario defines the muscles' lengths.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GeometryChoice {
+    /// arm-scenario.md: l_MTC polynomials in the elbow angle (the paper's arm).
+    Polynomials,
+    /// elbow-sites.md: straight paths between attachment points (as in MuJoCo, rapier).
+    Sites,
+}
+
+impl From<GeometryChoice> for Geometry {
+    fn from(g: GeometryChoice) -> Self {
+        match g {
+            GeometryChoice::Polynomials => Geometry::Polynomials,
+            GeometryChoice::Sites => Geometry::Sites,
         }
     }
 }

@@ -1058,3 +1058,29 @@ fn sweep_with_invalid_tolerances_exits_2_before_running() {
     assert!(e.contains("invalid parameter rtol = -1: must be finite and >= 0"), "{e}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn arm_runs_the_site_geometry_from_flags_and_from_a_parameter_file() {
+    // elbow-sites.md: with the default a_e the arm settles near its static equilibrium at ~135°.
+    let v = json(&ok(&["arm", "--format", "json", "--geometry", "sites"]));
+    for run in v["runs"].as_array().unwrap() {
+        let end = run["phi_end_deg"].as_f64().unwrap();
+        assert!((end - 135.0).abs() < 5.0, "phi_end {end}");
+    }
+    let dir = std::env::temp_dir().join(format!("hill-cli-sites-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("sites.toml");
+    std::fs::write(&file, "[arm]\ngeometry = \"sites\"\na_e = 0.2655\n").unwrap();
+    let from_file = json(&ok(&["arm", "--format", "json", "--params", file.to_str().unwrap()]));
+    assert_eq!(from_file["runs"], v["runs"]);
+    // The polynomial arm is a different geometry: different numbers.
+    let poly = json(&ok(&["arm", "--format", "json"]));
+    assert_ne!(poly["runs"], v["runs"]);
+    // A bad a_e is bad input: exit 2 with the quantity named.
+    let err = fails(&["arm", "--geometry", "sites", "--a-e", "0.01"], None, 2);
+    assert!(err.contains("a_e = 0.01"), "{err}");
+    std::fs::write(&file, "[arm]\ngeometry = \"spline\"\n").unwrap();
+    let err = fails(&["arm", "--params", file.to_str().unwrap()], None, 2);
+    assert!(err.contains("geometry"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -29,9 +29,9 @@ pub const MUSCLE_KEYS: [(&str, &str); 20] = [
 
 /// Keys of `[arm]` (arm-scenario.md names) with their descriptions, in file order.
 ///
-/// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` is a string;
+/// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` and `geometry` are strings;
 /// every other key is a number.
-pub const ARM_KEYS: [(&str, &str); 17] = [
+pub const ARM_KEYS: [(&str, &str); 19] = [
     ("I", "I (kg·m²): forearm and hand inertia about the elbow"),
     ("q_flex", "q_flex (1): flexor activity (stimulation u with dynamics)"),
     ("q_ext", "q_ext (1): extensor activity (stimulation u with dynamics)"),
@@ -49,6 +49,8 @@ pub const ARM_KEYS: [(&str, &str); 17] = [
     ("hatze_k", "k (1): Hatze length-dependence constant"),
     ("hatze_q0", "q_0 (1): Hatze activity at zero calcium"),
     ("hatze_nu", "ν (1): Hatze exponent"),
+    ("geometry", "l_MTC(φ): \"polynomials\" (flex_lmtc, ext_lmtc) or \"sites\" (elbow-sites.md)"),
+    ("a_e", "a_e (m): extensor origin behind the hinge (geometry = \"sites\")"),
 ];
 
 /// Return the valid keys of `section` (one of [`SECTIONS`]).

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use hill_core::arm::Geometry;
 use hill_core::{ActivationModel, ArmParams, ArmScenario, HillError, ModelVariant, MuscleParams};
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
@@ -165,6 +166,7 @@ impl Reader<'_> {
             let (name, line) = (key.get_ref().as_ref(), self.line(key));
             match name {
                 "activation" => arm.activation = self.activation(value)?,
+                "geometry" => arm.geometry = self.geometry(value)?,
                 "flex_lmtc" => arm.flex_lmtc = self.coefficients(name, value)?,
                 "ext_lmtc" => arm.ext_lmtc = self.coefficients(name, value)?,
                 _ if name.contains('[') => return Err(self.unknown("arm", name, line)),
@@ -191,6 +193,16 @@ impl Reader<'_> {
                 .map_err(|_| wrong_type("arm", key, self.line(item), expected, item))?;
         }
         Ok(c)
+    }
+
+    fn geometry(&self, v: &Spanned<DeValue<'_>>) -> Result<Geometry, E> {
+        let line = self.line(v);
+        let expected = "a string (\"polynomials\" or \"sites\")";
+        match v.get_ref() {
+            DeValue::String(name) => Geometry::from_name(name)
+                .ok_or_else(|| wrong_type("arm", "geometry", line, expected, v)),
+            _ => Err(wrong_type("arm", "geometry", line, expected, v)),
+        }
     }
 
     fn activation(&self, v: &Spanned<DeValue<'_>>) -> Result<ActivationModel, E> {

@@ -47,6 +47,7 @@ fn render_arm(a: &ArmParams) -> String {
     for (key, doc) in ARM_KEYS {
         let value = match key {
             "activation" => format!("\"{}\"", a.activation.name()),
+            "geometry" => format!("\"{}\"", a.geometry.name()),
             "flex_lmtc" => array(&a.flex_lmtc),
             "ext_lmtc" => array(&a.ext_lmtc),
             _ => match a.get(key) {

@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 mod arm;
 mod batch;
+mod cosim;
 mod errors;
 mod params;
 mod scenario;
@@ -29,6 +30,7 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::Params>()?;
     m.add_class::<scenario::ArmScenario>()?;
     m.add_class::<arm::ArmModel>()?;
+    m.add_class::<cosim::CoupledSet>()?;
     m.add_function(wrap_pyfunction!(batch::evaluate_flat, m)?)?;
     m.add_function(wrap_pyfunction!(batch::equilibrium_l_ce_flat, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_bench_batch, m)?)?;

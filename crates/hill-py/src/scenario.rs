@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use hill_core::arm::Geometry;
 use hill_core::{ActivationModel, ArmParams, ArmScenario as CoreScenario, ModelVariant};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
@@ -25,7 +26,8 @@ fn keys() -> Vec<&'static str> {
 /// names I, q_flex, q_ext, phi0_deg, phi_des_deg, reach_tol_deg, t_end, flex_lmtc and
 /// ext_lmtc (1 to 3 polynomial coefficients in powers of phi in rad, missing ones 0),
 /// activation ("none", "first-order", "hatze"), tau_act and hatze_m, hatze_c, hatze_eta,
-/// hatze_k, hatze_q0, hatze_nu. Everything is validated: an invalid value raises
+/// hatze_k, hatze_q0, hatze_nu, geometry ("polynomials" or "sites", elbow-sites.md)
+/// and a_e (m, the site elbow's extensor origin). Everything is validated: an invalid value raises
 /// HillError, an unknown keyword TypeError. Instances are immutable and picklable.
 #[pyclass(module = "hill", frozen)]
 #[derive(Debug, Clone, PartialEq)]
@@ -68,6 +70,7 @@ pub fn apply_changes(
             "flex_lmtc" => s.arm.flex_lmtc = coefficients("flex_lmtc", &value)?,
             "ext_lmtc" => s.arm.ext_lmtc = coefficients("ext_lmtc", &value)?,
             "activation" => s.arm.activation = activation(&value)?,
+            "geometry" => s.arm.geometry = geometry(&value)?,
             _ => {
                 let slot = if name.contains('[') { None } else { s.arm.get_mut(&name) };
                 let Some(slot) = slot else {
@@ -133,6 +136,15 @@ fn coefficients(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
         *slot = extract_number(name, item)?;
     }
     Ok(c)
+}
+
+/// Parse a geometry name (`polynomials`, `sites`).
+pub fn geometry(value: &Bound<'_, PyAny>) -> PyResult<Geometry> {
+    let name: String =
+        value.extract().map_err(|_| PyTypeError::new_err("geometry must be a str"))?;
+    Geometry::from_name(&name).ok_or_else(|| {
+        hill_error(format!("unknown geometry '{name}': expected 'polynomials' or 'sites'"))
+    })
 }
 
 /// Parse an activation name.
@@ -274,6 +286,16 @@ impl ArmScenario {
     fn activation(&self) -> &'static str {
         self.s.arm.activation.name()
     }
+    /// geometry: how l_MTC(phi) is defined, "polynomials" or "sites" (elbow-sites.md).
+    #[getter]
+    fn geometry(&self) -> &'static str {
+        self.s.arm.geometry.name()
+    }
+    /// a_e (m): extensor origin behind the hinge (geometry = "sites").
+    #[getter]
+    fn a_e(&self) -> f64 {
+        self.s.arm.a_e
+    }
     /// tau_act (s): first-order activation time constant.
     #[getter]
     fn tau_act(&self) -> f64 {
@@ -346,6 +368,9 @@ impl ArmScenario {
         if a.activation != b.activation {
             parts.push(format!("activation='{}'", a.activation.name()));
         }
+        if a.geometry != b.geometry {
+            parts.push(format!("geometry='{}'", a.geometry.name()));
+        }
         Ok(format!("ArmScenario({})", parts.join(", ")))
     }
 
@@ -365,6 +390,7 @@ impl ArmScenario {
             put(self.s.arm.get(name).unwrap_or(0.0));
         }
         self.s.arm.activation.name().hash(&mut h);
+        self.s.arm.geometry.name().hash(&mut h);
         h.finish()
     }
 
@@ -388,6 +414,7 @@ impl ArmScenario {
                 "flex_lmtc" => d.set_item(name, self.flex_lmtc())?,
                 "ext_lmtc" => d.set_item(name, self.ext_lmtc())?,
                 "activation" => d.set_item(name, a.activation.name())?,
+                "geometry" => d.set_item(name, a.geometry.name())?,
                 _ => d.set_item(name, a.get(name).unwrap_or(f64::NAN))?,
             }
         }

@@ -100,7 +100,7 @@ impl Elbow {
         let hinge = RevoluteJointBuilder::new(Vector::Z)
             .local_anchor1(Vector::ZERO)
             .local_anchor2(Vector::ZERO);
-        world.insert_multibody_joint(upper, forearm, hinge);
+        world.insert_impulse_joint(upper, forearm, hinge);
         let mut muscles = MuscleSet::new(c.variant, ActivationDynamics::default());
         let pt = |b, x| Attachment::new(b, Vector::new(x, 0.0, 0.0));
         muscles.add("flexor", MuscleParams::flexor_2014(), pt(upper, -0.25), pt(forearm, 0.03))?;

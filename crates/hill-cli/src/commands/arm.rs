@@ -57,6 +57,12 @@ fn scenario(args: &ArmArgs) -> Result<ArmScenario, CliError> {
     if let Some(a) = args.activation {
         s.arm.activation = a.into();
     }
+    if let Some(g) = args.geometry {
+        s.arm.geometry = g.into();
+    }
+    if let Some(a_e) = args.a_e {
+        s.arm.a_e = a_e;
+    }
     Ok(s)
 }
 

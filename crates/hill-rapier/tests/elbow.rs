@@ -1,0 +1,71 @@
+//! The rapier elbow against hill-core's site-geometry arm (elbow-sites.md), both models:
+//! the time φ first reaches 130° within 1 ms, the peak φ̇ within 0.5 %, φ(0.5 s) within 0.2°.
+//! The reference integrates the same equations as one ODE with Dormand–Prince at rtol 1e-9.
+
+use hill_core::arm::{Geometry, SampleTimes, Tolerances};
+use hill_core::{ArmScenario, ModelVariant};
+use hill_rapier::elbow::{ElbowConfig, ElbowSample, run};
+
+struct Figures {
+    t_130: f64,
+    omega_max: f64,
+    phi_half: f64,
+}
+
+fn reference(variant: ModelVariant) -> Figures {
+    let mut s = ArmScenario::default();
+    s.arm.geometry = Geometry::Sites;
+    s.arm.phi_des_deg = 130.0;
+    s.arm.reach_tol_deg = 0.0;
+    let model = s.model(variant).unwrap();
+    let mut phi_half = f64::NAN;
+    let tol = Tolerances { rtol: 1e-9, atol: 1e-12 };
+    let summary =
+        model.simulate(tol, SampleTimes::At(&[0.5]), &mut |x| phi_half = x.phi_deg).unwrap();
+    Figures { t_130: summary.t_reach_s.unwrap(), omega_max: summary.omega_max_deg_s, phi_half }
+}
+
+fn rapier(variant: ModelVariant) -> Figures {
+    let config = ElbowConfig { variant, ..ElbowConfig::default() };
+    let mut samples: Vec<ElbowSample> = Vec::with_capacity(10_001);
+    run(&config, 1.0, |s| samples.push(*s)).unwrap();
+    assert_eq!(samples.len(), 10_001);
+    let crossing = samples.windows(2).find(|w| w[0].phi_deg < 130.0 && w[1].phi_deg >= 130.0);
+    let [a, b] = crossing.expect("phi never reaches 130 deg") else { unreachable!() };
+    let t_130 = a.t + (130.0 - a.phi_deg) / (b.phi_deg - a.phi_deg) * (b.t - a.t);
+    let omega_max = samples.iter().map(|s| s.omega_deg_s).fold(f64::NEG_INFINITY, f64::max);
+    let half = samples.iter().find(|s| (s.t - 0.5).abs() < 1e-9).unwrap();
+    // The muscles pull: tensions stay non-negative.
+    assert!(samples.iter().all(|s| s.flexor_f_mtc >= 0.0 && s.extensor_f_mtc >= 0.0));
+    Figures { t_130, omega_max, phi_half: half.phi_deg }
+}
+
+fn compare(variant: ModelVariant) {
+    let (r, x) = (reference(variant), rapier(variant));
+    println!(
+        "{variant:?}: t_130 {:.6} vs {:.6} s, omega_max {:.3} vs {:.3} deg/s, phi(0.5) {:.4} vs {:.4} deg",
+        x.t_130, r.t_130, x.omega_max, r.omega_max, x.phi_half, r.phi_half
+    );
+    assert!((x.t_130 - r.t_130).abs() <= 1e-3, "t_130 {} vs {}", x.t_130, r.t_130);
+    assert!((x.omega_max / r.omega_max - 1.0).abs() <= 5e-3, "{} vs {}", x.omega_max, r.omega_max);
+    assert!((x.phi_half - r.phi_half).abs() <= 0.2, "{} vs {}", x.phi_half, r.phi_half);
+}
+
+#[test]
+fn rapier_elbow_matches_the_core_site_arm_haeufle2014() {
+    compare(ModelVariant::Haeufle2014);
+}
+
+#[test]
+fn rapier_elbow_matches_the_core_site_arm_previous() {
+    compare(ModelVariant::Previous);
+}
+
+#[test]
+fn bad_settings_are_named() {
+    let bad = ElbowConfig { a_e: 0.01, ..ElbowConfig::default() };
+    let err = hill_rapier::elbow::Elbow::new(&bad).err().unwrap().to_string();
+    assert!(err.contains("a_e = 0.01"), "{err}");
+    let bad = ElbowConfig { dt: 0.0, ..ElbowConfig::default() };
+    assert!(hill_rapier::elbow::Elbow::new(&bad).err().unwrap().to_string().contains("dt = 0"));
+}

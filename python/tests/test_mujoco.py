@@ -1,0 +1,122 @@
+"""hill.mujoco: the site elbow in MuJoCo (RK4, dt = 1e-4) against hill.simulate_arm on the
+site geometry (rtol 1e-9), both models; the actuator checks; independent sets."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import hill
+
+mujoco = pytest.importorskip("mujoco")
+import hill.mujoco as hm  # noqa: E402
+
+Q = {"flexor": 0.66, "extensor": 0.12}
+
+
+def _set(model: object, variant: str) -> hm.MuscleSet:
+    muscles = {"flexor": hill.Params.flexor_2014(), "extensor": hill.Params.extensor_2014()}
+    return hm.MuscleSet(model, muscles, variant=variant, activation=None)
+
+
+def _run_mujoco(variant: str, t_end: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    data = mujoco.MjData(model)
+    muscles = _set(model, variant)
+    data.qpos[0] = math.radians(45)
+    muscles.reset(data, q=Q)
+    n = round(t_end / model.opt.timestep)
+    t, phi, omega = np.empty(n + 1), np.empty(n + 1), np.empty(n + 1)
+    t[0], phi[0], omega[0] = data.time, data.qpos[0], data.qvel[0]
+    for k in range(1, n + 1):
+        muscles.step(data, q=Q)
+        t[k], phi[k], omega[k] = data.time, data.qpos[0], data.qvel[0]
+    return t, np.degrees(phi), np.degrees(omega)
+
+
+@pytest.mark.parametrize("variant", ["haeufle2014", "previous"])
+def test_site_elbow_matches_simulate_arm(variant: str) -> None:
+    ref = hill.simulate_arm(
+        variant, geometry="sites", rtol=1e-9, atol=1e-12, phi_des_deg=130.0, reach_tol_deg=0.0,
+        t_eval=[0.5],
+    )
+    t, phi, omega = _run_mujoco(variant)
+    k = int(np.argmax(phi >= 130.0))
+    assert phi[k] >= 130.0 > phi[k - 1]
+    t_130 = t[k - 1] + (130.0 - phi[k - 1]) / (phi[k] - phi[k - 1]) * (t[k] - t[k - 1])
+    assert abs(t_130 - ref.summary["t_reach_s"]) <= 1e-3
+    assert omega.max() == pytest.approx(ref.summary["omega_max_deg_s"], rel=5e-3)
+    half = int(np.argmin(np.abs(t - 0.5)))
+    assert abs(t[half] - 0.5) < 1e-9
+    assert abs(phi[half] - ref.phi_deg[0]) <= 0.2
+
+
+def test_reset_starts_at_the_static_equilibrium() -> None:
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    data = mujoco.MjData(model)
+    muscles = _set(model, "haeufle2014")
+    data.qpos[0] = math.radians(45)
+    muscles.reset(data, q=[0.66, 0.12])
+    # elbow-sites.md's closed form for the lengths; the equilibrium from hill itself.
+    phi = math.radians(45)
+    l_flex = math.sqrt(0.25**2 + 0.03**2 + 2 * 0.25 * 0.03 * math.cos(phi))
+    l_ext = math.sqrt(0.2655**2 + 0.025**2 - 2 * 0.2655 * 0.025 * math.cos(phi))
+    assert data.actuator_length[:2] == pytest.approx([l_flex, l_ext], rel=1e-12)
+    expected = [
+        float(hill.equilibrium_l_ce(hill.Params.flexor_2014(), l_flex, 0.66)),
+        float(hill.equilibrium_l_ce(hill.Params.extensor_2014(), l_ext, 0.12)),
+    ]
+    assert muscles.l_ce == pytest.approx(expected, rel=1e-12)
+    # The tension enters as a negative (shortening) actuator force.
+    assert np.all(data.ctrl[:2] < 0) and np.allclose(-data.ctrl[:2], muscles.f_mtc)
+    assert muscles.flags.dtype == np.uint8
+
+
+def test_independent_sets_and_datas_agree() -> None:
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    datas = [mujoco.MjData(model) for _ in range(2)]
+    sets = [_set(model, "haeufle2014") for _ in range(2)]
+    for d, s in zip(datas, sets):
+        d.qpos[0] = math.radians(45)
+        s.reset(d, q=Q)
+    for _ in range(200):  # interleaved: no shared state
+        sets[0].step(datas[0], q=Q)
+        sets[1].step(datas[1], q=Q)
+    assert datas[0].qpos[0] == datas[1].qpos[0] and datas[0].qpos[0] > math.radians(45)
+    assert np.array_equal(sets[0].l_ce, sets[1].l_ce)
+
+
+@pytest.mark.parametrize(
+    ("actuator", "reason"),
+    [
+        ('<general name="flexor" tendon="flexor" gainprm="2" biastype="none"/>', "gainprm 1"),
+        ('<general name="flexor" joint="elbow" gainprm="1"/>', "must act on a tendon"),
+        ('<general name="flexor" tendon="flexor" gainprm="1" ctrlrange="-1 0"/>', "ctrllimited"),
+        ('<muscle name="flexor" tendon="flexor" lengthrange="0.22 0.28"/>', "gaintype fixed"),
+    ],
+)
+def test_unsuitable_actuators_are_rejected_by_name(actuator: str, reason: str) -> None:
+    xml = hm.site_elbow_xml().replace(
+        '<general name="flexor" tendon="flexor" gainprm="1" biastype="none" ctrllimited="false"/>',
+        actuator,
+    )
+    model = mujoco.MjModel.from_xml_string(xml)
+    with pytest.raises(hill.HillError, match=f"actuator 'flexor'.*{reason}"):
+        _set(model, "haeufle2014")
+    with pytest.raises(hill.HillError, match="'biceps' not found"):
+        hm.MuscleSet(model, {"biceps": hill.Params.flexor_2014()})
+
+
+def test_bad_activity_is_rejected() -> None:
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    data = mujoco.MjData(model)
+    muscles = _set(model, "haeufle2014")
+    data.qpos[0] = math.radians(45)
+    with pytest.raises(hill.HillError, match="q = 1.5"):
+        muscles.reset(data, q={"flexor": 1.5, "extensor": 0.12})
+    with pytest.raises(hill.HillError, match="missing"):
+        muscles.reset(data, q={"flexor": 0.5})
+    with pytest.raises(hill.HillError, match="reset"):
+        muscles.step(data, q=Q)
