@@ -2,7 +2,8 @@
 
 Usage: python benches/mujoco_overhead.py [STEPS]
 Models: the site elbow (2 muscles) and 25 independent site elbows in one model (50
-muscles). For each: the median over 5 repeats of the wall time per step of a bare
+muscles). For each: the median over 5 repeats of the process CPU time per step (less sensitive than
+wall time to other processes on a loaded machine) of a bare
 mj_step loop (ctrl held) and of MuscleSet.step; the overhead is their difference.
 """
 
@@ -41,10 +42,10 @@ def many_elbows(n: int) -> str:
 def per_step(fn, steps: int) -> float:
     times = []
     for _ in range(5):
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(steps):
             fn()
-        times.append((time.perf_counter() - start) / steps)
+        times.append((time.process_time() - start) / steps)
     return statistics.median(times)
 
 

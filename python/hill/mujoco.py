@@ -151,6 +151,7 @@ class MuscleSet:
         self.variant = variant
         self.activation = activation or "none"
         self._core = _hill.CoupledSet(list(muscles.values()), variant, self.activation, tau_act, rtol, atol)
+        self._identity = bool(np.all(self.offset == 0.0) and np.all(self.scale == 1.0))
         self._dt = float(model.opt.timestep)
         self._f = np.zeros(len(ids))
         self._ctrl = np.zeros(len(ids))
@@ -160,17 +161,24 @@ class MuscleSet:
         return len(self.names)
 
     def _u(self, q: ArrayLike | Mapping[str, float]) -> NDArray[np.float64]:
+        if isinstance(q, np.ndarray) and q.dtype == np.float64 and q.shape == self._f.shape and q.flags.c_contiguous:
+            return q  # the fast path: an array in set order
         return _per_muscle("q", q, self.names, float("nan"))
 
     def _measure(self, data: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        length = self.offset + self.scale * data.actuator_length[self._sel]
-        velocity = self.scale * data.actuator_velocity[self._sel]
-        return length, velocity
+        length = data.actuator_length[self._sel]
+        velocity = data.actuator_velocity[self._sel]
+        if self._identity:
+            return np.ascontiguousarray(length), np.ascontiguousarray(velocity)
+        return self.offset + self.scale * length, self.scale * velocity
 
     def write_ctrl(self, data: Any) -> None:
         """Write the current tensions into ``data.ctrl`` as actuator forces ``-scale * F_MTC``."""
-        np.multiply(self.scale, self._f, out=self._ctrl)
-        np.negative(self._ctrl, out=self._ctrl)
+        if self._identity:
+            np.negative(self._f, out=self._ctrl)
+        else:
+            np.multiply(self.scale, self._f, out=self._ctrl)
+            np.negative(self._ctrl, out=self._ctrl)
         data.ctrl[self._sel] = self._ctrl
 
     def reset(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
@@ -204,6 +212,9 @@ class MuscleSet:
     def step(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
         """Take one MuJoCo step (``mj_step``) driven by the muscles, then advance them.
 
+        The set owns its actuators' ``data.ctrl`` entries: ``reset`` and every step
+        write them (the tensions for the next step).
+
         Args:
             data: the ``mujoco.MjData`` (of the set's model).
             q: as in ``reset``; held over the step.
@@ -213,7 +224,6 @@ class MuscleSet:
         """
         if not self._reset:
             raise HillError("MuscleSet.reset(data, q) must be called before stepping")
-        data.ctrl[self._sel] = self._ctrl
         mujoco.mj_step(self.model, data)
         self.advance(data, q)
 

@@ -114,7 +114,8 @@ impl MuscleOde {
         let p = self.muscle.params();
         let q = self.activation.activity(self.u, y[1], y[0], p.q_0, p.l_ce_opt)?;
         let (l_mtc, dot_l_mtc) = self.path.at(t);
-        let out = self.muscle.evaluate(self.variant, &MtcInput { l_ce: y[0], l_mtc, dot_l_mtc, q })?;
+        let out =
+            self.muscle.evaluate(self.variant, &MtcInput { l_ce: y[0], l_mtc, dot_l_mtc, q })?;
         Ok((q, out))
     }
 }
@@ -376,7 +377,8 @@ fn check_columns(n: usize, columns: &[&[f64]]) -> Result<(), BatchCosimError> {
     for c in columns {
         if c.len() != n {
             let allowed = Allowed::Closed(n as f64, n as f64);
-            let error = HillError::InvalidInput { name: "column length", value: c.len() as f64, allowed };
+            let error =
+                HillError::InvalidInput { name: "column length", value: c.len() as f64, allowed };
             return Err(BatchCosimError { index: 0, error: error.into() });
         }
     }

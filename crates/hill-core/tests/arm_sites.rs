@@ -27,7 +27,8 @@ fn lengths_and_lever_arms_follow_the_attachment_points() {
         let [f, e] = model.muscle_samples(&y).unwrap();
         // elbow-sites.md's closed forms, and the points' distance computed independently.
         let l_flex = (0.25f64.powi(2) + 0.03f64.powi(2) + 2.0 * 0.25 * 0.03 * phi.cos()).sqrt();
-        let l_ext = (0.2655f64.powi(2) + 0.025f64.powi(2) - 2.0 * 0.2655 * 0.025 * phi.cos()).sqrt();
+        let l_ext =
+            (0.2655f64.powi(2) + 0.025f64.powi(2) - 2.0 * 0.2655 * 0.025 * phi.cos()).sqrt();
         assert_relative_eq!(f.l_mtc, l_flex, max_relative = 1e-15);
         assert_relative_eq!(e.l_mtc, l_ext, max_relative = 1e-15);
         assert_relative_eq!(f.l_mtc, distance(0.25, 0.03, phi), max_relative = 1e-14);
@@ -62,9 +63,11 @@ fn the_site_elbow_swings_up_and_settles_near_135_degrees() {
         let model = scenario(0.2655).model(variant).unwrap();
         let mut last = None;
         let summary = model
-            .simulate(Tolerances { rtol: 1e-9, atol: 1e-12 }, SampleTimes::At(&[0.9, 1.0]), &mut |s| {
-                last = Some(*s)
-            })
+            .simulate(
+                Tolerances { rtol: 1e-9, atol: 1e-12 },
+                SampleTimes::At(&[0.9, 1.0]),
+                &mut |s| last = Some(*s),
+            )
             .unwrap();
         let end = last.unwrap();
         println!("{variant:?}: {summary:?}");

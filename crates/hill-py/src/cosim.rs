@@ -4,7 +4,7 @@
 //! One call advances every muscle of the set over one engine step (hill-core's
 //! `cosim::advance_all`), so a Python coupling does no per-muscle work.
 
-use hill_core::cosim::{BatchCosimError, CoupledMuscle, CosimError, advance_all, reset_all};
+use hill_core::cosim::{BatchCosimError, CosimError, CoupledMuscle, advance_all, reset_all};
 use hill_core::{ActivationDynamics, ActivationModel};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::prelude::*;

@@ -13,7 +13,8 @@ use std::time::Instant;
 use hill_core::ModelVariant;
 use hill_rapier::elbow::{Elbow, ElbowConfig};
 
-const USAGE: &str = "usage: elbow [--a-e M] [--model haeufle2014|previous] [--t-end S] [--dt S] [--csv]";
+const USAGE: &str =
+    "usage: elbow [--a-e M] [--model haeufle2014|previous] [--t-end S] [--dt S] [--csv]";
 
 fn parse() -> Result<(ElbowConfig, f64, bool), String> {
     let mut c = ElbowConfig::default();
@@ -80,7 +81,8 @@ fn main() -> ExitCode {
         let t1 = Instant::now();
         elbow.world.step();
         let t2 = Instant::now();
-        let advanced = applied.and_then(|()| elbow.muscles.advance(&elbow.world.bodies, c.dt, &elbow.q));
+        let advanced =
+            applied.and_then(|()| elbow.muscles.advance(&elbow.world.bodies, c.dt, &elbow.q));
         let t3 = Instant::now();
         if let Err(e) = advanced {
             eprintln!("error at t = {} s: {e}", elbow.muscles.t());
@@ -102,7 +104,10 @@ fn main() -> ExitCode {
     } else {
         let s = elbow.sample();
         println!("model {}, a_e = {} m, dt = {} s, {n} steps", c.variant.name(), c.a_e, c.dt);
-        println!("phi(t_end) = {:.3} deg, omega_max = {omega_max:.2} deg/s, t(phi >= 130 deg) = {t_130:?} s", s.phi_deg);
+        println!(
+            "phi(t_end) = {:.3} deg, omega_max = {omega_max:.2} deg/s, t(phi >= 130 deg) = {t_130:?} s",
+            s.phi_deg
+        );
         println!(
             "per step: muscles {:.3} us, rapier {:.3} us",
             muscle_s / n as f64 * 1e6,

@@ -88,7 +88,8 @@ impl Elbow {
         let phi0 = c.phi0_deg.to_radians();
         // Mass 1 kg at the hinge; the inertia about x and y is irrelevant (the joint locks
         // those rotations) but must be positive.
-        let props = MassProperties::new(Vector::ZERO, 1.0, Vector::new(c.inertia, c.inertia, c.inertia));
+        let props =
+            MassProperties::new(Vector::ZERO, 1.0, Vector::new(c.inertia, c.inertia, c.inertia));
         let forearm = world.insert_body(
             RigidBodyBuilder::dynamic()
                 .rotation(Vector::new(0.0, 0.0, phi0))

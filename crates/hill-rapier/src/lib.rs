@@ -222,7 +222,7 @@ impl MuscleSet {
         Ok(())
     }
 
-    /// Reset the user forces of every dynamic body a muscle is attached to, then add each
+    /// Reset the user forces and torques of every dynamic body a muscle is attached to, then add each
     /// muscle's current tension at both ends, equal and opposite along its line.
     ///
     /// # Errors
@@ -233,7 +233,10 @@ impl MuscleSet {
         }
         for [o, i] in &self.ends {
             for a in [o, i] {
-                bodies.get_mut(a.body).ok_or(Error::MissingBody)?.reset_forces(false);
+                // rapier keeps user forces and torques until cleared, separately.
+                let rb = bodies.get_mut(a.body).ok_or(Error::MissingBody)?;
+                rb.reset_forces(false);
+                rb.reset_torques(false);
             }
         }
         for (&f, [o, i]) in self.f_mtc.iter().zip(&self.ends) {

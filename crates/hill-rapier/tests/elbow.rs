@@ -35,7 +35,7 @@ fn rapier(variant: ModelVariant) -> Figures {
     let t_130 = a.t + (130.0 - a.phi_deg) / (b.phi_deg - a.phi_deg) * (b.t - a.t);
     let omega_max = samples.iter().map(|s| s.omega_deg_s).fold(f64::NEG_INFINITY, f64::max);
     let half = samples.iter().find(|s| (s.t - 0.5).abs() < 1e-9).unwrap();
-    // The muscles pull: tensions stay non-negative.
+    // elbow-sites.md: both muscles pull (F_MTC >= 0) throughout.
     assert!(samples.iter().all(|s| s.flexor_f_mtc >= 0.0 && s.extensor_f_mtc >= 0.0));
     Figures { t_130, omega_max, phi_half: half.phi_deg }
 }
