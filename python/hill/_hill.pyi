@@ -15,6 +15,7 @@ __all__ = [
     "Params",
     "ArmScenario",
     "ArmModel",
+    "CoupledSet",
     "evaluate_flat",
     "equilibrium_l_ce_flat",
     "_bench_batch",

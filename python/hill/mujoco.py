@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-import mujoco
+import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
 
 from . import HillError, Params, _hill
 
@@ -153,8 +153,8 @@ class MuscleSet:
         self._core = _hill.CoupledSet(list(muscles.values()), variant, self.activation, tau_act, rtol, atol)
         self._identity = bool(np.all(self.offset == 0.0) and np.all(self.scale == 1.0))
         self._dt = float(model.opt.timestep)
-        self._f = np.zeros(len(ids))
-        self._ctrl = np.zeros(len(ids))
+        self._f: NDArray[np.float64] = np.zeros(len(ids))
+        self._ctrl: NDArray[np.float64] = np.zeros(len(ids))
         self._reset = False
 
     def __len__(self) -> int:
@@ -230,12 +230,14 @@ class MuscleSet:
     @property
     def f_mtc(self) -> NDArray[np.float64]:
         """MTC tension ``F_MTC`` (N) per muscle, applied over the next step."""
-        return self._f.copy()
+        f: NDArray[np.float64] = np.array(self._f, dtype=np.float64)
+        return f
 
     @property
     def l_ce(self) -> NDArray[np.float64]:
         """CE length (m) per muscle."""
-        return self._core.column("l_ce")
+        col: NDArray[np.float64] = self._core.column("l_ce")
+        return col
 
     @property
     def flags(self) -> NDArray[np.uint8]:

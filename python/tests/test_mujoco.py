@@ -120,3 +120,25 @@ def test_bad_activity_is_rejected() -> None:
         muscles.reset(data, q={"flexor": 0.5})
     with pytest.raises(hill.HillError, match="reset"):
         muscles.step(data, q=Q)
+
+
+@pytest.mark.parametrize(
+    ("script", "png"),
+    [("mujoco_elbow.py", "mujoco_elbow.png"), ("mujoco_arm_wrap.py", "mujoco_arm_wrap.png")],
+)
+def test_mujoco_examples_write_their_figures(tmp_path: object, script: str, png: str) -> None:
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("matplotlib")
+    root = Path(__file__).resolve().parents[2]
+    out = Path(str(tmp_path)) / "out"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    result = subprocess.run(
+        [sys.executable, str(root / "examples" / script), str(out)],
+        capture_output=True, text=True, env=env, check=False,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

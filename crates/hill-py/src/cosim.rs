@@ -51,7 +51,7 @@ fn batch_error(py: Python<'_>, e: &BatchCosimError) -> PyErr {
 #[pymethods]
 impl CoupledSet {
     #[new]
-    #[pyo3(signature = (params, model = "haeufle2014", activation = "none", tau_act = 0.01, rtol = hill_core::cosim::RTOL, atol = hill_core::cosim::ATOL))]
+    #[pyo3(signature = (params, model = "haeufle2014", activation = "none", tau_act = 0.01, rtol = 1e-9, atol = 1e-12))]
     fn new(
         params: Vec<PyRef<'_, Params>>,
         model: &str,
