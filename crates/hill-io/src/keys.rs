@@ -29,9 +29,9 @@ pub const MUSCLE_KEYS: [(&str, &str); 20] = [
 
 /// Keys of `[arm]` (arm-scenario.md names) with their descriptions, in file order.
 ///
-/// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` is a string;
+/// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` and `geometry` are strings;
 /// every other key is a number.
-pub const ARM_KEYS: [(&str, &str); 19] = [
+pub const ARM_KEYS: [(&str, &str); 21] = [
     ("I", "I (kg·m²): forearm and hand inertia about the elbow"),
     ("q_flex", "q_flex (1): flexor activity (stimulation u with dynamics)"),
     ("q_ext", "q_ext (1): extensor activity (stimulation u with dynamics)"),
@@ -51,6 +51,8 @@ pub const ARM_KEYS: [(&str, &str); 19] = [
     ("hatze_nu", "ν (1): Hatze exponent"),
     ("umberger_c1", "c₁ (1/s): Umberger/He activation, stimulation-dependent rate"),
     ("umberger_c2", "c₂ (1/s): Umberger/He activation, deactivation rate"),
+    ("geometry", "l_MTC(φ): \"polynomials\" (flex_lmtc, ext_lmtc) or \"sites\" (elbow-sites.md)"),
+    ("a_e", "a_e (m): extensor origin behind the hinge (geometry = \"sites\")"),
 ];
 
 /// Keys of `[energy]` of a driven-muscle file (`hill drive --params`), with descriptions:

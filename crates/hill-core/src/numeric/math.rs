@@ -5,17 +5,4 @@
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("hill-core needs one of the features `std` or `libm` for its float functions");
 
-pub(crate) use hill_ode::math::{abs, powf, sqrt};
-
-/// `cos x` (x in rad), used for the pennation angle of the energy model's muscle mass.
-#[inline(always)]
-pub(crate) fn cos(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    {
-        x.cos()
-    }
-    #[cfg(all(not(feature = "std"), feature = "libm"))]
-    {
-        libm::cos(x)
-    }
-}
+pub(crate) use hill_ode::math::{abs, cos, powf, sin, sqrt};
