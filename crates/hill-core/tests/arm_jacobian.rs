@@ -1,15 +1,22 @@
 //! The arm's exact Jacobians against central differences of its right-hand side, along
-//! simulated runs, for every activation model and both model variants.
+//! simulated runs, for every activation model, both model variants and both geometries
+//! (the paper's polynomials and elbow-sites.md's straight lines).
 
+use hill_core::arm::Geometry;
 use hill_core::{ActivationModel, ArmModel, ArmScenario, HillError, ModelVariant, Tolerances};
 
 /// Typical magnitude of each state component: φ (rad), φ̇ (rad/s), l_CE (m), activation (1).
 const SCALE: [f64; 6] = [1.0, 10.0, 0.09, 0.09, 1.0, 1.0];
 
-fn model(activation: ActivationModel, v: ModelVariant) -> ArmModel {
+fn scenario(activation: ActivationModel, geometry: Geometry) -> ArmScenario {
     let mut s = ArmScenario::default();
     s.arm.activation = activation;
-    s.model(v).unwrap()
+    s.arm.geometry = geometry;
+    s
+}
+
+fn model(activation: ActivationModel, v: ModelVariant, g: Geometry) -> ArmModel {
+    scenario(activation, g).model(v).unwrap()
 }
 
 /// States along a run, away from the branch switch (central differences would straddle it).
@@ -32,9 +39,11 @@ fn rhs(m: &ArmModel, y: &[f64]) -> Vec<f64> {
 #[test]
 fn arm_jacobian_matches_central_differences() {
     let mut checked = 0;
-    for activation in ActivationModel::ALL {
+    for (activation, g) in
+        ActivationModel::ALL.into_iter().flat_map(|a| Geometry::ALL.map(|g| (a, g)))
+    {
         for v in ModelVariant::ALL {
-            let m = model(activation, v);
+            let m = model(activation, v, g);
             let dim = m.dim();
             for y in states(&m) {
                 let mut jac = vec![0.0; dim * dim];
@@ -54,7 +63,7 @@ fn arm_jacobian_matches_central_differences() {
                         let err = (jac[i * dim + j] - fd).abs() * SCALE[j];
                         assert!(
                             err <= 1e-6 * row + 1e-12,
-                            "{activation:?} {v:?} ∂f{i}/∂y{j}: {} vs {fd} at {y:?}",
+                            "{activation:?} {v:?} {g:?} ∂f{i}/∂y{j}: {} vs {fd} at {y:?}",
                             jac[i * dim + j]
                         );
                     }
@@ -68,9 +77,11 @@ fn arm_jacobian_matches_central_differences() {
 
 #[test]
 fn stimulation_jacobian_matches_differences_of_the_parameters() {
-    for activation in ActivationModel::ALL {
+    for (activation, g) in
+        ActivationModel::ALL.into_iter().flat_map(|a| Geometry::ALL.map(|g| (a, g)))
+    {
         for v in ModelVariant::ALL {
-            let m = model(activation, v);
+            let m = model(activation, v, g);
             let dim = m.dim();
             for y in states(&m).into_iter().step_by(7) {
                 let mut out = vec![0.0; 2 * dim];
@@ -78,8 +89,7 @@ fn stimulation_jacobian_matches_differences_of_the_parameters() {
                 for k in 0..2 {
                     let h = 1e-6;
                     let shifted = |d: f64| {
-                        let mut s = ArmScenario::default();
-                        s.arm.activation = activation;
+                        let mut s = scenario(activation, g);
                         if k == 0 {
                             s.arm.q_flex += d
                         } else {
@@ -93,7 +103,7 @@ fn stimulation_jacobian_matches_differences_of_the_parameters() {
                         let got = out[i * 2 + k];
                         assert!(
                             (got - fd).abs() <= 1e-6 * fd.abs() + 1e-9 * (1.0 + got.abs()),
-                            "{activation:?} {v:?} ∂f{i}/∂u{k}: {got} vs {fd}"
+                            "{activation:?} {v:?} {g:?} ∂f{i}/∂u{k}: {got} vs {fd}"
                         );
                     }
                 }
@@ -104,7 +114,7 @@ fn stimulation_jacobian_matches_differences_of_the_parameters() {
 
 #[test]
 fn arm_jacobian_rejects_wrong_lengths() {
-    let m = model(ActivationModel::None, ModelVariant::Haeufle2014);
+    let m = model(ActivationModel::None, ModelVariant::Haeufle2014, Geometry::Polynomials);
     let mut y = vec![0.0; 4];
     m.initial_state(&mut y).unwrap();
     let mut jac = vec![0.0; 15];
