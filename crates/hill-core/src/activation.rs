@@ -218,8 +218,153 @@ impl Umberger {
     }
 }
 
+/// Activation dynamics with its constants: the one place that turns a stimulation `u`
+/// and an activation state into the activity `q` a muscle sees, for the arm scenario
+/// and for co-simulation ([`crate::cosim`]) alike.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActivationDynamics {
+    /// Which dynamics.
+    pub model: ActivationModel,
+    /// First-order constants (used with [`ActivationModel::FirstOrder`]).
+    pub first_order: FirstOrder,
+    /// Hatze constants (used with [`ActivationModel::Hatze`]).
+    pub hatze: Hatze,
+    /// Umberger/He constants (used with [`ActivationModel::Umberger`]).
+    pub umberger: Umberger,
+}
+
+impl Default for ActivationDynamics {
+    /// No dynamics; `τ = 0.01 s`, [`Hatze::KISTEMAKER_2006`] and Umberger's constants for
+    /// 45 % fast-twitch fibres when switched on.
+    fn default() -> Self {
+        ActivationDynamics {
+            model: ActivationModel::None,
+            first_order: FirstOrder { tau: 0.01 },
+            hatze: Hatze::KISTEMAKER_2006,
+            umberger: Umberger::from_fast_twitch(0.45),
+        }
+    }
+}
+
+impl ActivationDynamics {
+    /// Return the dynamics `model` with the default constants.
+    pub fn new(model: ActivationModel) -> Self {
+        ActivationDynamics { model, ..Self::default() }
+    }
+
+    /// Check the constants of the selected model.
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `tau_act`, a `hatze_*` or `umberger_*` constant.
+    pub fn validate(&self) -> Result<(), HillError> {
+        match self.model {
+            ActivationModel::None => Ok(()),
+            ActivationModel::FirstOrder => self.first_order.validate(),
+            ActivationModel::Hatze => self.hatze.validate(),
+            ActivationModel::Umberger => self.umberger.validate(),
+        }
+    }
+
+    /// Return the resting activation state: `q_0`, or `γ = 0` for Hatze.
+    pub fn resting(&self, q_0: f64) -> f64 {
+        match self.model {
+            ActivationModel::Hatze => 0.0,
+            _ => q_0,
+        }
+    }
+
+    /// Return the activity `q` (1) for stimulation `u`, activation state `act` and CE
+    /// length `l_ce` (m) of a muscle with `q_0` and `l_CE,opt` (m): `u` itself without
+    /// dynamics, the clamped state for first order and Umberger (`q = a` in `[q_0, 1]`),
+    /// Hatze's `q(γ, l_CE/l_CE,opt)`.
+    ///
+    /// # Errors
+    /// Hatze's [`HillError::InvalidInput`] for `l_CE/l_CE,opt` outside `(0, k)`.
+    #[inline]
+    pub fn activity(
+        &self,
+        u: f64,
+        act: f64,
+        l_ce: f64,
+        q_0: f64,
+        l_ce_opt: f64,
+    ) -> Result<f64, HillError> {
+        match self.model {
+            ActivationModel::None => Ok(u),
+            ActivationModel::FirstOrder => Ok(self.first_order.activity(act, q_0)),
+            ActivationModel::Hatze => self.hatze.activity(act, l_ce / l_ce_opt),
+            // q = a, kept in the model's domain [q_0, 1] as the first-order model does.
+            ActivationModel::Umberger => Ok(act.clamp(q_0, 1.0)),
+        }
+    }
+
+    /// Return the activation state's rate (1/s) for stimulation `u` and state `act`
+    /// (0 without dynamics).
+    #[inline]
+    pub fn rate(&self, u: f64, act: f64) -> f64 {
+        match self.model {
+            ActivationModel::None => 0.0,
+            ActivationModel::FirstOrder => self.first_order.rate(u, act),
+            ActivationModel::Hatze => self.hatze.rate(u, act),
+            ActivationModel::Umberger => self.umberger.rate(u, act),
+        }
+    }
+
+    /// Return the static-equilibrium CE length (m) at MTC length `l_mtc` (m) for
+    /// stimulation `u` and activation state `act`: with Hatze's length-dependent `q`,
+    /// the fixed point `q(l_CE) ↔ l_CE(q)` iterated to round-off.
+    ///
+    /// # Errors
+    /// The equilibrium's errors ([`HillError::NoEquilibrium`], …), Hatze's input errors,
+    /// [`HillError::ActivationNotConverged`] if Hatze's fixed point does not converge.
+    pub fn equilibrium_l_ce(
+        &self,
+        muscle: &crate::params::Muscle,
+        l_mtc: f64,
+        u: f64,
+        act: f64,
+    ) -> Result<f64, HillError> {
+        let (q_0, l_opt) = (muscle.params().q_0, muscle.params().l_ce_opt);
+        let mut l_ce = muscle.equilibrium_l_ce(l_mtc, self.activity(u, act, l_opt, q_0, l_opt)?)?;
+        if self.model == ActivationModel::Hatze {
+            let map =
+                |l: f64| muscle.equilibrium_l_ce(l_mtc, self.activity(u, act, l, q_0, l_opt)?);
+            l_ce = fixed_point(map, l_ce, l_mtc)?;
+        }
+        Ok(l_ce)
+    }
+}
+
+/// Iterations of the Hatze initial fixed point (it converges in a few where it converges).
+const FIXED_POINT_ITERATIONS: u32 = 50;
+
+/// Iterate `l ↦ map(l)` from `l` until two iterates agree to 4 ulps.
+///
+/// # Errors
+/// The map's errors; [`HillError::ActivationNotConverged`] after
+/// [`FIXED_POINT_ITERATIONS`] iterations without convergence.
+fn fixed_point(
+    mut map: impl FnMut(f64) -> Result<f64, HillError>,
+    mut l: f64,
+    l_mtc: f64,
+) -> Result<f64, HillError> {
+    let mut change = f64::INFINITY;
+    for _ in 0..FIXED_POINT_ITERATIONS {
+        let next = map(l)?;
+        change = math::abs(next - l);
+        l = next;
+        if change <= 4.0 * f64::EPSILON * math::abs(l) {
+            return Ok(l);
+        }
+    }
+    Err(HillError::ActivationNotConverged { l_mtc, iterations: FIXED_POINT_ITERATIONS, change })
+}
+
 #[cfg(test)]
 mod tests {
+    extern crate std;
+    use std::string::ToString;
+
     use super::*;
 
     #[test]
@@ -259,5 +404,24 @@ mod tests {
         assert!((m.rate(0.0, 1.0) + 1.0 / 0.0648).abs() < 1e-9);
         assert!(m.validate().is_ok());
         assert!(Umberger { c1: 0.0, c2: -1.0 }.validate().is_err());
+    }
+
+    #[test]
+    fn a_converging_fixed_point_is_found() {
+        // l ↦ (l + 2/l)/2 (Newton for √2) converges from 1.
+        let l = fixed_point(|l| Ok(0.5 * (l + 2.0 / l)), 1.0, 0.3).unwrap();
+        assert!((l - core::f64::consts::SQRT_2).abs() <= 4.0 * f64::EPSILON);
+    }
+
+    #[test]
+    fn a_fixed_point_that_does_not_converge_is_an_error() {
+        // l ↦ 0.2 − l oscillates between two values forever.
+        let err = fixed_point(|l| Ok(0.2 - l), 0.05, 0.3).unwrap_err();
+        let HillError::ActivationNotConverged { l_mtc, iterations, change } = err else {
+            panic!("{err:?}")
+        };
+        assert_eq!((l_mtc, iterations), (0.3, FIXED_POINT_ITERATIONS));
+        assert!((change - 0.1).abs() < 1e-12, "{change}");
+        assert!(err.to_string().contains("did not converge in 50 iterations"), "{err}");
     }
 }

@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 mod arm;
 mod batch;
+mod cosim;
 mod energy;
 mod errors;
 mod evaluate;
@@ -48,6 +49,7 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::ArmModel>()?;
     m.add_class::<evaluate::MtcResult>()?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
+    m.add_class::<cosim::CoupledSet>()?;
     m.add_function(wrap_pyfunction!(batch::equilibrium_l_ce_flat, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_bench_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_arm_flat, m)?)?;

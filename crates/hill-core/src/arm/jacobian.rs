@@ -3,7 +3,7 @@
 //! sensitivities `∂f/∂u` to the two stimulations (for gradients of a run with respect to
 //! the controls). The chain rule runs through each muscle's Jacobian
 //! ([`Muscle::evaluate_with_jacobian`](crate::Muscle::evaluate_with_jacobian)), the
-//! path polynomial `l_MTC(φ)`, its lever arm `r = −dl_MTC/dφ` and the activation.
+//! muscle path `l_MTC(φ)` (polynomial or site line), its lever arm `r = −dl_MTC/dφ` and the activation.
 
 use crate::activation::{ActivationModel, FirstOrder};
 use crate::contraction::jacobian::{Kinks, MtcJacobian};
@@ -16,12 +16,12 @@ use super::params::state;
 struct Linear {
     /// `F_MTC` (N).
     f_mtc: f64,
-    /// Lever arm `r = −dl_MTC/dφ` (m) and `dr/dφ = −2 c_2` (m/rad).
+    /// Lever arm `r = −dl_MTC/dφ` (m) and `dr/dφ = −d²l_MTC/dφ²` (m/rad).
     r: f64,
     dr_dphi: f64,
     /// Rows over `(l_CE, l_MTC, l̇_MTC, q)`.
     jac: MtcJacobian,
-    /// `∂l_MTC/∂φ` (m/rad), `∂l̇_MTC/∂φ = 2 c_2 φ̇` (m/(s·rad)), `∂l̇_MTC/∂φ̇` (m/rad).
+    /// `∂l_MTC/∂φ` (m/rad), `∂l̇_MTC/∂φ = (d²l_MTC/dφ²) φ̇` (m/(s·rad)), `∂l̇_MTC/∂φ̇` (m/rad).
     dl_dphi: f64,
     ddl_dphi: f64,
     /// `∂q/∂act` (1) and `∂q/∂l_CE` (1/m; Hatze only).
@@ -74,15 +74,16 @@ impl ArmModel {
             }
         };
         let omega = y[state::OMEGA];
-        let c2 = m.lmtc[2];
+        let phi = y[state::PHI];
+        let d2l_dphi2 = m.path_curvature(phi, input.l_mtc, dl_dphi);
         let (out, jac) = m.muscle.evaluate_with_jacobian(self.variant(), &input)?;
         Ok(Linear {
             f_mtc: out.f_mtc,
             r: -dl_dphi,
-            dr_dphi: -2.0 * c2,
+            dr_dphi: -d2l_dphi2,
             jac,
             dl_dphi,
-            ddl_dphi: 2.0 * c2 * omega,
+            ddl_dphi: d2l_dphi2 * omega,
             dq_dact,
             dq_dl,
             rate,

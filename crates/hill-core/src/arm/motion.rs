@@ -5,27 +5,60 @@
 //! [`ArmModel::rhs`] is the ODE right-hand side and [`ArmModel::initial_state`] the
 //! static equilibrium start.
 
-use crate::activation::{ActivationModel, FirstOrder};
+use crate::activation::{ActivationDynamics, ActivationModel};
 use crate::contraction::{Flags, ModelVariant, MtcInput, MtcOutput};
 use crate::error::{Allowed, HillError};
+use crate::numeric::math;
 use crate::params::Muscle;
 
 use super::DEG;
-use super::params::{ArmParams, ArmScenario, state};
+use super::params::{ArmParams, ArmScenario, Geometry, sites, state};
 
-/// One muscle of the arm: validated parameters, path polynomial and stimulation.
+/// A muscle's path: `l_MTC` as a function of the elbow angle φ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Path {
+    /// arm-scenario.md: `l_MTC = c0 + c1 φ + c2 φ²` (m, φ in rad).
+    Polynomial([f64; 3]),
+    /// elbow-sites.md: a straight line from the upper-arm point `(−a, 0, 0)` to the
+    /// forearm point `(c, 0, 0)` rotated by φ about z: `l² = a² + c² + 2ac cos φ` (m).
+    Line { a: f64, c: f64 },
+}
+
+/// One muscle of the arm: validated parameters, path and stimulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct ArmMuscle {
     pub(super) muscle: Muscle,
-    pub(super) lmtc: [f64; 3],
+    path: Path,
     pub(super) u: f64,
 }
 
 impl ArmMuscle {
     /// `l_MTC(φ)` (m) and `dl_MTC/dφ` (m/rad); the lever arm is `r = −dl_MTC/dφ`.
-    fn path(&self, phi: f64) -> (f64, f64) {
-        let [c0, c1, c2] = self.lmtc;
-        (c0 + c1 * phi + c2 * phi * phi, c1 + 2.0 * c2 * phi)
+    ///
+    /// ```text
+    /// line: l = √(a² + c² + 2ac cos φ),  dl/dφ = −a c sin φ / l
+    /// ```
+    pub(super) fn path(&self, phi: f64) -> (f64, f64) {
+        match self.path {
+            Path::Polynomial([c0, c1, c2]) => (c0 + c1 * phi + c2 * phi * phi, c1 + 2.0 * c2 * phi),
+            Path::Line { a, c } => {
+                let l = math::sqrt(a * a + c * c + 2.0 * a * c * math::cos(phi));
+                (l, -a * c * math::sin(phi) / l)
+            }
+        }
+    }
+
+    /// `d²l_MTC/dφ²` (m/rad²) at `phi`, given `l = l_MTC(φ)` and `dl = dl_MTC/dφ` from
+    /// [`Self::path`] (for the Jacobian's `∂r/∂φ` and `∂l̇_MTC/∂φ`).
+    ///
+    /// ```text
+    /// polynomial: 2 c₂;   line: from l l' = −a c sin φ,  l'' = (−a c cos φ − l'²)/l
+    /// ```
+    pub(super) fn path_curvature(&self, phi: f64, l: f64, dl: f64) -> f64 {
+        match self.path {
+            Path::Polynomial([_, _, c2]) => 2.0 * c2,
+            Path::Line { a, c } => (-a * c * math::cos(phi) - dl * dl) / l,
+        }
     }
 }
 
@@ -86,6 +119,7 @@ pub struct ArmModel {
     flexor: ArmMuscle,
     extensor: ArmMuscle,
     pub(super) arm: ArmParams,
+    dynamics: ActivationDynamics,
     pub(super) variant: ModelVariant,
 }
 
@@ -111,22 +145,28 @@ impl ArmScenario {
                 check(name, v, Allowed::Finite)?;
             }
         }
-        match a.activation {
-            ActivationModel::None => {}
-            ActivationModel::FirstOrder => FirstOrder { tau: a.tau_act }.validate()?,
-            ActivationModel::Hatze => {
-                a.hatze.validate()?;
-                // At rest (γ = 0) Hatze's q is hatze_q0: below a muscle's q_0 the very first
-                // evaluation would fail, so reject it here.
-                let q0 = flexor.params().q_0.max(extensor.params().q_0);
-                check("hatze_q0", a.hatze.q0, Allowed::Closed(q0, 1.0))?;
-            }
-            ActivationModel::Umberger => a.umberger.validate()?,
+        // The extensor's origin must lie beyond its insertion's reach (l_MTC > 0 at every φ).
+        check("a_e", a.a_e, Allowed::Above(-sites::EXTENSOR_INSERTION))?;
+        let (flex_path, ext_path) = match a.geometry {
+            Geometry::Polynomials => (Path::Polynomial(a.flex_lmtc), Path::Polynomial(a.ext_lmtc)),
+            Geometry::Sites => (
+                Path::Line { a: sites::FLEXOR_ORIGIN, c: sites::FLEXOR_INSERTION },
+                Path::Line { a: a.a_e, c: sites::EXTENSOR_INSERTION },
+            ),
+        };
+        let dynamics = a.activation_dynamics();
+        dynamics.validate()?;
+        if a.activation == ActivationModel::Hatze {
+            // At rest (γ = 0) Hatze's q is hatze_q0: below a muscle's q_0 the very first
+            // evaluation would fail, so reject it here.
+            let q0 = flexor.params().q_0.max(extensor.params().q_0);
+            check("hatze_q0", a.hatze.q0, Allowed::Closed(q0, 1.0))?;
         }
         Ok(ArmModel {
-            flexor: ArmMuscle { muscle: flexor, lmtc: a.flex_lmtc, u: a.q_flex },
-            extensor: ArmMuscle { muscle: extensor, lmtc: a.ext_lmtc, u: a.q_ext },
+            flexor: ArmMuscle { muscle: flexor, path: flex_path, u: a.q_flex },
+            extensor: ArmMuscle { muscle: extensor, path: ext_path, u: a.q_ext },
             arm: *a,
+            dynamics,
             variant,
         })
     }
@@ -156,37 +196,11 @@ impl ArmModel {
         &self.arm
     }
 
-    /// Return the initial activation state: the resting value (`q_0`, or `γ = 0` for Hatze).
-    fn resting_activation(&self, m: &ArmMuscle) -> f64 {
-        match self.arm.activation {
-            ActivationModel::Hatze => 0.0,
-            _ => m.muscle.params().q_0,
-        }
-    }
-
     /// Return the activity seen by muscle `m` for activation state `act` at CE length `l_ce`.
+    #[inline]
     pub(super) fn activity(&self, m: &ArmMuscle, act: f64, l_ce: f64) -> Result<f64, HillError> {
-        match self.arm.activation {
-            ActivationModel::None => Ok(m.u),
-            ActivationModel::FirstOrder => {
-                Ok(FirstOrder { tau: self.arm.tau_act }.activity(act, m.muscle.params().q_0))
-            }
-            ActivationModel::Hatze => {
-                self.arm.hatze.activity(act, l_ce / m.muscle.params().l_ce_opt)
-            }
-            // q = a, kept in the model's domain [q_0, 1] as the first-order model does.
-            ActivationModel::Umberger => Ok(act.clamp(m.muscle.params().q_0, 1.0)),
-        }
-    }
-
-    /// Return the activation state's rate for muscle `m`.
-    fn activation_rate(&self, m: &ArmMuscle, act: f64) -> f64 {
-        match self.arm.activation {
-            ActivationModel::None => 0.0,
-            ActivationModel::FirstOrder => FirstOrder { tau: self.arm.tau_act }.rate(m.u, act),
-            ActivationModel::Hatze => self.arm.hatze.rate(m.u, act),
-            ActivationModel::Umberger => self.arm.umberger.rate(m.u, act),
-        }
+        let p = m.muscle.params();
+        self.dynamics.activity(m.u, act, l_ce, p.q_0, p.l_ce_opt)
     }
 
     /// Write the initial state into `y` (length [`Self::dim`]): `φ(0) = phi0_deg`, `φ̇(0) = 0`,
@@ -204,14 +218,9 @@ impl ArmModel {
         y[state::PHI] = phi;
         y[state::OMEGA] = 0.0;
         for (m, l_idx, a_idx) in self.muscles() {
-            let act = self.resting_activation(m);
+            let act = self.dynamics.resting(m.muscle.params().q_0);
             let l_mtc = m.path(phi).0;
-            let q_guess = self.activity(m, act, m.muscle.params().l_ce_opt)?;
-            let mut l_ce = m.muscle.equilibrium_l_ce(l_mtc, q_guess)?;
-            if self.arm.activation == ActivationModel::Hatze {
-                let map = |l: f64| m.muscle.equilibrium_l_ce(l_mtc, self.activity(m, act, l)?);
-                l_ce = fixed_point(map, l_ce, l_mtc)?;
-            }
+            let l_ce = self.dynamics.equilibrium_l_ce(&m.muscle, l_mtc, m.u, act)?;
             y[l_idx] = l_ce;
             if self.dim() == 6 {
                 y[a_idx] = act;
@@ -297,61 +306,9 @@ impl ArmModel {
         dy[state::L_CE_FLEX] = f.mtc.dot_l_ce;
         dy[state::L_CE_EXT] = e.mtc.dot_l_ce;
         if y.len() == 6 {
-            dy[state::ACT_FLEX] = self.activation_rate(&self.flexor, y[state::ACT_FLEX]);
-            dy[state::ACT_EXT] = self.activation_rate(&self.extensor, y[state::ACT_EXT]);
+            dy[state::ACT_FLEX] = self.dynamics.rate(self.flexor.u, y[state::ACT_FLEX]);
+            dy[state::ACT_EXT] = self.dynamics.rate(self.extensor.u, y[state::ACT_EXT]);
         }
         Ok([f.mtc.flags, e.mtc.flags])
-    }
-}
-
-/// Iterations of the Hatze initial fixed point (it converges in a few where it converges).
-const FIXED_POINT_ITERATIONS: u32 = 50;
-
-/// Iterate `l ↦ map(l)` from `l` until two iterates agree to 4 ulps.
-///
-/// # Errors
-/// The map's errors; [`HillError::ActivationNotConverged`] after
-/// [`FIXED_POINT_ITERATIONS`] iterations without convergence.
-fn fixed_point(
-    mut map: impl FnMut(f64) -> Result<f64, HillError>,
-    mut l: f64,
-    l_mtc: f64,
-) -> Result<f64, HillError> {
-    let mut change = f64::INFINITY;
-    for _ in 0..FIXED_POINT_ITERATIONS {
-        let next = map(l)?;
-        change = crate::numeric::math::abs(next - l);
-        l = next;
-        if change <= 4.0 * f64::EPSILON * crate::numeric::math::abs(l) {
-            return Ok(l);
-        }
-    }
-    Err(HillError::ActivationNotConverged { l_mtc, iterations: FIXED_POINT_ITERATIONS, change })
-}
-
-#[cfg(test)]
-mod tests {
-    extern crate std;
-    use std::string::ToString;
-
-    use super::*;
-
-    #[test]
-    fn a_converging_fixed_point_is_found() {
-        // l ↦ (l + 2/l)/2 (Newton for √2) converges from 1.
-        let l = fixed_point(|l| Ok(0.5 * (l + 2.0 / l)), 1.0, 0.3).unwrap();
-        assert!((l - core::f64::consts::SQRT_2).abs() <= 4.0 * f64::EPSILON);
-    }
-
-    #[test]
-    fn a_fixed_point_that_does_not_converge_is_an_error() {
-        // l ↦ 0.2 − l oscillates between two values forever.
-        let err = fixed_point(|l| Ok(0.2 - l), 0.05, 0.3).unwrap_err();
-        let HillError::ActivationNotConverged { l_mtc, iterations, change } = err else {
-            panic!("{err:?}")
-        };
-        assert_eq!((l_mtc, iterations), (0.3, FIXED_POINT_ITERATIONS));
-        assert!((change - 0.1).abs() < 1e-12, "{change}");
-        assert!(err.to_string().contains("did not converge in 50 iterations"), "{err}");
     }
 }
