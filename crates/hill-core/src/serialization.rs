@@ -21,7 +21,7 @@ use serde::de::{self, Deserialize, DeserializeSeed, Deserializer, MapAccess, Seq
 use serde::ser::{Serialize, SerializeMap, SerializeSeq, Serializer};
 
 use crate::activation::ActivationModel;
-use crate::arm::{ArmParams, ArmScenario};
+use crate::arm::{ArmParams, ArmScenario, Geometry};
 use crate::contraction::{Branch, Flags, ModelVariant};
 use crate::params::MuscleParams;
 
@@ -195,6 +195,7 @@ impl Serialize for ArmParams {
                 "flex_lmtc" => map.serialize_entry(key, &self.flex_lmtc)?,
                 "ext_lmtc" => map.serialize_entry(key, &self.ext_lmtc)?,
                 "activation" => map.serialize_entry(key, &self.activation)?,
+                "geometry" => map.serialize_entry(key, self.geometry.name())?,
                 _ => map.serialize_entry(key, &self.get(key).unwrap_or(f64::NAN))?,
             }
         }
@@ -220,6 +221,14 @@ impl<'de> Deserialize<'de> for ArmParams {
                         "flex_lmtc" => p.flex_lmtc = map.next_value()?,
                         "ext_lmtc" => p.ext_lmtc = map.next_value()?,
                         "activation" => p.activation = map.next_value()?,
+                        "geometry" => {
+                            let name: &str = map.next_value()?;
+                            p.geometry = Geometry::from_name(name).ok_or_else(|| {
+                                de::Error::custom(format_args!(
+                                    "unknown geometry `{name}` (expected polynomials or sites)"
+                                ))
+                            })?;
+                        }
                         name => {
                             if let Some(slot) = p.get_mut(name) {
                                 *slot = map.next_value()?;

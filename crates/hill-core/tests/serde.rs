@@ -27,6 +27,7 @@ fn muscle_parameters_use_the_code_names_in_order() {
 fn a_scenario_reads_back_exactly() {
     let mut s = ArmScenario::default();
     s.arm.activation = ActivationModel::FirstOrder;
+    s.arm.geometry = hill_core::arm::Geometry::Sites;
     s.arm.flex_lmtc = [0.3, -0.1 / 3.0, 1e-300];
     s.extensor.f_max = 1234.5678901234567;
     let text = serde_json::to_string(&s).unwrap();
@@ -34,6 +35,7 @@ fn a_scenario_reads_back_exactly() {
     assert_eq!(back, s);
     let v: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["arm"]["activation"], "first-order");
+    assert_eq!(v["arm"]["geometry"], "sites");
     assert_eq!(v["arm"]["I"], 0.05, "arm-scenario.md: I = 0.05 kg m²");
     assert_eq!(v["arm"]["hatze_k"], 2.9);
     assert_eq!(v["arm"]["flex_lmtc"][1].as_f64().unwrap(), -0.1 / 3.0);
