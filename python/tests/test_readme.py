@@ -31,6 +31,8 @@ def test_readme_python_block_runs_as_a_saved_script(index: int, tmp_path: Path) 
     block = python_blocks()[index]
     if "dask" in block:
         pytest.importorskip("distributed")
+    if "import mujoco" in block:
+        pytest.importorskip("mujoco")
     script = tmp_path / f"readme_block_{index}.py"
     script.write_text(block, encoding="utf-8")
     env = {**os.environ, "MPLBACKEND": "Agg"}
