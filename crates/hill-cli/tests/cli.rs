@@ -4,36 +4,16 @@
 //! files computed by the authors' code, arm-scenario.md (properties of the scenario) and
 //! invariants such as `F_MTC = F_SEE + F_SDE` — never from this program's own output.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
 
+use std::path::{Path, PathBuf};
+
+use common::{Out, fails, json, write};
 use serde_json::Value;
 
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
+/// Run `hill args` (see [`common::run`]); no output of this program holds a NaN or an inf.
 fn hill_with(args: &[&str], stdin: Option<&str>) -> Out {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hill"))
-        .args(args)
-        .stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("hill runs");
-    if let Some(text) = stdin {
-        child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
-    }
-    let o = child.wait_with_output().unwrap();
-    let out = Out {
-        code: o.status.code().expect("exited normally"),
-        stdout: String::from_utf8(o.stdout).unwrap(),
-        stderr: String::from_utf8(o.stderr).unwrap(),
-    };
-    assert!(!out.stderr.contains("panicked"), "panic: {}", out.stderr);
+    let out = common::run(args, stdin);
     assert!(!out.stdout.contains("NaN") && !out.stdout.contains("inf"), "{}", out.stdout);
     out
 }
@@ -44,36 +24,14 @@ fn ok(args: &[&str]) -> String {
 }
 
 fn ok_with(args: &[&str], stdin: Option<&str>) -> String {
-    let o = hill_with(args, stdin);
-    assert_eq!(o.code, 0, "hill {args:?} failed: {}", o.stderr);
-    assert!(o.stderr.is_empty(), "{}", o.stderr);
-    o.stdout
-}
-
-/// Run `hill args`, expect exit `code` with an `error: …` message, return stderr.
-fn fails(args: &[&str], stdin: Option<&str>, code: i32) -> String {
-    let o = hill_with(args, stdin);
-    assert_eq!(o.code, code, "hill {args:?}: {}", o.stderr);
-    assert!(o.stderr.starts_with("error: "), "{}", o.stderr);
-    assert!(o.stdout.is_empty(), "{}", o.stdout);
-    o.stderr
-}
-
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("invalid JSON ({e}): {text}"))
+    let out = common::ok_with(args, stdin);
+    assert!(!out.contains("NaN") && !out.contains("inf"), "{out}");
+    out
 }
 
 /// A fresh directory for one test's files.
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hill-cli-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_owned()
+    common::temp_dir("cli", test)
 }
 
 fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {

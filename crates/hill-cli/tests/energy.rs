@@ -4,24 +4,19 @@
 //! the documented columns) and energy.md's statements about the experiment — not this
 //! program's own output.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 use serde_json::Value;
 
 fn hill(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_hill")).args(args).output().expect("hill runs");
-    let (out, err) = (String::from_utf8(o.stdout).unwrap(), String::from_utf8(o.stderr).unwrap());
-    assert!(!err.contains("panicked"), "{err}");
-    (o.status.code().unwrap(), out, err)
+    let o = common::run(args, None);
+    (o.code, o.stdout, o.stderr)
 }
 
 fn temp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hill-energy-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
+    common::write(&common::temp_dir("energy", "files"), name, text).into()
 }
 
 /// 0.5 s at 1 kHz: a sinusoidal joint angle and a stimulation burst.

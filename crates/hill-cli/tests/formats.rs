@@ -4,60 +4,24 @@
 //! and negative option values. Expected values come from model.md, the paper's figures,
 //! or invariants (an output read back gives the same output).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
 
+use std::path::PathBuf;
+
+use common::write;
 use serde_json::Value;
 
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn hill(args: &[&str], stdin: Option<&str>) -> Out {
-    use std::io::Write;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hill"))
-        .args(args)
-        .stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    if let Some(text) = stdin {
-        child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
-    }
-    let o = child.wait_with_output().unwrap();
-    Out {
-        code: o.status.code().unwrap_or(-1),
-        stdout: String::from_utf8(o.stdout).unwrap(),
-        stderr: String::from_utf8(o.stderr).unwrap(),
-    }
-}
-
 fn ok(args: &[&str], stdin: Option<&str>) -> String {
-    let o = hill(args, stdin);
-    assert_eq!(o.code, 0, "hill {args:?}: {}", o.stderr);
-    o.stdout
+    common::ok_with(args, stdin)
 }
 
+/// Run `hill args`, expect a usage or input error (exit 2), return stderr.
 fn fails(args: &[&str], stdin: Option<&str>) -> String {
-    let o = hill(args, stdin);
-    assert_eq!(o.code, 2, "hill {args:?}: {}", o.stderr);
-    assert!(o.stderr.starts_with("error: "), "{}", o.stderr);
-    o.stderr
+    common::fails(args, stdin, 2)
 }
 
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hill-formats-{test}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_str().unwrap().to_owned()
+    common::temp_dir("formats", test)
 }
 
 /// model.md: the flexor at l_MTC = 0.264 m, q = 0.5 in its static equilibrium, F_MTC = 699.66 N.
