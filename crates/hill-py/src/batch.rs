@@ -10,7 +10,7 @@ use hill_core::{ModelVariant, Muscle};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
-use crate::errors::{hill_error, state_error};
+use crate::errors::{each_state, hill_error, state_error};
 use crate::evaluate::{Dest, Selection, Src, fill};
 use crate::params::Params;
 use crate::threads::thread_count;
@@ -22,9 +22,27 @@ pub fn variant(name: &str) -> PyResult<ModelVariant> {
     })
 }
 
-/// Borrow a 1-D array as a contiguous slice.
-fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
+/// Borrow a 1-D array as a contiguous slice; `name` labels it in the error.
+pub(crate) fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
     a.as_slice().map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))
+}
+
+/// Borrow equally long 1-D contiguous columns; `names` label them in errors.
+pub(crate) fn columns<'a, const N: usize>(
+    names: [&str; N],
+    arrays: [&'a PyReadonlyArray1<'_, f64>; N],
+) -> PyResult<([&'a [f64]; N], usize)> {
+    let mut out = [&[][..]; N];
+    for (k, (name, a)) in names.into_iter().zip(arrays).enumerate() {
+        out[k] = slice(name, a)?;
+        if out[k].len() != out[0].len() {
+            let (len, n, first) = (out[k].len(), out[0].len(), names[0]);
+            return Err(hill_error(format!(
+                "column {name} has {len} entries, expected {n} (as {first})"
+            )));
+        }
+    }
+    Ok((out, out[0].len()))
 }
 
 /// Solve the static equilibrium l_CE at flat, equally long float64 arrays (use
@@ -36,23 +54,13 @@ pub fn equilibrium_l_ce_flat<'py>(
     l_mtc: PyReadonlyArray1<'py, f64>,
     q: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let (l_mtc, q) = (slice("l_mtc", &l_mtc)?, slice("q", &q)?);
-    if l_mtc.len() != q.len() {
-        return Err(hill_error(format!(
-            "column q has {} entries, expected {} (as l_MTC)",
-            q.len(),
-            l_mtc.len()
-        )));
-    }
+    let ([l_mtc, q], n) = columns(["l_mtc", "q"], [&l_mtc, &q])?;
     let m = *params.muscle();
-    let mut out = vec![0.0; l_mtc.len()];
-    py.detach(|| {
-        for (i, (slot, (&l, &q))) in out.iter_mut().zip(l_mtc.iter().zip(q)).enumerate() {
-            *slot = m.equilibrium_l_ce(l, q).map_err(|e| (i, e))?;
-        }
+    let mut out = vec![0.0; n];
+    each_state(py, n, |i| {
+        out[i] = m.equilibrium_l_ce(l_mtc[i], q[i])?;
         Ok(())
-    })
-    .map_err(|(i, e)| state_error(py, i, e, false))?;
+    })?;
     Ok(PyArray1::from_vec(py, out))
 }
 

@@ -9,7 +9,7 @@ use hill_core::{ActivationDynamics, ActivationModel};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::prelude::*;
 
-use crate::batch::variant;
+use crate::batch::{columns, variant};
 use crate::errors::{arm_error, hill_error};
 use crate::params::Params;
 
@@ -22,10 +22,8 @@ pub struct CoupledSet {
     muscles: Vec<CoupledMuscle>,
 }
 
-/// Borrow a 1-D float64 array as a slice.
-fn col<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
-    a.as_slice().map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))
-}
+/// The engine's per-muscle inputs of `reset` and `advance`.
+const NAMES: [&str; 3] = ["l_mtc", "dot_l_mtc", "u"];
 
 /// Translate a batch failure: bad inputs are `HillError`s, failures during a step
 /// `IntegrationError`s with the time; the message starts with the muscle index.
@@ -94,7 +92,7 @@ impl CoupledSet {
         dot_l_mtc: PyReadonlyArray1<'_, f64>,
         u: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<()> {
-        let (l, v, u) = (col("l_mtc", &l_mtc)?, col("dot_l_mtc", &dot_l_mtc)?, col("u", &u)?);
+        let ([l, v, u], _) = columns(NAMES, [&l_mtc, &dot_l_mtc, &u])?;
         reset_all(&mut self.muscles, t, l, v, u).map_err(|e| batch_error(py, &e))
     }
 
@@ -109,7 +107,7 @@ impl CoupledSet {
         u: PyReadonlyArray1<'_, f64>,
         mut f_mtc: PyReadwriteArray1<'_, f64>,
     ) -> PyResult<()> {
-        let (l, v, u) = (col("l_mtc", &l_mtc)?, col("dot_l_mtc", &dot_l_mtc)?, col("u", &u)?);
+        let ([l, v, u], _) = columns(NAMES, [&l_mtc, &dot_l_mtc, &u])?;
         let f = f_mtc
             .as_slice_mut()
             .map_err(|_| hill_error("f_mtc must be a writable C-contiguous 1-D float64 array"))?;

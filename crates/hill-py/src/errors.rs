@@ -26,6 +26,17 @@ pub fn hill_error(message: impl Display) -> PyErr {
     HillError::new_err(message.to_string())
 }
 
+/// Run `state(i)` for every `i` in `0..n` with the GIL released; the first failure ends
+/// the loop and is raised as that state's [`state_error`].
+pub fn each_state(
+    py: Python<'_>,
+    n: usize,
+    mut state: impl FnMut(usize) -> Result<(), hill_core::HillError> + Send,
+) -> PyResult<()> {
+    py.detach(|| (0..n).try_for_each(|i| state(i).map_err(|e| (i, e))))
+        .map_err(|(i, e)| state_error(py, i, e, false))
+}
+
 /// Return the `HillError` of a batch that failed at state `index`.
 ///
 /// The exception has the attributes `index` (flat index), `multi_index` (`(index,)`, or

@@ -4,34 +4,16 @@
 //! partials, C order), with the GIL released while computing.
 
 use hill_core::contraction::{Branch, MtcOutput};
-use hill_core::{HillError, MtcInput, Muscle};
 use hill_core::{Kinks, MtcJacobian, ResidualInput};
+use hill_core::{MtcInput, Muscle};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::batch::variant;
-use crate::errors::{hill_error, state_error};
+use crate::batch::{columns, variant};
+use crate::errors::{each_state, hill_error};
 use crate::params::Params;
-
-/// Borrow equally long 1-D contiguous columns; `names` label them in errors.
-fn columns<'a, const N: usize>(
-    names: [&str; N],
-    arrays: [&'a PyReadonlyArray1<'_, f64>; N],
-) -> PyResult<([&'a [f64]; N], usize)> {
-    let mut out = [&[][..]; N];
-    for (k, (name, a)) in names.into_iter().zip(arrays).enumerate() {
-        out[k] = a
-            .as_slice()
-            .map_err(|_| hill_error(format!("{name} must be a C-contiguous 1-D float64 array")))?;
-        if out[k].len() != out[0].len() {
-            let (len, n) = (out[k].len(), out[0].len());
-            return Err(hill_error(format!("column {name} has {len} entries, expected {n}")));
-        }
-    }
-    Ok((out, out[0].len()))
-}
 
 /// Values and Jacobian rows of `n` states, filled by the core.
 struct Filled {
@@ -95,16 +77,12 @@ pub fn evaluate_jacobian_flat<'py>(
     let ([l_ce, l_mtc, dot_l_mtc, q], n) = columns(names, [&l_ce, &l_mtc, &dot_l_mtc, &q])?;
     let m: Muscle = *params.muscle();
     let mut f = Filled::new(n);
-    py.detach(|| -> Result<(), (usize, HillError)> {
-        for i in 0..n {
-            let input =
-                MtcInput { l_ce: l_ce[i], l_mtc: l_mtc[i], dot_l_mtc: dot_l_mtc[i], q: q[i] };
-            let (o, j) = m.evaluate_with_jacobian(variant, &input).map_err(|e| (i, e))?;
-            f.set(i, &o, &j);
-        }
+    each_state(py, n, |i| {
+        let input = MtcInput { l_ce: l_ce[i], l_mtc: l_mtc[i], dot_l_mtc: dot_l_mtc[i], q: q[i] };
+        let (o, j) = m.evaluate_with_jacobian(variant, &input)?;
+        f.set(i, &o, &j);
         Ok(())
-    })
-    .map_err(|(i, e)| state_error(py, i, e, false))?;
+    })?;
     let Filled { real, branch, flags, rows, kinks } = f;
     let mut items: Vec<Bound<'py, PyAny>> =
         real.into_iter().map(|c| PyArray1::from_vec(py, c).into_any()).collect();
@@ -142,24 +120,21 @@ pub fn residual_flat<'py>(
     let m: Muscle = *params.muscle();
     let (mut value, mut grad) = (vec![0.0; n], vec![0.0; 5 * n]);
     let (mut branch, mut kinks) = (vec![0u8; n], vec![0u8; n]);
-    py.detach(|| -> Result<(), (usize, HillError)> {
-        for i in 0..n {
-            let input = ResidualInput {
-                l_ce: l_ce[i],
-                dot_l_ce: v[i],
-                l_mtc: l_mtc[i],
-                dot_l_mtc: dot_l_mtc[i],
-                q: q[i],
-            };
-            let r = m.residual(variant, &input).map_err(|e| (i, e))?;
-            value[i] = r.value;
-            grad[5 * i..5 * i + 5].copy_from_slice(&r.gradient);
-            branch[i] = u8::from(r.branch == Branch::Eccentric);
-            kinks[i] = r.kinks.bits();
-        }
+    each_state(py, n, |i| {
+        let input = ResidualInput {
+            l_ce: l_ce[i],
+            dot_l_ce: v[i],
+            l_mtc: l_mtc[i],
+            dot_l_mtc: dot_l_mtc[i],
+            q: q[i],
+        };
+        let r = m.residual(variant, &input)?;
+        value[i] = r.value;
+        grad[5 * i..5 * i + 5].copy_from_slice(&r.gradient);
+        branch[i] = u8::from(r.branch == Branch::Eccentric);
+        kinks[i] = r.kinks.bits();
         Ok(())
-    })
-    .map_err(|(i, e)| state_error(py, i, e, false))?;
+    })?;
     let items = [
         PyArray1::from_vec(py, value).into_any(),
         matrix(py, grad, 5)?,
