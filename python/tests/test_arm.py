@@ -76,7 +76,11 @@ def test_states_and_summary_agree_with_the_scipy_reference(model: str) -> None:
     keys = ("t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg")
     for key, want in zip(keys, summary):
         assert run.summary[key] == pytest.approx(want, rel=1e-7), key
-    assert run.nfev == run.summary["rhs_evals"]
+    # Dormand-Prince with FSAL: 6 new stages per attempted step, plus the 2 calls of the
+    # initial step-size probe (Hairer et al. II.4); no stage of these runs is retried.
+    s = run.summary
+    assert s["stage_retries"] == 0
+    assert run.nfev == s["rhs_evals"] == 6 * (s["steps_accepted"] + s["steps_rejected"]) + 2
 
 
 def test_the_summary_lists_the_flags_the_muscles_met() -> None:

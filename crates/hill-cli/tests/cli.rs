@@ -2,7 +2,9 @@
 //!
 //! Expected values come from model.md (reference values, derived constants), the golden
 //! files computed by the authors' code, arm-scenario.md (properties of the scenario) and
-//! invariants such as `F_MTC = F_SEE + F_SDE` — never from this program's own output.
+//! invariants such as the force balance `F_SEE + F_SDE = F_CE + F_PEE` (Eq. 1: true only at
+//! the right `l̇_CE`, since `F_CE` and `F_SDE` are formed from it) — never from this
+//! program's own output.
 
 mod common;
 
@@ -36,6 +38,13 @@ fn temp_dir(test: &str) -> PathBuf {
 
 fn close(a: f64, b: f64, rel: f64, abs: f64) -> bool {
     (a - b).abs() <= rel * b.abs() + abs
+}
+
+/// The force balance of Eq. 1, `F_SEE + F_SDE = F_CE + F_PEE` (N), to round-off of the
+/// forces: it holds only at the right root `l̇_CE`, from which `F_CE` (Eq. 3/8) and `F_SDE`
+/// (Eq. 11) are formed.
+fn balanced(f_see: f64, f_sde: f64, f_ce: f64, f_pee: f64) -> bool {
+    close(f_see + f_sde, f_ce + f_pee, 1e-9, 1e-6)
 }
 
 fn nums(v: &Value) -> Vec<f64> {
@@ -216,16 +225,10 @@ fn arm_series_has_every_column_and_satisfies_the_force_balance() {
     assert!(nums(&s["flexor_q"]).iter().all(|&q| q == 0.66));
     assert!(nums(&s["extensor_q"]).iter().all(|&q| q == 0.12));
     for m in ["flexor", "extensor"] {
-        let (mtc, see, sde) = (
-            nums(&s[format!("{m}_f_mtc")]),
-            nums(&s[format!("{m}_f_see")]),
-            nums(&s[format!("{m}_f_sde")]),
-        );
+        let col = |c: &str| nums(&s[format!("{m}_{c}")]);
+        let (see, sde, ce, pee) = (col("f_see"), col("f_sde"), col("f_ce"), col("f_pee"));
         for i in 0..n {
-            assert!(
-                close(mtc[i], see[i] + sde[i], 1e-12, 1e-9),
-                "{m} F_MTC = F_SEE + F_SDE at {i}"
-            );
+            assert!(balanced(see[i], sde[i], ce[i], pee[i]), "{m} force balance at {i}");
         }
         for b in s[format!("{m}_branch")].as_array().unwrap() {
             assert!(matches!(b.as_str(), Some("concentric" | "eccentric")), "{b}");
@@ -434,9 +437,8 @@ fn eval_matches_the_authors_code() {
             let floor = if k == 1 { 1e-12 } else { 1e-9 };
             assert!(close(a, b, 1e-9, floor), "column {k}: {a} vs golden {b}\n{line}");
         }
-        let (f_mtc, f_see, f_sde): (f64, f64, f64) =
-            (got[5].parse().unwrap(), got[7].parse().unwrap(), got[11].parse().unwrap());
-        assert!(close(f_mtc, f_see + f_sde, 1e-12, 1e-9), "F_MTC = F_SEE + F_SDE");
+        let f = |k: usize| -> f64 { got[k].parse().unwrap() };
+        assert!(balanced(f(7), f(11), f(10), f(8)), "force balance: {line}");
         // model.md step 7: the eccentric branch exactly when the concentric root is > 0.
         let golden_velocity: f64 = expected[6].parse().unwrap();
         let branch = if golden_velocity > 0.0 { "eccentric" } else { "concentric" };
@@ -479,8 +481,8 @@ fn eval_json_from_a_file_with_the_previous_model() {
         assert_eq!(r["muscle"], muscle_name(&g[0]));
         assert_eq!(r["l_CE"].as_f64().unwrap(), g[1].parse::<f64>().unwrap());
         assert_eq!(r["branch"], "concentric", "the previous model has one branch");
-        let sum = r["F_SEE"].as_f64().unwrap() + r["F_SDE"].as_f64().unwrap();
-        assert!(close(r["F_MTC"].as_f64().unwrap(), sum, 1e-12, 1e-9));
+        let f = |k: &str| r[k].as_f64().unwrap();
+        assert!(balanced(f("F_SEE"), f("F_SDE"), f("F_CE"), f("F_PEE")), "force balance: {r}");
         assert!(r["flags"].is_array(), "flags as a list of names");
     }
     std::fs::remove_dir_all(dir).unwrap();

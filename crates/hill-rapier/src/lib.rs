@@ -41,6 +41,11 @@ use rapier3d_f64::prelude::*;
 
 pub mod elbow;
 
+/// The crate README's example, compiled as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 /// A point fixed in a rigid body.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attachment {
