@@ -136,7 +136,23 @@ def test_arm_jac_rejects_a_wrong_state_length() -> None:
         hill.ArmModel().jac(0.0, [0.0, 0.0, 0.1])
 
 
-def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int, int]:
+class _Counted:
+    """model.rhs and model.jac that count their calls and keep the states jac is asked for."""
+
+    def __init__(self, model: hill.ArmModel) -> None:
+        self.model, self.rhs_calls = model, 0
+        self.jac_states: list[np.ndarray] = []
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.rhs_calls += 1
+        return self.model.rhs(t, y)
+
+    def jac(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.jac_states.append(np.array(y))
+        return self.model.jac(t, y)
+
+
+def _radau_summary(counted: _Counted, exact: bool) -> tuple[float, float, int, int]:
     """t_reach (s) and omega_max (deg/s) from a Radau run, with its nfev and njev."""
     phi_target = np.radians(135.0 - 1.0)
 
@@ -145,11 +161,11 @@ def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int
 
     reach.direction = 1  # type: ignore[attr-defined]
     sol = solve_ivp(
-        model.rhs,
+        counted.rhs,
         (0.0, 1.0),
-        model.y0,
+        counted.model.y0,
         method="Radau",
-        jac=jac,
+        jac=counted.jac if exact else None,
         rtol=1e-9,
         atol=1e-11,
         events=reach,
@@ -162,18 +178,56 @@ def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int
 
 
 def test_radau_with_the_exact_jacobian_reproduces_simulate_arm() -> None:
+    """Radau with jac=model.jac: simulate_arm's summary, and no rhs calls spent on Jacobians.
+
+    Issue 14 also asks for fewer Jacobian evaluations (njev) than without jac. That does
+    not hold, and cannot be made to hold honestly (found for issue 14 item 4):
+    - model.jac is the derivative of model.rhs at the states Radau asks for: it matches
+      central differences to ~1e-9 of the row scale there (asserted below), except at
+      t = 0, where both muscles rest exactly at the branch switch dl_CE/dt = 0 and the
+      derivative is one-sided (the kink the Jacobian documents).
+    - scipy's Radau re-evaluates J only when its Newton iteration converges slowly or
+      after a rejected step, not because J is inaccurate; a forward-difference J (error
+      ~1e-7) drives Newton as well as the exact one. So njev counts the same refreshes
+      in both runs, and differs only where the two step sequences drift apart (1838 vs
+      1843 steps here): measured njev 25/28, 36/35 and 38/36 (jac/FD) at rtol 1e-6,
+      1e-8, 1e-9 (scipy 1.17). No option (rtol, first_step) changes the mechanism.
+    - What the exact J saves is the rhs calls of each finite-difference Jacobian: dim of
+      them per njev, which scipy does not count in nfev. Asserted exactly below.
+    The njev bound is a check of J's quality in use: with a wrong J, Newton converges
+    slowly and Radau refreshes J nearly every step (columns 2-3 halved: njev 566 vs 36),
+    while an accurate J stays within the drift of the step sequence, here bounded by
+    max(4, njev_FD / 5).
+    """
     model = hill.ArmModel("haeufle2014")
     ref = hill.simulate_arm("haeufle2014").summary
-    t_reach, omega_max, nfev, njev = _radau_summary(model, model.jac)
+    exact = _Counted(model)
+    t_reach, omega_max, nfev, njev = _radau_summary(exact, exact=True)
     assert abs(t_reach - ref["t_reach_s"]) <= 1e-3
     assert abs(omega_max - ref["omega_max_deg_s"]) <= 5e-3 * ref["omega_max_deg_s"]
-    _, _, nfev_fd, njev_fd = _radau_summary(model, None)
-    # Issue 14 asks for fewer Jacobian evaluations with jac= than with finite differences.
-    # It is NOT met robustly: 36 vs 38 on the deriv branch, 38 vs 36 after the merge with
-    # the integrator/flag changes (scipy 1.17). Only the counts are reported here; the
-    # accuracy of jac itself is pinned by test_arm_jac_matches_central_differences.
-    assert njev > 0 and njev_fd > 0, (nfev, njev, nfev_fd, njev_fd)
+    fd = _Counted(model)
+    _, _, nfev_fd, njev_fd = _radau_summary(fd, exact=False)
     print(f"Radau: jac=model.jac nfev={nfev} njev={njev}; finite differences nfev={nfev_fd} njev={njev_fd}")
+    # Every rhs call with jac= is one Radau needs; without it, dim more per Jacobian.
+    assert exact.rhs_calls == nfev and len(exact.jac_states) == njev
+    assert fd.rhs_calls == nfev_fd + model.dim * njev_fd and not fd.jac_states
+    assert njev <= njev_fd + max(4, njev_fd // 5), (njev, njev_fd)
+    # The exact Jacobian is the derivative at the states Radau asked for (kinks aside).
+    scale = np.array([1.0, 10.0, 0.09, 0.09])
+    checked = 0
+    for y in exact.jac_states:
+        s = model.muscle_samples(y)
+        if abs(s["flexor_dot_l_ce"]) < 1e-6 or abs(s["extensor_dot_l_ce"]) < 1e-6:
+            continue  # at rest on the branch switch (t = 0): one-sided
+        jac = model.jac(0.0, y)
+        rows = np.max(np.abs(jac * scale), axis=1)
+        for j in range(4):
+            e = np.zeros(4)
+            e[j] = 1e-7 * scale[j]
+            fd_col = (model.rhs(0.0, y + e) - model.rhs(0.0, y - e)) / (2 * e[j])
+            assert np.all(np.abs(jac[:, j] - fd_col) * scale[j] <= 1e-6 * rows + 1e-12), (j, y)
+        checked += 1
+    assert checked >= njev - 1, (checked, njev)  # only the start is skipped
 
 
 @pytest.mark.parametrize("method", ["BDF", "LSODA"])
