@@ -239,19 +239,58 @@ def test_other_stiff_solvers_accept_the_jacobian(method: str) -> None:
     assert abs(sol.y[0, -1] - ref.phi[-1]) <= 1e-3 * abs(ref.phi[-1])
 
 
-def test_optimal_elbow_example_finds_a_better_control_with_exact_gradients(tmp_path: Path) -> None:
+def _tracking_cost(q_flex: float, q_ext: float) -> float:
+    """J = 1/T integral_0^T (phi - 135 deg)^2 dt over T = 0.6 s, from hill.simulate_arm.
+
+    simulate_arm is hill-core's own Dormand-Prince run (no Python sensitivities); the
+    integral is the trapezoidal rule on 0.1 ms samples of its dense output.
+    """
+    t = np.linspace(0.0, 0.6, 6001)
+    run = hill.simulate_arm("haeufle2014", q_flex=q_flex, q_ext=q_ext, t_eval=t, rtol=1e-9, atol=1e-12)
+    e2 = (run.phi - np.radians(135.0)) ** 2
+    return float(np.sum(0.5 * (e2[1:] + e2[:-1]) * np.diff(t)) / 0.6)
+
+
+@pytest.mark.parametrize("optimiser", ["casadi", "scipy"])
+def test_optimal_elbow_example_finds_a_better_control_with_exact_gradients(tmp_path: Path, optimiser: str) -> None:
+    """The example (CasADi/IPOPT, or its L-BFGS-B fallback without casadi) improves on the default.
+
+    Checked independently of its sensitivity integration: the printed activities,
+    re-simulated by simulate_arm, give a lower tracking cost than the default ones, and
+    the printed costs agree with those re-simulations. The "scipy" case hides casadi
+    from the example (casadi is the optional extra "optimal").
+    """
     pytest.importorskip("matplotlib")
+    if optimiser == "casadi":
+        pytest.importorskip("casadi")
     script = Path(__file__).resolve().parents[2] / "examples" / "optimal_elbow.py"
+    hide = "import sys, runpy; sys.modules['casadi'] = None; sys.argv = sys.argv[1:]; "
+    run_script = ["-c", hide + "runpy.run_path(sys.argv[0], run_name='__main__')"] if optimiser == "scipy" else []
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
-        [sys.executable, str(script), str(tmp_path)], capture_output=True, text=True, env=env, cwd=tmp_path
+        [sys.executable, *run_script, str(script), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
     )
     assert result.returncode == 0, result.stdout + result.stderr
     png = tmp_path / "optimal_elbow.png"
     assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    # The exact gradient agrees with central differences of the cost ...
+    # The exact gradient (through the Callback's Jacobian) agrees with central differences ...
     exact, fd = re.findall(r"\[([^\]]+)\]", result.stdout.splitlines()[0])
     np.testing.assert_allclose(np.array(exact.split(), float), np.array(fd.split(), float), rtol=1e-5)
-    # ... and the optimiser lowers the cost below the scenario's default activities.
-    costs = [float(m) for m in re.findall(r"J = ([0-9.]+) rad", result.stdout)]
-    assert len(costs) == 2 and costs[1] < costs[0]
+    # ... the optimiser is the one asked for ...
+    if optimiser == "casadi":
+        assert "optimiser casadi/IPOPT" in result.stdout and "Solve_Succeeded" in result.stdout
+    else:
+        assert "optimiser scipy L-BFGS-B" in result.stdout
+    # ... and its optimum beats the scenario's default activities when re-simulated.
+    found = re.findall(r"q_flex = ([0-9.]+), q_ext = ([0-9.]+): J = ([0-9.]+) rad", result.stdout)
+    assert len(found) == 2, result.stdout
+    (q0, q0e, j0), (q1, q1e, j1) = [tuple(map(float, row)) for row in found]
+    assert (q0, q0e) == (0.66, 0.12)
+    assert 0.01 <= q1 <= 1.0 and 0.01 <= q1e <= 1.0
+    ref0, ref1 = _tracking_cost(q0, q0e), _tracking_cost(q1, q1e)
+    assert ref1 < 0.95 * ref0, (ref0, ref1)
+    np.testing.assert_allclose([j0, j1], [ref0, ref1], rtol=2e-3)
