@@ -186,14 +186,17 @@ def test_radau_with_the_exact_jacobian_reproduces_simulate_arm() -> None:
       central differences to ~1e-9 of the row scale there (asserted below), except at
       t = 0, where both muscles rest exactly at the branch switch dl_CE/dt = 0 and the
       derivative is one-sided (the kink the Jacobian documents).
-    - scipy's Radau re-evaluates J only when its Newton iteration converges slowly or
-      after a rejected step, not because J is inaccurate; a forward-difference J (error
-      ~1e-7) drives Newton as well as the exact one. So njev counts the same refreshes
-      in both runs, and differs only where the two step sequences drift apart (1838 vs
-      1843 steps here): measured njev 25/28, 36/35 and 38/36 (jac/FD) at rtol 1e-6,
-      1e-8, 1e-9 (scipy 1.17). No option (rtol, first_step) changes the mechanism.
+    - scipy's Radau re-evaluates J when its Newton iteration fails to converge, or
+      needed more than 2 iterations at a rate above 1e-3 (radau.py, recompute_jac):
+      set by step size and stiffness, not by J's error, and a forward-difference J
+      (error ~1e-7) drives Newton as well as the exact one. So njev counts the same
+      refreshes in both runs, and differs only where the two step sequences drift apart
+      (1838 vs 1843 steps here): measured njev 25/28, 36/35 and 38/36 (jac/FD) at
+      rtol 1e-6, 1e-8, 1e-9 (scipy 1.17). The tolerance changes the sign of the
+      difference, not the mechanism.
     - What the exact J saves is the rhs calls of each finite-difference Jacobian: dim of
-      them per njev, which scipy does not count in nfev. Asserted exactly below.
+      them per njev (more when scipy's num_jac retries a too-small step), which scipy
+      does not count in nfev: 13981 rhs calls for nfev 13837 and njev 36 here.
     The njev bound is a check of J's quality in use: with a wrong J, Newton converges
     slowly and Radau refreshes J nearly every step (columns 2-3 halved: njev 566 vs 36),
     while an accurate J stays within the drift of the step sequence, here bounded by
@@ -208,9 +211,9 @@ def test_radau_with_the_exact_jacobian_reproduces_simulate_arm() -> None:
     fd = _Counted(model)
     _, _, nfev_fd, njev_fd = _radau_summary(fd, exact=False)
     print(f"Radau: jac=model.jac nfev={nfev} njev={njev}; finite differences nfev={nfev_fd} njev={njev_fd}")
-    # Every rhs call with jac= is one Radau needs; without it, dim more per Jacobian.
+    # Every rhs call with jac= is one Radau needs; without it, at least dim more per Jacobian.
     assert exact.rhs_calls == nfev and len(exact.jac_states) == njev
-    assert fd.rhs_calls == nfev_fd + model.dim * njev_fd and not fd.jac_states
+    assert fd.rhs_calls >= nfev_fd + model.dim * njev_fd and not fd.jac_states
     assert njev <= njev_fd + max(4, njev_fd // 5), (njev, njev_fd)
     # The exact Jacobian is the derivative at the states Radau asked for (kinks aside).
     scale = np.array([1.0, 10.0, 0.09, 0.09])
