@@ -136,7 +136,23 @@ def test_arm_jac_rejects_a_wrong_state_length() -> None:
         hill.ArmModel().jac(0.0, [0.0, 0.0, 0.1])
 
 
-def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int, int]:
+class _Counted:
+    """model.rhs and model.jac that count their calls and keep the states jac is asked for."""
+
+    def __init__(self, model: hill.ArmModel) -> None:
+        self.model, self.rhs_calls = model, 0
+        self.jac_states: list[np.ndarray] = []
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.rhs_calls += 1
+        return self.model.rhs(t, y)
+
+    def jac(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.jac_states.append(np.array(y))
+        return self.model.jac(t, y)
+
+
+def _radau_summary(counted: _Counted, exact: bool) -> tuple[float, float, int, int]:
     """t_reach (s) and omega_max (deg/s) from a Radau run, with its nfev and njev."""
     phi_target = np.radians(135.0 - 1.0)
 
@@ -145,11 +161,11 @@ def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int
 
     reach.direction = 1  # type: ignore[attr-defined]
     sol = solve_ivp(
-        model.rhs,
+        counted.rhs,
         (0.0, 1.0),
-        model.y0,
+        counted.model.y0,
         method="Radau",
-        jac=jac,
+        jac=counted.jac if exact else None,
         rtol=1e-9,
         atol=1e-11,
         events=reach,
@@ -162,18 +178,59 @@ def _radau_summary(model: hill.ArmModel, jac: object) -> tuple[float, float, int
 
 
 def test_radau_with_the_exact_jacobian_reproduces_simulate_arm() -> None:
+    """Radau with jac=model.jac: simulate_arm's summary, and no rhs calls spent on Jacobians.
+
+    Issue 14 also asks for fewer Jacobian evaluations (njev) than without jac. That does
+    not hold, and cannot be made to hold honestly (found for issue 14 item 4):
+    - model.jac is the derivative of model.rhs at the states Radau asks for: it matches
+      central differences to ~1e-9 of the row scale there (asserted below), except at
+      t = 0, where both muscles rest exactly at the branch switch dl_CE/dt = 0 and the
+      derivative is one-sided (the kink the Jacobian documents).
+    - scipy's Radau re-evaluates J when its Newton iteration fails to converge, or
+      needed more than 2 iterations at a rate above 1e-3 (radau.py, recompute_jac):
+      set by step size and stiffness, not by J's error, and a forward-difference J
+      (error ~1e-7) drives Newton as well as the exact one. So njev counts the same
+      refreshes in both runs, and differs only where the two step sequences drift apart
+      (1838 vs 1843 steps here): measured njev 25/28, 36/35 and 38/36 (jac/FD) at
+      rtol 1e-6, 1e-8, 1e-9 (scipy 1.17). The tolerance changes the sign of the
+      difference, not the mechanism.
+    - What the exact J saves is the rhs calls of each finite-difference Jacobian: dim of
+      them per njev (more when scipy's num_jac retries a too-small step), which scipy
+      does not count in nfev: 13981 rhs calls for nfev 13837 and njev 36 here.
+    The njev bound is a check of J's quality in use: with a wrong J, Newton converges
+    slowly and Radau refreshes J nearly every step (columns 2-3 halved: njev 566 vs 36),
+    while an accurate J stays within the drift of the step sequence, here bounded by
+    max(4, njev_FD / 5).
+    """
     model = hill.ArmModel("haeufle2014")
     ref = hill.simulate_arm("haeufle2014").summary
-    t_reach, omega_max, nfev, njev = _radau_summary(model, model.jac)
+    exact = _Counted(model)
+    t_reach, omega_max, nfev, njev = _radau_summary(exact, exact=True)
     assert abs(t_reach - ref["t_reach_s"]) <= 1e-3
     assert abs(omega_max - ref["omega_max_deg_s"]) <= 5e-3 * ref["omega_max_deg_s"]
-    _, _, nfev_fd, njev_fd = _radau_summary(model, None)
-    # Issue 14 asks for fewer Jacobian evaluations with jac= than with finite differences.
-    # It is NOT met robustly: 36 vs 38 on the deriv branch, 38 vs 36 after the merge with
-    # the integrator/flag changes (scipy 1.17). Only the counts are reported here; the
-    # accuracy of jac itself is pinned by test_arm_jac_matches_central_differences.
-    assert njev > 0 and njev_fd > 0, (nfev, njev, nfev_fd, njev_fd)
+    fd = _Counted(model)
+    _, _, nfev_fd, njev_fd = _radau_summary(fd, exact=False)
     print(f"Radau: jac=model.jac nfev={nfev} njev={njev}; finite differences nfev={nfev_fd} njev={njev_fd}")
+    # Every rhs call with jac= is one Radau needs; without it, at least dim more per Jacobian.
+    assert exact.rhs_calls == nfev and len(exact.jac_states) == njev
+    assert fd.rhs_calls >= nfev_fd + model.dim * njev_fd and not fd.jac_states
+    assert njev <= njev_fd + max(4, njev_fd // 5), (njev, njev_fd)
+    # The exact Jacobian is the derivative at the states Radau asked for (kinks aside).
+    scale = np.array([1.0, 10.0, 0.09, 0.09])
+    checked = 0
+    for y in exact.jac_states:
+        s = model.muscle_samples(y)
+        if abs(s["flexor_dot_l_ce"]) < 1e-6 or abs(s["extensor_dot_l_ce"]) < 1e-6:
+            continue  # at rest on the branch switch (t = 0): one-sided
+        jac = model.jac(0.0, y)
+        rows = np.max(np.abs(jac * scale), axis=1)
+        for j in range(4):
+            e = np.zeros(4)
+            e[j] = 1e-7 * scale[j]
+            fd_col = (model.rhs(0.0, y + e) - model.rhs(0.0, y - e)) / (2 * e[j])
+            assert np.all(np.abs(jac[:, j] - fd_col) * scale[j] <= 1e-6 * rows + 1e-12), (j, y)
+        checked += 1
+    assert checked >= njev - 1, (checked, njev)  # only the start is skipped
 
 
 @pytest.mark.parametrize("method", ["BDF", "LSODA"])
@@ -185,19 +242,58 @@ def test_other_stiff_solvers_accept_the_jacobian(method: str) -> None:
     assert abs(sol.y[0, -1] - ref.phi[-1]) <= 1e-3 * abs(ref.phi[-1])
 
 
-def test_optimal_elbow_example_finds_a_better_control_with_exact_gradients(tmp_path: Path) -> None:
+def _tracking_cost(q_flex: float, q_ext: float) -> float:
+    """J = 1/T integral_0^T (phi - 135 deg)^2 dt over T = 0.6 s, from hill.simulate_arm.
+
+    simulate_arm is hill-core's own Dormand-Prince run (no Python sensitivities); the
+    integral is the trapezoidal rule on 0.1 ms samples of its dense output.
+    """
+    t = np.linspace(0.0, 0.6, 6001)
+    run = hill.simulate_arm("haeufle2014", q_flex=q_flex, q_ext=q_ext, t_eval=t, rtol=1e-9, atol=1e-12)
+    e2 = (run.phi - np.radians(135.0)) ** 2
+    return float(np.sum(0.5 * (e2[1:] + e2[:-1]) * np.diff(t)) / 0.6)
+
+
+@pytest.mark.parametrize("optimiser", ["casadi", "scipy"])
+def test_optimal_elbow_example_finds_a_better_control_with_exact_gradients(tmp_path: Path, optimiser: str) -> None:
+    """The example (CasADi/IPOPT, or its L-BFGS-B fallback without casadi) improves on the default.
+
+    Checked independently of its sensitivity integration: the printed activities,
+    re-simulated by simulate_arm, give a lower tracking cost than the default ones, and
+    the printed costs agree with those re-simulations. The "scipy" case hides casadi
+    from the example (casadi is the optional extra "optimal").
+    """
     pytest.importorskip("matplotlib")
+    if optimiser == "casadi":
+        pytest.importorskip("casadi")
     script = Path(__file__).resolve().parents[2] / "examples" / "optimal_elbow.py"
+    hide = "import sys, runpy; sys.modules['casadi'] = None; sys.argv = sys.argv[1:]; "
+    run_script = ["-c", hide + "runpy.run_path(sys.argv[0], run_name='__main__')"] if optimiser == "scipy" else []
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
-        [sys.executable, str(script), str(tmp_path)], capture_output=True, text=True, env=env, cwd=tmp_path
+        [sys.executable, *run_script, str(script), str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
     )
     assert result.returncode == 0, result.stdout + result.stderr
     png = tmp_path / "optimal_elbow.png"
     assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    # The exact gradient agrees with central differences of the cost ...
+    # The exact gradient (through the Callback's Jacobian) agrees with central differences ...
     exact, fd = re.findall(r"\[([^\]]+)\]", result.stdout.splitlines()[0])
     np.testing.assert_allclose(np.array(exact.split(), float), np.array(fd.split(), float), rtol=1e-5)
-    # ... and the optimiser lowers the cost below the scenario's default activities.
-    costs = [float(m) for m in re.findall(r"J = ([0-9.]+) rad", result.stdout)]
-    assert len(costs) == 2 and costs[1] < costs[0]
+    # ... the optimiser is the one asked for ...
+    if optimiser == "casadi":
+        assert "optimiser casadi/IPOPT" in result.stdout and "Solve_Succeeded" in result.stdout
+    else:
+        assert "optimiser scipy L-BFGS-B" in result.stdout
+    # ... and its optimum beats the scenario's default activities when re-simulated.
+    found = re.findall(r"q_flex = ([0-9.]+), q_ext = ([0-9.]+): J = ([0-9.]+) rad", result.stdout)
+    assert len(found) == 2, result.stdout
+    (q0, q0e, j0), (q1, q1e, j1) = [tuple(map(float, row)) for row in found]
+    assert (q0, q0e) == (0.66, 0.12)
+    assert 0.01 <= q1 <= 1.0 and 0.01 <= q1e <= 1.0
+    ref0, ref1 = _tracking_cost(q0, q0e), _tracking_cost(q1, q1e)
+    assert ref1 < 0.95 * ref0, (ref0, ref1)
+    np.testing.assert_allclose([j0, j1], [ref0, ref1], rtol=2e-3)
