@@ -26,7 +26,8 @@ def test_the_installed_wheel_is_under_test() -> None:
 
     package = Path(hill.__file__).resolve().parent
     assert "site-packages" in package.parts, package
-    assert not package.is_relative_to(ROOT), package
+    # Not the source tree's python/hill (the wheel's venv may live inside the checkout).
+    assert not package.is_relative_to(ROOT / "python"), package
     assert list(package.glob("_hill*.so")), "the wheel ships the compiled extension"
 
 

@@ -351,9 +351,16 @@ fn arm_params_file_and_flags_override_it() {
 
 #[test]
 fn arm_activation_dynamics_run() {
-    for a in ["first-order", "hatze"] {
-        let v = json(&ok(&["arm", "--format", "json", "--activation", a]));
+    // With dynamics the activity starts at rest and rises towards the stimulation, so the
+    // motion differs from the one with the activity held at its value.
+    let t_reach = |v: &Value| v["runs"][0]["t_reach_s"].as_f64().unwrap();
+    let held = t_reach(&json(&ok(&["arm", "--format", "json", "--activation", "none"])));
+    for a in ["first-order", "hatze", "umberger"] {
+        let v = json(&ok(&["arm", "--format", "json", "--activation", a, "--series"]));
         assert_eq!(v["runs"].as_array().unwrap().len(), 2, "{a}");
+        let q = nums(&v["runs"][0]["series"]["flexor_q"]);
+        assert!(q[0] < 0.66 && q[q.len() - 1] > q[0], "{a}: q rises from rest, {q:?}");
+        assert!((t_reach(&v) - held).abs() > 1e-3, "{a}: {} vs {held}", t_reach(&v));
     }
 }
 

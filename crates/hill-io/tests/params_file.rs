@@ -87,6 +87,7 @@ fn activation_names_parse() {
         ("none", ActivationModel::None),
         ("first-order", ActivationModel::FirstOrder),
         ("hatze", ActivationModel::Hatze),
+        ("umberger", ActivationModel::Umberger),
     ] {
         let s = parse(&format!("[arm]\nactivation = \"{name}\"\n")).unwrap();
         assert_eq!(s.arm.activation, model);
