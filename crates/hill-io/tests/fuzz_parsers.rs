@@ -1,6 +1,6 @@
 //! Generated inputs through every parser's public entry point (TOML parameter file, states
-//! CSV, sweep grid in both formats) (the same ones the `cargo
-//! fuzz` targets in `fuzz/` call): arbitrary bytes and syntax-heavy near-misses never
+//! CSV, sweep grid in both formats — the same ones the `cargo fuzz` targets in `fuzz/`
+//! call — and the driven-simulation parameter file and signals CSV of `hill drive`): arbitrary bytes and syntax-heavy near-misses never
 //! panic, and every failure is a typed error whose message names its line when it has one.
 //!
 //! The committed fuzz corpus (`fuzz/corpus/<target>/`) also runs through the same entry
@@ -54,6 +54,18 @@ fn check_states(bytes: &[u8]) {
     }
 }
 
+fn check_driven_params(bytes: &[u8]) {
+    if let Err(e) = hill_io::parse_driven_params(&String::from_utf8_lossy(bytes)) {
+        assert!(!e.to_string().is_empty());
+    }
+}
+
+fn check_signals(bytes: &[u8]) {
+    if let Err(e) = hill_io::signals::Signals::from_bytes(bytes) {
+        assert!(!e.to_string().is_empty());
+    }
+}
+
 /// Syntax-heavy text: the characters that CSV and TOML parsers branch on.
 fn near_miss() -> impl Strategy<Value = String> {
     proptest::string::string_regex("[a-zA-Z_0-9.,\"#=\\[\\] \n\r\t+-]{0,300}").unwrap()
@@ -61,6 +73,8 @@ fn near_miss() -> impl Strategy<Value = String> {
 
 const HEADER: &str = "l_CE,l_MTC,dot_l_MTC,q,muscle\n";
 const PARAMS_HEAD: &str = "[flexor]\nF_max = 1500\n[arm]\n";
+const DRIVEN_HEAD: &str = "[muscle]\nF_max = 1500\n[energy]\n";
+const SIGNALS_HEAD: &str = "t,l_mtc,u\n0,0.3,0.1\n";
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
@@ -85,6 +99,27 @@ proptest! {
     #[test]
     fn states_reader_near_misses(text in near_miss()) {
         check_states(format!("{HEADER}{text}").as_bytes());
+    }
+
+    #[test]
+    fn driven_params_parser_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        check_driven_params(&bytes);
+    }
+
+    #[test]
+    fn driven_params_parser_near_misses(text in near_miss()) {
+        check_driven_params(format!("{DRIVEN_HEAD}{text}").as_bytes());
+    }
+
+    #[test]
+    fn signals_reader_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        check_signals(&bytes);
+        check_signals(&[&[0x1f, 0x8b][..], &bytes].concat());
+    }
+
+    #[test]
+    fn signals_reader_near_misses(text in near_miss()) {
+        check_signals(format!("{SIGNALS_HEAD}{text}").as_bytes());
     }
 
     #[test]
