@@ -5,6 +5,7 @@
 //! every other result, is the same as without the ledger).
 
 use crate::dopri5::{DenseStep, Tolerances};
+use crate::energy::mechanical::GAUSS3;
 use crate::energy::{ElementPowers, MechanicalWork};
 use crate::error::HillError;
 
@@ -13,13 +14,6 @@ use super::driver::SampleTimes;
 use super::motion::{ArmModel, MuscleSample};
 use super::params::state;
 use super::summary::{ArmError, Summary};
-
-/// Nodes (on `[0, 1]`) and weights of 3-point Gauss–Legendre quadrature (exact to degree 5).
-const GAUSS3: [(f64, f64); 3] = [
-    (0.5 - 0.387_298_334_620_741_7, 5.0 / 18.0),
-    (0.5, 8.0 / 18.0),
-    (0.5 + 0.387_298_334_620_741_7, 5.0 / 18.0),
-];
 
 /// The work ledger of both muscles, filled step by step.
 pub(super) struct WorkQuadrature<'a> {
@@ -63,10 +57,7 @@ impl<'a> WorkQuadrature<'a> {
             match self.model.muscle_samples(y.as_slice()) {
                 Ok(samples) => {
                     for (ledger, s) in self.work.iter_mut().zip(samples.iter()) {
-                        let p = powers(s, y[state::OMEGA]);
-                        ledger.ce += w * h * p.ce;
-                        ledger.mtc += w * h * p.mtc;
-                        ledger.sde += w * h * p.sde;
+                        ledger.add(w * h, &powers(s, y[state::OMEGA]));
                     }
                 }
                 Err(e) => {

@@ -133,15 +133,39 @@ impl MechanicalWork {
         self.e_pee_end = e_pee(m, l_ce);
     }
 
+    /// Add `weight · P` (J) of the element powers `p` (W) to the path integrals: one node
+    /// of a quadrature rule, `weight` (s) being the node's weight times the interval.
+    #[inline]
+    pub fn add(&mut self, weight: f64, p: &ElementPowers) {
+        self.ce += weight * p.ce;
+        self.mtc += weight * p.mtc;
+        self.sde += weight * p.sde;
+    }
+
+    /// Return the change of the SEE's stored energy `E_SEE,end − E_SEE,start` (J).
+    pub fn delta_e_see(&self) -> f64 {
+        self.e_see_end - self.e_see_start
+    }
+
+    /// Return the change of the PEE's stored energy `E_PEE,end − E_PEE,start` (J).
+    pub fn delta_e_pee(&self) -> f64 {
+        self.e_pee_end - self.e_pee_start
+    }
+
     /// Return `W_CE − (W_MTC + ΔE_SEE + ΔE_PEE + D_SDE)` (J): zero for an exact integration.
     pub fn residual(&self) -> f64 {
-        self.ce
-            - (self.mtc
-                + (self.e_see_end - self.e_see_start)
-                + (self.e_pee_end - self.e_pee_start)
-                + self.sde)
+        self.ce - (self.mtc + self.delta_e_see() + self.delta_e_pee() + self.sde)
     }
 }
+
+/// Nodes (on `[0, 1]`) and weights of 3-point Gauss–Legendre quadrature, exact for
+/// polynomials of degree ≤ 5; the work ledgers apply it to the element powers on each
+/// accepted step's dense output (`∫ P dt ≈ h Σ wᵢ P(t₀ + xᵢ h)`).
+pub const GAUSS3: [(f64, f64); 3] = [
+    (0.5 - 0.387_298_334_620_741_7, 5.0 / 18.0),
+    (0.5, 8.0 / 18.0),
+    (0.5 + 0.387_298_334_620_741_7, 5.0 / 18.0),
+];
 
 #[cfg(test)]
 mod tests {

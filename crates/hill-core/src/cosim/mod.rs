@@ -22,6 +22,11 @@
 //! same as for any engine actuator whose control is set once per step) plus the path's
 //! interpolation error (fourth order in `dt`). Each muscle keeps its own
 //! [`Stepper`], whose step-size proposal survives across engine steps.
+//!
+//! On request ([`CoupledMuscle::with_work`]) each muscle also keeps a ledger of its
+//! elements' mechanical work over the steps it advances ([`work`]: 3-point
+//! Gauss–Legendre quadrature of the element powers on the dense output of every
+//! accepted step of the muscle ODE).
 
 use nalgebra::SVector;
 
@@ -29,8 +34,11 @@ use crate::activation::ActivationDynamics;
 use crate::arm::ArmError;
 use crate::contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
 use crate::dopri5::{Options, Stepper, System};
+use crate::energy::MechanicalWork;
 use crate::error::{Allowed, HillError};
 use crate::params::Muscle;
+
+pub mod work;
 
 /// Default relative tolerance of the muscle ODE over one engine step.
 pub const RTOL: f64 = 1e-9;
@@ -108,15 +116,15 @@ pub struct MuscleOde {
 }
 
 impl MuscleOde {
-    /// Evaluate the MTC at time `t` for state `y`.
+    /// Evaluate the MTC at time `t` for state `y`: its input (on the path) and output.
     #[inline]
-    fn evaluate(&self, t: f64, y: &SVector<f64, 2>) -> Result<(f64, MtcOutput), HillError> {
+    fn evaluate(&self, t: f64, y: &SVector<f64, 2>) -> Result<(MtcInput, MtcOutput), HillError> {
         let p = self.muscle.params();
         let q = self.activation.activity(self.u, y[1], y[0], p.q_0, p.l_ce_opt)?;
         let (l_mtc, dot_l_mtc) = self.path.at(t);
-        let out =
-            self.muscle.evaluate(self.variant, &MtcInput { l_ce: y[0], l_mtc, dot_l_mtc, q })?;
-        Ok((q, out))
+        let input = MtcInput { l_ce: y[0], l_mtc, dot_l_mtc, q };
+        let out = self.muscle.evaluate(self.variant, &input)?;
+        Ok((input, out))
     }
 }
 
@@ -153,6 +161,8 @@ pub struct CoupledMuscle {
     y: SVector<f64, 2>,
     q: f64,
     out: MtcOutput,
+    /// The element-work ledger since the last reset, when tracked.
+    work: Option<MechanicalWork>,
 }
 
 /// Why a coupled muscle could not be reset or advanced.
@@ -200,7 +210,16 @@ impl CoupledMuscle {
             y: SVector::zeros(),
             q: 0.0,
             out: NOT_RESET,
+            work: None,
         }
+    }
+
+    /// Return this muscle keeping a ledger of its elements' mechanical work from the
+    /// next [`Self::reset`] on (see [`Self::work`]; costs three MTC evaluations per
+    /// accepted step of the muscle ODE).
+    pub fn with_work(mut self) -> Self {
+        self.work = Some(MechanicalWork::default());
+        self
     }
 
     /// Return this muscle with the muscle ODE's tolerances set (default [`RTOL`], [`ATOL`]).
@@ -237,6 +256,9 @@ impl CoupledMuscle {
         self.y = SVector::<f64, 2>::new(l_ce, act);
         self.stepper = None;
         self.refresh()?;
+        if self.work.is_some() {
+            self.work = Some(MechanicalWork::start(&self.ode.muscle, l_ce, l_mtc));
+        }
         Ok(())
     }
 
@@ -282,18 +304,24 @@ impl CoupledMuscle {
                 Stepper::new(ode, self.t, self.y, &options).map_err(step)?
             }
         };
-        stepper.advance_to(t_end).map_err(step)?;
+        match self.work.as_mut() {
+            Some(ledger) => work::advance_with_work(&mut stepper, t_end, ledger)?,
+            None => stepper.advance_to(t_end).map_err(step)?,
+        }
         self.ode = *stepper.system();
         self.t = t_end;
         self.y = *stepper.y();
         self.stepper = Some(stepper);
+        if let Some(ledger) = self.work.as_mut() {
+            ledger.set_end(&self.ode.muscle, self.y[0], l_mtc);
+        }
         self.refresh().map_err(|error| CosimError::Step(ArmError::Model { t: t_end, error }))
     }
 
     /// Evaluate the MTC at the current time and state.
     fn refresh(&mut self) -> Result<(), HillError> {
-        let (q, out) = self.ode.evaluate(self.t, &self.y)?;
-        self.q = q;
+        let (input, out) = self.ode.evaluate(self.t, &self.y)?;
+        self.q = input.q;
         self.out = out;
         Ok(())
     }
@@ -347,6 +375,17 @@ impl CoupledMuscle {
     /// Return the model variant.
     pub fn variant(&self) -> ModelVariant {
         self.ode.variant
+    }
+
+    /// Return the mechanical work of the muscle's elements since the last [`Self::reset`]
+    /// (J; `W_CE`, `W_MTC`, `D_SDE` and the stored energies, see [`MechanicalWork`]), or
+    /// `None` unless built [`Self::with_work`].
+    ///
+    /// [`MechanicalWork::residual`] is the energy balance
+    /// `W_CE − (W_MTC + ΔE_SEE + ΔE_PEE + D_SDE)`: zero up to the muscle ODE's
+    /// integration error (the quadrature is exact to degree 5 on each step).
+    pub fn work(&self) -> Option<&MechanicalWork> {
+        self.work.as_ref()
     }
 
     /// Return the right-hand-side evaluations spent so far by the muscle ODE.
