@@ -128,6 +128,15 @@ pub struct ArmArgs {
     /// Absolute tolerance of the integrator.
     #[arg(long, default_value = "1e-9")]
     pub atol: f64,
+    /// Also report each muscle's element work over the run (J): a block after the table,
+    /// extra summary columns in CSV, extra fields per run in JSON, each prefixed
+    /// flexor_ / extensor_: w_ce_J (CE work, ∫ −F_CE·dl_CE/dt), w_mtc_J (work on the arm,
+    /// ∫ −F_MTC·dl_MTC/dt), d_sde_J (dissipated in the serial damper, ≥ 0), de_see_J and
+    /// de_pee_J (change of the stored elastic energies) and balance_J
+    /// (w_ce − w_mtc − de_see − de_pee − d_sde, zero up to the integration error). Not
+    /// with --series --format csv.
+    #[arg(long)]
+    pub work: bool,
     /// Simulated time (s); default t_end of the parameters (1.0).
     #[arg(long, value_name = "SECONDS")]
     pub t_end: Option<f64>,

@@ -147,3 +147,80 @@ fn plantarflexion_prints_and_plots_the_comparison() {
     assert_eq!(code, 2);
     assert!(err.contains("rtol"), "{err}");
 }
+
+/// `hill arm --work` as JSON with the series, at a tight tolerance.
+fn arm_work_json(extra: &[&str]) -> Value {
+    let mut args = vec!["arm", "--work", "--format", "json", "--series", "--rtol", "1e-10"];
+    args.extend_from_slice(&["--atol", "1e-13"]);
+    args.extend_from_slice(extra);
+    let (code, out, err) = hill(&args);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+#[test]
+fn arm_work_obeys_the_energy_balance_for_both_models() {
+    for activation in ["none", "first-order"] {
+        // Until t = 0.15 s, while the arm still moves (it comes to rest by t = 1 s).
+        let doc = arm_work_json(&["--activation", activation, "--t-end", "0.15"]);
+        let runs = doc["runs"].as_array().unwrap();
+        assert_eq!(runs.len(), 2, "--model both is the default");
+        for run in runs {
+            let model = run["model"].as_str().unwrap();
+            let f = |name: &str| {
+                run[name].as_f64().unwrap_or_else(|| panic!("{model}: no number field {name}"))
+            };
+            let mut w_mtc_total = 0.0;
+            for m in ["flexor", "extensor"] {
+                let g = |n: &str| f(&format!("{m}_{n}"));
+                let (w_ce, w_mtc, d_sde) = (g("w_ce_J"), g("w_mtc_J"), g("d_sde_J"));
+                let (de_see, de_pee) = (g("de_see_J"), g("de_pee_J"));
+                // The damper only dissipates.
+                assert!(d_sde >= 0.0, "{model} {m}: D_SDE = {d_sde}");
+                // W_CE = W_MTC + ΔE_SEE + ΔE_PEE + D_SDE, recomputed from the printed terms.
+                let balance = w_ce - (w_mtc + de_see + de_pee + d_sde);
+                assert!(balance.abs() <= 1e-6 * w_ce.abs(), "{model} {m}: {balance} of {w_ce}");
+                assert!((balance - g("balance_J")).abs() <= 1e-12 * w_ce.abs());
+                w_mtc_total += w_mtc;
+            }
+            // Independent of the muscle model: the MTCs' work on the arm is its kinetic
+            // energy at the end (I φ̈ = Σ r F_MTC, no other torque; at rest at t = 0),
+            // I = 0.05 kg m² (arm-scenario.md).
+            let omega = run["series"]["omega_deg_s"].as_array().unwrap();
+            assert_eq!(omega[0].as_f64().unwrap(), 0.0);
+            let w_end = omega.last().unwrap().as_f64().unwrap().to_radians();
+            let kinetic = 0.5 * 0.05 * w_end * w_end;
+            assert!(kinetic > 1e-3, "{model}: the arm moves");
+            assert!(
+                (w_mtc_total - kinetic).abs() <= 1e-6 * kinetic,
+                "{model}: ΣW_MTC = {w_mtc_total} vs ½Iω² = {kinetic}"
+            );
+        }
+    }
+}
+
+#[test]
+fn arm_work_appears_in_every_format_and_only_when_asked() {
+    let (code, csv, err) = hill(&["arm", "--work", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for m in ["flexor", "extensor"] {
+        for n in ["w_ce_J", "w_mtc_J", "d_sde_J", "de_see_J", "de_pee_J", "balance_J"] {
+            assert!(header.contains(&format!("{m}_{n}").as_str()), "{m}_{n} in {header:?}");
+        }
+    }
+    assert_eq!(lines.clone().count(), 2);
+    for line in lines {
+        assert_eq!(line.split(',').count(), header.len());
+    }
+    let (code, plain, _) = hill(&["arm", "--format", "csv"]);
+    assert_eq!(code, 0);
+    assert!(!plain.contains("w_ce_J"));
+    let (code, table, err) = hill(&["arm", "--work", "--model", "previous"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(table.contains("W_CE (J)") && table.contains("extensor"), "{table}");
+    let (code, _, err) = hill(&["arm", "--work", "--series", "--format", "csv"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--work"), "{err}");
+}

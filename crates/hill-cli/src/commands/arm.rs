@@ -1,14 +1,17 @@
 //! `hill arm`: simulate the elbow-arm scenario (paper section 3, Eq. 20) for one or both
 //! models and report it: a side-by-side table with the paper's figures, CSV or JSON
-//! (summary and optional time series), and the Fig. 5 look-alike as SVG.
+//! (summary and optional time series), and the Fig. 5 look-alike as SVG; with `--work`,
+//! each muscle's element work ([`super::arm_work`]).
 
 use std::io::Write;
 
 use hill_core::arm::{ArmError, Metric, MuscleSample, PAPER, Run, Sample, SampleTimes, Summary};
+use hill_core::energy::MechanicalWork;
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
 use serde::Serialize;
 use serde::ser::{SerializeMap, SerializeSeq, Serializer};
 
+use super::arm_work;
 use crate::args::{ArmArgs, ArmFormat};
 use crate::error::{CliError, finite};
 use crate::render::svg::{self as plot, Line, Panel};
@@ -25,6 +28,13 @@ pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if args.series && args.format == ArmFormat::Table {
         return Err(CliError::Usage("--series needs --format csv or --format json".into()));
     }
+    if args.work && args.series && args.format == ArmFormat::Csv {
+        return Err(CliError::Usage(
+            "--work with --format csv adds columns to the summaries, not to --series rows; \
+             use --format json for both"
+                .into(),
+        ));
+    }
     if let Some(path) = &args.plot {
         plot::check_svg_path("--plot", path)?;
     }
@@ -32,12 +42,18 @@ pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let tol = Tolerances { rtol: args.rtol, atol: args.atol };
     let grid = args.dt.map(|dt| grid(dt, scenario.arm.t_end)).transpose()?;
     let keep = args.series || args.plot.is_some();
-    let runs = args
-        .model
-        .variants()
-        .iter()
-        .map(|&v| simulate(&scenario, v, tol, grid.as_deref(), keep))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut runs = Vec::new();
+    let mut works = Vec::new();
+    for &v in args.model.variants() {
+        if args.work {
+            let (run, work) = arm_work::simulate(&scenario, v, tol, grid.as_deref(), keep)?;
+            runs.push(run);
+            works.push((v, work));
+        } else {
+            runs.push(simulate(&scenario, v, tol, grid.as_deref(), keep)?);
+        }
+    }
+    let work = |i: usize| works.get(i).map(|w| &w.1);
     for r in &runs {
         check_finite(r)?;
     }
@@ -45,10 +61,11 @@ pub fn run(args: &ArmArgs, out: &mut dyn Write) -> Result<(), CliError> {
         emit(Some(path), out, &figure(&runs, scenario.arm.phi_des_deg))?;
     }
     let text = match args.format {
+        ArmFormat::Table if args.work => table(&runs) + &arm_work::table(&works),
         ArmFormat::Table => table(&runs),
         ArmFormat::Csv if args.series => series_csv(&runs)?,
-        ArmFormat::Csv => summary_csv(&runs)?,
-        ArmFormat::Json => json(&runs, args.series)?,
+        ArmFormat::Csv => summary_csv(&runs, work)?,
+        ArmFormat::Json => json(&runs, args.series, work)?,
     };
     emit(args.output.as_deref(), out, &text)
 }
@@ -224,10 +241,18 @@ fn summary_columns() -> Vec<&'static str> {
     names
 }
 
-fn summary_csv(runs: &[Run]) -> Result<String, CliError> {
+/// The summaries as CSV; `work(i)` is run `i`'s element work, if asked for (extra columns).
+fn summary_csv<'a>(
+    runs: &[Run],
+    work: impl Fn(usize) -> Option<&'a [MechanicalWork; 2]>,
+) -> Result<String, CliError> {
     let mut w = csv_out::writer(Vec::new());
-    w.write_record(summary_columns()).map_err(csv_out::error)?;
-    for r in runs {
+    let mut header: Vec<String> = summary_columns().into_iter().map(String::from).collect();
+    if work(0).is_some() {
+        header.extend(arm_work::columns());
+    }
+    w.write_record(&header).map_err(csv_out::error)?;
+    for (i, r) in runs.iter().enumerate() {
         let m = &r.summary;
         let paper = paper(m.model);
         let mut record = vec![m.model.name().to_owned()];
@@ -238,6 +263,9 @@ fn summary_csv(runs: &[Run]) -> Result<String, CliError> {
                 "omega_max_deg_s" => record.push(paper.map_or(String::new(), |p| num(p.1))),
                 _ => {}
             }
+        }
+        if let Some(work) = work(i) {
+            record.extend(arm_work::fields(work).into_iter().map(|(_, x)| num(x)));
         }
         w.write_record(&record).map_err(csv_out::error)?;
     }
@@ -269,8 +297,24 @@ struct RunJson<'a> {
     summary: &'a Summary,
     paper_t_reach_s: Option<f64>,
     paper_omega_max_deg_s: Option<f64>,
+    /// `--work`: the fields of [`arm_work::fields`].
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    work: Option<WorkFields>,
     #[serde(skip_serializing_if = "Option::is_none")]
     series: Option<Series<'a>>,
+}
+
+/// Named work values (J), serialised as fields of the run's object.
+struct WorkFields(Vec<(String, f64)>);
+
+impl Serialize for WorkFields {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (name, x) in &self.0 {
+            map.serialize_entry(name, x)?;
+        }
+        map.end()
+    }
 }
 
 /// The time series as an object of columns ([`series_columns`]), each an array.
@@ -303,15 +347,21 @@ impl Serialize for Column<'_> {
     }
 }
 
-fn json(runs: &[Run], series: bool) -> Result<String, CliError> {
+fn json<'a>(
+    runs: &[Run],
+    series: bool,
+    work: impl Fn(usize) -> Option<&'a [MechanicalWork; 2]>,
+) -> Result<String, CliError> {
     let runs: Vec<RunJson<'_>> = runs
         .iter()
-        .map(|r| {
+        .enumerate()
+        .map(|(i, r)| {
             let paper = paper(r.summary.model);
             RunJson {
                 summary: &r.summary,
                 paper_t_reach_s: paper.map(|p| p.0),
                 paper_omega_max_deg_s: paper.map(|p| p.1),
+                work: work(i).map(|w| WorkFields(arm_work::fields(w))),
                 series: series.then_some(Series(&r.samples)),
             }
         })

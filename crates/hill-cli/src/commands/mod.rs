@@ -1,4 +1,5 @@
-//! One file per subcommand: `arm` (simulate the elbow-arm scenario, paper section 3),
+//! One file per subcommand: `arm` (simulate the elbow-arm scenario, paper section 3;
+//! `arm_work` its `--work` output),
 //! `eval` (MTC evaluations of a CSV of states, Eq. 16–19), `curves` (the element
 //! characteristics, Eq. 2–14), `equilibrium` (section 2.6), `params` (parameter files)
 //! `sweep` (many arm runs from a grid file), `drive` (one muscle driven by sampled inputs,
@@ -12,6 +13,7 @@ use hill_core::ArmScenario;
 use crate::error::CliError;
 
 pub mod arm;
+pub mod arm_work;
 pub mod curves;
 pub mod drive;
 pub mod equilibrium;
