@@ -132,7 +132,7 @@ pub struct ArmArgs {
     /// extra summary columns in CSV, extra fields per run in JSON, each prefixed
     /// flexor_ / extensor_: w_ce_J (CE work, ∫ −F_CE·dl_CE/dt), w_mtc_J (work on the arm,
     /// ∫ −F_MTC·dl_MTC/dt), d_sde_J (dissipated in the serial damper, ≥ 0), de_see_J and
-    /// de_pee_J (change of the stored elastic energies) and balance_J
+    /// de_pee_J (change of the stored elastic energies) and residual_J
     /// (w_ce − w_mtc − de_see − de_pee − d_sde, zero up to the integration error). Not
     /// with --series --format csv.
     #[arg(long)]

@@ -180,7 +180,7 @@ fn arm_work_obeys_the_energy_balance_for_both_models() {
                 // W_CE = W_MTC + ΔE_SEE + ΔE_PEE + D_SDE, recomputed from the printed terms.
                 let balance = w_ce - (w_mtc + de_see + de_pee + d_sde);
                 assert!(balance.abs() <= 1e-6 * w_ce.abs(), "{model} {m}: {balance} of {w_ce}");
-                assert!((balance - g("balance_J")).abs() <= 1e-12 * w_ce.abs());
+                assert!((balance - g("residual_J")).abs() <= 1e-12 * w_ce.abs());
                 w_mtc_total += w_mtc;
             }
             // Independent of the muscle model: the MTCs' work on the arm is its kinetic
@@ -206,7 +206,7 @@ fn arm_work_appears_in_every_format_and_only_when_asked() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     for m in ["flexor", "extensor"] {
-        for n in ["w_ce_J", "w_mtc_J", "d_sde_J", "de_see_J", "de_pee_J", "balance_J"] {
+        for n in ["w_ce_J", "w_mtc_J", "d_sde_J", "de_see_J", "de_pee_J", "residual_J"] {
             assert!(header.contains(&format!("{m}_{n}").as_str()), "{m}_{n} in {header:?}");
         }
     }

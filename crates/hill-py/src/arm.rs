@@ -236,20 +236,36 @@ impl ArmModel {
     ///
     /// Returns a dict of arrays: t, y (dim, n), phi, phi_deg, omega, omega_deg_s and the
     /// per-muscle series flexor_<name> / extensor_<name> of muscle_samples, plus
-    /// "summary" (a dict). Raises IntegrationError (attribute t) if the integration fails.
-    #[pyo3(signature = (rtol = 1e-6, atol = 1e-9, t_eval = None))]
+    /// "summary" (a dict) and, with work=True, "work": per muscle ("flexor", "extensor")
+    /// a dict of w_ce, w_mtc, d_sde, de_see, de_pee, residual (J; see work_dict).
+    /// Raises IntegrationError (attribute t) if the integration fails.
+    #[pyo3(signature = (rtol = 1e-6, atol = 1e-9, t_eval = None, work = false))]
     fn _run<'py>(
         &self,
         py: Python<'py>,
         rtol: f64,
         atol: f64,
         t_eval: Option<PyReadonlyArray1<'py, f64>>,
+        work: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let times: Option<Vec<f64>> = t_eval.map(|a| a.as_array().iter().copied().collect());
         let tol = Tolerances { rtol, atol };
         let model = self.model;
-        let run = py.detach(|| model.run(tol, times.as_deref())).map_err(|e| arm_error(py, &e))?;
-        run_dict(py, &run, model.dim())
+        if !work {
+            let run =
+                py.detach(|| model.run(tol, times.as_deref())).map_err(|e| arm_error(py, &e))?;
+            return run_dict(py, &run, model.dim());
+        }
+        let (run, work) = py
+            .detach(|| model.run_with_work(tol, times.as_deref()))
+            .map_err(|e| arm_error(py, &e))?;
+        let d = run_dict(py, &run, model.dim())?;
+        let per_muscle = PyDict::new(py);
+        for (name, w) in ["flexor", "extensor"].into_iter().zip(&work) {
+            per_muscle.set_item(name, crate::energy::work_dict(py, w)?)?;
+        }
+        d.set_item("work", per_muscle)?;
+        Ok(d)
     }
 }
 

@@ -7,7 +7,7 @@ use hill_core::activation::Umberger;
 use hill_core::driven::{
     DrivenActivation, DrivenModel, DrivenRun, DrivenSample, Inputs, SampleHandling, plantarflexion,
 };
-use hill_core::energy::{EnergyModel, EnergyParams, EnergySpec};
+use hill_core::energy::{EnergyModel, EnergyParams, EnergySpec, MechanicalWork};
 use hill_core::{ModelVariant, Tolerances};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -16,6 +16,17 @@ use pyo3::types::PyDict;
 use crate::batch::variant;
 use crate::errors::{arm_error, hill_error};
 use crate::params::{Params, extract_number, unknown_keyword};
+
+/// Return one muscle's element work as a dict of floats (J) keyed by `MechanicalWork::TERMS`:
+/// `W_CE`, `W_MTC`, `D_SDE`, `ΔE_SEE`, `ΔE_PEE` and the balance residual
+/// `W_CE − (W_MTC + ΔE_SEE + ΔE_PEE + D_SDE)`.
+pub(crate) fn work_dict<'py>(py: Python<'py>, w: &MechanicalWork) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (key, x) in MechanicalWork::TERMS.into_iter().zip(w.terms()) {
+        d.set_item(key, x)?;
+    }
+    Ok(d)
+}
 
 /// Return the energy model named `name`.
 fn energy_model(name: &str) -> PyResult<EnergyModel> {

@@ -103,3 +103,22 @@ impl ArmModel {
         Ok((summary, ledger.work))
     }
 }
+
+#[cfg(feature = "alloc")]
+impl ArmModel {
+    /// Simulate like [`ArmModel::run`] (samples at every accepted step, or at `t_eval`) and
+    /// also return each muscle's mechanical work, as [`ArmModel::simulate_with_work`].
+    ///
+    /// # Errors
+    /// As [`ArmModel::simulate`].
+    pub fn run_with_work(
+        &self,
+        tol: Tolerances,
+        t_eval: Option<&[f64]>,
+    ) -> Result<(super::Run, [MechanicalWork; 2]), ArmError> {
+        let mut samples = alloc::vec::Vec::new();
+        let times = t_eval.map_or(SampleTimes::Steps, SampleTimes::At);
+        let (summary, work) = self.simulate_with_work(tol, times, &mut |s| samples.push(*s))?;
+        Ok((super::Run { summary, samples }, work))
+    }
+}

@@ -142,6 +142,15 @@ impl MechanicalWork {
         self.sde += weight * p.sde;
     }
 
+    /// Names of [`Self::terms`], as the front ends print them (`w_ce`, …; all in J).
+    pub const TERMS: [&'static str; 6] = ["w_ce", "w_mtc", "d_sde", "de_see", "de_pee", "residual"];
+
+    /// Return the terms of the energy balance (J): `[W_CE, W_MTC, D_SDE, ΔE_SEE, ΔE_PEE,
+    /// residual]`, named by [`Self::TERMS`].
+    pub fn terms(&self) -> [f64; 6] {
+        [self.ce, self.mtc, self.sde, self.delta_e_see(), self.delta_e_pee(), self.residual()]
+    }
+
     /// Return the change of the SEE's stored energy `E_SEE,end − E_SEE,start` (J).
     pub fn delta_e_see(&self) -> f64 {
         self.e_see_end - self.e_see_start
