@@ -464,6 +464,13 @@ class ArmResult(ResultMapping):
         t_events: [array of the reach time t_reach_s] as solve_ivp's t_events for
             one terminal-free event: shape (1,) if the target was reached, (0,)
             otherwise.
+        work: with simulate_arm(..., work=True), each muscle's element work over
+            the run, {"flexor": {...}, "extensor": {...}}, each a dict of floats (J):
+            w_ce (work done by the CE, integral of -F_CE dl_CE/dt), w_mtc (work done
+            by the MTC on the arm, integral of -F_MTC dl_MTC/dt), d_sde (dissipated
+            in the serial damper, >= 0), de_see and de_pee (change of the stored
+            elastic energies, end - start) and residual (w_ce - (w_mtc + de_see +
+            de_pee + d_sde), zero up to the integration error); None otherwise.
         model: the model name. nfev: right-hand-side evaluations.
         status: 0; message: the solver's message; success: True (failures raise
             IntegrationError instead).
@@ -504,6 +511,7 @@ class ArmResult(ResultMapping):
     extensor_branch: UInt8Array
     extensor_flags: UInt8Array
     summary: dict[str, Any]
+    work: dict[str, dict[str, float]] | None
     t_events: list[FloatArray]
     model: str
     nfev: int
@@ -513,6 +521,7 @@ class ArmResult(ResultMapping):
 
     def __init__(self, data: Mapping[str, Any]) -> None:
         """Build from the dict returned by ArmModel._run."""
+        self.work = None
         for key, value in data.items():
             setattr(self, key, value)
         self.model = str(self.summary["model"])
@@ -550,6 +559,7 @@ def simulate_arm(
     t_eval: ArrayLike | None = None,
     activation: str | None = None,
     params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
+    work: bool = False,
     **overrides: Any,
 ) -> ArmResult:
     """Simulate the paper's elbow-arm scenario (arm-scenario.md) with hill-core's Dormand-Prince 5(4).
@@ -564,6 +574,9 @@ def simulate_arm(
             (default "none").
         params: the scenario: None (defaults), a hill.ArmScenario, a dict of
             ArmScenario keywords, or the path of a TOML parameter file.
+        work: also integrate each muscle's element work (hill-core's Gauss-Legendre
+            quadrature of the element powers on every step's dense output) into
+            ArmResult.work; the integration itself is the same.
         **overrides: ArmScenario keywords applied on top: I, q_flex, q_ext,
             phi0_deg, phi_des_deg, reach_tol_deg, flex_lmtc=[...],
             ext_lmtc=[...], tau_act, hatze_*, flexor=Params, extensor=Params.
@@ -590,7 +603,7 @@ def simulate_arm(
             raise HillError(
                 f"t_eval must be non-decreasing: t_eval[{i}] = {float(times[i])!r} < t_eval[{i - 1}] = {float(times[i - 1])!r}"
             )
-    return ArmResult(arm._run(rtol, atol, times))
+    return ArmResult(arm._run(rtol, atol, times, work))
 
 
 

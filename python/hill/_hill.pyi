@@ -218,6 +218,7 @@ class CoupledSet:
         tau_act: float = 0.01,
         rtol: float = 1e-9,
         atol: float = 1e-12,
+        work: bool = False,
     ) -> CoupledSet: ...
     def __len__(self) -> int: ...
     def reset(
@@ -236,6 +237,7 @@ class CoupledSet:
         f_mtc: NDArray[np.float64],
     ) -> None: ...
     def column(self, name: str) -> NDArray[np.float64]: ...
+    def work(self) -> list[dict[str, float]]: ...
 
 @final
 class ArmModel:
@@ -266,6 +268,7 @@ class ArmModel:
         rtol: float = 1e-6,
         atol: float = 1e-9,
         t_eval: NDArray[np.float64] | None = None,
+        work: bool = False,
     ) -> dict[str, Any]: ...
 
 def flag_names(bits: int) -> list[str]: ...

@@ -109,6 +109,8 @@ class MuscleSet:
             (m); defaults 0 and 1 (spatial tendons measure absolute lengths; fixed
             tendons need an offset).
         rtol, atol: tolerances of the muscle ODE over one step.
+        work: keep each muscle's element work over the steps since ``reset``
+            (``MuscleSet.work``; three extra MTC evaluations per step of the muscle ODE).
 
     Raises:
         HillError: an unknown actuator, one that is not a gain-1 bias-free tendon
@@ -127,6 +129,7 @@ class MuscleSet:
         scale: ArrayLike | Mapping[str, float] | None = None,
         rtol: float = 1e-9,
         atol: float = 1e-12,
+        work: bool = False,
     ) -> None:
         if not muscles:
             raise HillError("a MuscleSet needs at least one muscle")
@@ -150,7 +153,7 @@ class MuscleSet:
             raise HillError(f"scale must be > 0 and finite, got {self.scale.tolist()}")
         self.variant = variant
         self.activation = activation or "none"
-        self._core = _hill.CoupledSet(list(muscles.values()), variant, self.activation, tau_act, rtol, atol)
+        self._core = _hill.CoupledSet(list(muscles.values()), variant, self.activation, tau_act, rtol, atol, work)
         self._identity = bool(np.all(self.offset == 0.0) and np.all(self.scale == 1.0))
         self._dt = float(model.opt.timestep)
         self._f: NDArray[np.float64] = np.zeros(len(ids))
@@ -243,6 +246,20 @@ class MuscleSet:
     def flags(self) -> NDArray[np.uint8]:
         """Flag bits (hill.FLAG_*) of each muscle's last evaluation."""
         return self._core.column("flags").astype(np.uint8)
+
+    @property
+    def work(self) -> dict[str, dict[str, float]]:
+        """Each muscle's element work since ``reset``, by actuator name: a dict of floats (J)
+        w_ce (CE work, integral of -F_CE dl_CE/dt), w_mtc (work the MTC did on the bodies,
+        integral of -F_MTC dl_MTC/dt), d_sde (dissipated in the serial damper, >= 0),
+        de_see, de_pee (change of the stored elastic energies) and residual
+        (w_ce - (w_mtc + de_see + de_pee + d_sde), zero up to the muscle ODE's tolerance).
+
+        The powers are integrated by 3-point Gauss-Legendre quadrature on the dense output
+        of every step of the muscle ODE (hill-core's ``cosim::work``), along the step's
+        Hermite path of l_MTC. Raises HillError unless the set was built with ``work=True``.
+        """
+        return dict(zip(self.names, self._core.work()))
 
     def column(self, name: str) -> NDArray[np.float64]:
         """One quantity per muscle: l_ce, q, act, f_mtc, f_see, f_pee, f_ce, f_sde, dot_l_ce,

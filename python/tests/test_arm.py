@@ -236,3 +236,70 @@ def test_arm_model_repr_and_pickle() -> None:
     back = pickle.loads(pickle.dumps(arm))
     assert back.model == "previous" and back.scenario == arm.scenario
     np.testing.assert_array_equal(back.rhs(0.0, arm.y0), arm.rhs(0.0, arm.y0))
+
+
+# --- element work (issue 13, item 1) -------------------------------------------------------
+
+WORK_KEYS = {"w_ce", "w_mtc", "d_sde", "de_see", "de_pee", "residual"}
+INERTIA = 0.05  # kg m^2, arm-scenario.md
+
+
+@pytest.mark.parametrize("model", hill.MODELS)
+def test_arm_work_obeys_the_energy_balance(model: str) -> None:
+    # Until 0.15 s, while the arm still moves; a tight tolerance so the balance is sharp.
+    run = hill.simulate_arm(model, t_end=0.15, rtol=1e-10, atol=1e-13, work=True)
+    assert run.work is not None and set(run.work) == {"flexor", "extensor"}
+    for name, w in run.work.items():
+        assert set(w) == WORK_KEYS
+        assert w["d_sde"] >= 0.0, f"{name}: the damper only dissipates"
+        balance = w["w_ce"] - (w["w_mtc"] + w["de_see"] + w["de_pee"] + w["d_sde"])
+        assert abs(balance) <= 1e-6 * abs(w["w_ce"]), (name, w)
+        assert w["residual"] == pytest.approx(balance, abs=1e-12 * abs(w["w_ce"]))
+    # Independent of the muscle model: I dphi2/dt2 = sum r F_MTC is the only torque and the
+    # arm starts at rest, so the MTCs' work on the arm is its kinetic energy at the end.
+    kinetic = 0.5 * INERTIA * run.omega[-1] ** 2
+    assert kinetic > 1e-3
+    total = run.work["flexor"]["w_mtc"] + run.work["extensor"]["w_mtc"]
+    assert total == pytest.approx(kinetic, rel=1e-6)
+
+
+def test_arm_work_is_opt_in_and_leaves_the_integration_unchanged() -> None:
+    plain = hill.simulate_arm("haeufle2014", t_end=0.3)
+    tracked = hill.simulate_arm("haeufle2014", t_end=0.3, work=True)
+    assert plain.work is None and "work" in plain.keys()
+    np.testing.assert_array_equal(plain.t, tracked.t)
+    np.testing.assert_array_equal(plain.y, tracked.y)
+    assert plain.nfev == tracked.nfev
+
+
+def _hill_binary() -> Path | None:
+    """The `hill` CLI built by cargo (CARGO_TARGET_DIR or the repository's target/)."""
+    import os
+
+    roots = [Path(os.environ["CARGO_TARGET_DIR"])] if "CARGO_TARGET_DIR" in os.environ else []
+    roots.append(REPO / "target")
+    for root in roots:
+        for profile in ("debug", "release"):
+            exe = root / profile / "hill"
+            if exe.is_file():
+                return exe
+    return None
+
+
+def test_arm_work_equals_the_cli() -> None:
+    """Both front ends translate the same core call: the same numbers for the same scenario."""
+    import json
+    import subprocess
+
+    exe = _hill_binary()
+    if exe is None:
+        pytest.skip("the hill CLI is not built (cargo build -p hill-cli)")
+    args = ["arm", "--work", "--format", "json", "--activation", "first-order", "--t-end", "0.4"]
+    done = subprocess.run([str(exe), *args], capture_output=True, text=True, check=True)
+    for cli in json.loads(done.stdout)["runs"]:
+        run = hill.simulate_arm(cli["model"], t_end=0.4, activation="first-order", work=True)
+        assert run.work is not None
+        for muscle, w in run.work.items():
+            for key, value in w.items():
+                # JSON carries the shortest round-trip repr: equal to the bit.
+                assert cli[f"{muscle}_{key}_J"] == value, (cli["model"], muscle, key)

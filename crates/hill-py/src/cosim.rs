@@ -8,14 +8,16 @@ use hill_core::cosim::{BatchCosimError, CosimError, CoupledMuscle, advance_all, 
 use hill_core::{ActivationDynamics, ActivationModel};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::batch::{columns, variant};
 use crate::errors::{arm_error, hill_error};
 use crate::params::Params;
 
 /// CoupledSet(params, model="haeufle2014", activation="none", tau_act=0.01, rtol=1e-9,
-/// atol=1e-12): muscles whose CE lengths (and activation states) an engine advances
-/// step by step; see hill-core's `cosim` module for the scheme.
+/// atol=1e-12, work=False): muscles whose CE lengths (and activation states) an engine
+/// advances step by step; see hill-core's `cosim` module for the scheme. With work=True
+/// each muscle keeps a ledger of its element work (`work()`).
 #[pyclass(module = "hill._hill")]
 #[derive(Debug)]
 pub struct CoupledSet {
@@ -49,7 +51,7 @@ fn batch_error(py: Python<'_>, e: &BatchCosimError) -> PyErr {
 #[pymethods]
 impl CoupledSet {
     #[new]
-    #[pyo3(signature = (params, model = "haeufle2014", activation = "none", tau_act = 0.01, rtol = 1e-9, atol = 1e-12))]
+    #[pyo3(signature = (params, model = "haeufle2014", activation = "none", tau_act = 0.01, rtol = 1e-9, atol = 1e-12, work = false))]
     fn new(
         params: Vec<PyRef<'_, Params>>,
         model: &str,
@@ -57,6 +59,7 @@ impl CoupledSet {
         tau_act: f64,
         rtol: f64,
         atol: f64,
+        work: bool,
     ) -> PyResult<Self> {
         let variant = variant(model)?;
         let model = ActivationModel::from_name(activation).ok_or_else(|| {
@@ -70,9 +73,9 @@ impl CoupledSet {
         let muscles = params
             .iter()
             .map(|p| {
-                CoupledMuscle::new(*p.muscle(), variant, dynamics)
-                    .with_tolerances(rtol, atol)
-                    .map_err(hill_error)
+                let m = CoupledMuscle::new(*p.muscle(), variant, dynamics);
+                let m = if work { m.with_work() } else { m };
+                m.with_tolerances(rtol, atol).map_err(hill_error)
             })
             .collect::<PyResult<_>>()?;
         Ok(CoupledSet { muscles })
@@ -112,6 +115,21 @@ impl CoupledSet {
             .as_slice_mut()
             .map_err(|_| hill_error("f_mtc must be a writable C-contiguous 1-D float64 array"))?;
         advance_all(&mut self.muscles, dt, l, v, u, f).map_err(|e| batch_error(py, &e))
+    }
+
+    /// Return each muscle's element work since the last reset, one dict of floats (J)
+    /// per muscle: w_ce, w_mtc, d_sde, de_see, de_pee, residual (hill-core's
+    /// `MechanicalWork::TERMS`). Raises HillError unless the set was built with work=True.
+    fn work<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.muscles
+            .iter()
+            .map(|m| {
+                let w = m.work().ok_or_else(|| {
+                    hill_error("element work is not tracked: build the set with work=True")
+                })?;
+                crate::energy::work_dict(py, w)
+            })
+            .collect()
     }
 
     /// Return one quantity per muscle: "l_ce", "q", "act", "f_mtc", "f_see", "f_sde",
