@@ -26,6 +26,8 @@ pub struct ElbowConfig {
     pub inertia: f64,
     /// rapier time step (s).
     pub dt: f64,
+    /// Keep each muscle's element work ([`MuscleSet::with_work`]).
+    pub work: bool,
 }
 
 impl Default for ElbowConfig {
@@ -38,6 +40,7 @@ impl Default for ElbowConfig {
             phi0_deg: 45.0,
             inertia: 0.05,
             dt: 1e-4,
+            work: false,
         }
     }
 }
@@ -103,6 +106,9 @@ impl Elbow {
             .local_anchor2(Vector::ZERO);
         world.insert_impulse_joint(upper, forearm, hinge);
         let mut muscles = MuscleSet::new(c.variant, ActivationDynamics::default());
+        if c.work {
+            muscles = muscles.with_work();
+        }
         let pt = |b, x| Attachment::new(b, Vector::new(x, 0.0, 0.0));
         muscles.add("flexor", MuscleParams::flexor_2014(), pt(upper, -0.25), pt(forearm, 0.03))?;
         let extensor = MuscleParams::extensor_2014();

@@ -11,6 +11,7 @@
 //! `[t, t + dt]` with `l_MTC` Hermite-interpolated between the step's ends; the tension
 //! is held over the step, like any actuator signal). Vectors at the boundary are glam's
 //! `DVec3`, which is what rapier's `math::Vector` is since its 0.3x releases.
+//! [`MuscleSet::with_work`] also keeps each muscle's element work ([`MuscleSet::work`]).
 //!
 //! ```no_run
 //! use hill_core::{ActivationDynamics, ModelVariant, MuscleParams};
@@ -36,6 +37,7 @@
 //! ```
 
 use hill_core::cosim::{BatchCosimError, CoupledMuscle, reset_all};
+use hill_core::energy::MechanicalWork;
 use hill_core::{ActivationDynamics, Allowed, HillError, ModelVariant, MuscleParams};
 use rapier3d_f64::prelude::*;
 
@@ -126,6 +128,7 @@ pub struct MuscleSet {
     variant: ModelVariant,
     activation: ActivationDynamics,
     tolerances: (f64, f64),
+    work: bool,
     l_mtc: Vec<f64>,
     dot_l_mtc: Vec<f64>,
     f_mtc: Vec<f64>,
@@ -143,6 +146,7 @@ impl MuscleSet {
             variant,
             activation,
             tolerances: (hill_core::cosim::RTOL, hill_core::cosim::ATOL),
+            work: false,
             l_mtc: Vec::new(),
             dot_l_mtc: Vec::new(),
             f_mtc: Vec::new(),
@@ -155,6 +159,12 @@ impl MuscleSet {
     /// [`hill_core::cosim::RTOL`], [`hill_core::cosim::ATOL`]).
     pub fn with_tolerances(mut self, rtol: f64, atol: f64) -> Self {
         self.tolerances = (rtol, atol);
+        self
+    }
+
+    /// Keep a ledger of element work in the muscles added afterwards (see [`Self::work`]).
+    pub fn with_work(mut self) -> Self {
+        self.work = true;
         self
     }
 
@@ -171,8 +181,9 @@ impl MuscleSet {
         insertion: Attachment,
     ) -> Result<usize, Error> {
         self.activation.validate()?;
-        let m = CoupledMuscle::new(params.validate()?, self.variant, self.activation)
-            .with_tolerances(self.tolerances.0, self.tolerances.1)?;
+        let m = CoupledMuscle::new(params.validate()?, self.variant, self.activation);
+        let m = if self.work { m.with_work() } else { m };
+        let m = m.with_tolerances(self.tolerances.0, self.tolerances.1)?;
         self.names.push(name.to_owned());
         self.ends.push([origin, insertion]);
         self.muscles.push(m);
@@ -322,6 +333,14 @@ impl MuscleSet {
     /// Return each muscle's MTC length (m) at the last reset or step.
     pub fn l_mtc(&self) -> &[f64] {
         &self.l_mtc
+    }
+
+    /// Return each muscle's element work since [`Self::reset`] (J, in [`Self::add`] order),
+    /// or `None` unless the set was built [`Self::with_work`]: hill-core's
+    /// [`CoupledMuscle::work`] (Gauss–Legendre quadrature of the element powers on the
+    /// muscle ODE's dense output, along each step's Hermite path of `l_MTC`).
+    pub fn work(&self) -> Option<Vec<MechanicalWork>> {
+        self.muscles.iter().map(|m| m.work().copied()).collect()
     }
 
     /// Return the coupled muscles (CE length, activity, full MTC output of each).

@@ -69,3 +69,44 @@ fn bad_settings_are_named() {
     let bad = ElbowConfig { dt: 0.0, ..ElbowConfig::default() };
     assert!(hill_rapier::elbow::Elbow::new(&bad).err().unwrap().to_string().contains("dt = 0"));
 }
+
+/// Run the elbow with element work for 0.15 s (the forearm still moves; it reaches 130°
+/// after 0.17–0.9 s) at rapier step `dt`; return `ΣW_MTC` and `½ I ω²` at the end (J).
+fn work_and_kinetic(variant: ModelVariant, dt: f64) -> (f64, f64) {
+    use hill_rapier::elbow::Elbow;
+    let config = ElbowConfig { variant, work: true, dt, ..ElbowConfig::default() };
+    let mut elbow = Elbow::new(&config).unwrap();
+    for _ in 0..(0.15 / dt).round() as usize {
+        elbow.step().unwrap();
+    }
+    let work = elbow.muscles.work().expect("built with work");
+    let mut w_mtc = 0.0;
+    for (name, w) in elbow.muscles.names().iter().zip(&work) {
+        // The damper only dissipates.
+        assert!(w.sde >= 0.0, "{variant:?} {name}: {w:?}");
+        // W_CE = W_MTC + ΔE_SEE + ΔE_PEE + D_SDE to the muscle ODE's tolerance (rtol 1e-9,
+        // Gauss–Legendre on its dense output): 1e-6 of |W_CE| (≈ 1–10 J) leaves a margin.
+        assert!(w.residual().abs() <= 1e-6 * w.ce.abs(), "{variant:?} {name}: {w:?}");
+        w_mtc += w.mtc;
+    }
+    let omega = elbow.sample().omega_deg_s.to_radians();
+    (w_mtc, 0.5 * config.inertia * omega * omega)
+}
+
+#[test]
+fn rapier_muscle_work_obeys_the_energy_balance() {
+    for variant in [ModelVariant::Haeufle2014, ModelVariant::Previous] {
+        // Independent check through rapier: the muscles' work on the forearm (the only
+        // torque; it starts at rest) is its kinetic energy ½ I ω², up to the coupling's
+        // force hold and rapier's step, both first order in dt: the gap is small and
+        // halves with the step (measured: 0.7 % → 0.36 % and 2.7 % → 1.4 %).
+        let (w1, k1) = work_and_kinetic(variant, 1e-4);
+        let (w2, k2) = work_and_kinetic(variant, 5e-5);
+        let (gap1, gap2) = ((w1 / k1 - 1.0).abs(), (w2 / k2 - 1.0).abs());
+        println!("{variant:?}: ΣW_MTC/½Iω² − 1 = {gap1:e} (dt 1e-4), {gap2:e} (dt 5e-5)");
+        assert!(k1 > 1e-3 && gap1 <= 5e-2, "{variant:?}: {w1} vs {k1}");
+        assert!((0.4..=0.6).contains(&(gap2 / gap1)), "{variant:?}: {gap1} → {gap2}");
+    }
+    let plain = hill_rapier::elbow::Elbow::new(&ElbowConfig::default()).unwrap();
+    assert!(plain.muscles.work().is_none());
+}
