@@ -142,3 +142,43 @@ def test_mujoco_examples_write_their_figures(tmp_path: object, script: str, png:
     )
     assert result.returncode == 0, result.stdout + result.stderr
     assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _work_and_kinetic(variant: str, timestep: float) -> tuple[dict[str, dict[str, float]], float]:
+    """Run the site elbow with element work for 0.15 s (the forearm still moves); return
+    MuscleSet.work and the forearm's kinetic energy 1/2 I omega^2 (J) at the end."""
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml(timestep=timestep))
+    data = mujoco.MjData(model)
+    muscles = {"flexor": hill.Params.flexor_2014(), "extensor": hill.Params.extensor_2014()}
+    s = hm.MuscleSet(model, muscles, variant=variant, work=True)
+    data.qpos[0] = math.radians(45)
+    s.reset(data, q=Q)
+    for _ in range(round(0.15 / timestep)):
+        s.step(data, q=Q)
+    return s.work, 0.5 * 0.05 * float(data.qvel[0]) ** 2
+
+
+@pytest.mark.parametrize("variant", ["haeufle2014", "previous"])
+def test_muscle_set_work_obeys_the_energy_balance(variant: str) -> None:
+    work, kinetic = _work_and_kinetic(variant, 1e-4)
+    assert set(work) == {"flexor", "extensor"}
+    for name, w in work.items():
+        assert w["d_sde"] >= 0.0, name
+        # W_CE = W_MTC + dE_SEE + dE_PEE + D_SDE to the muscle ODE's tolerance (rtol 1e-9).
+        balance = w["w_ce"] - (w["w_mtc"] + w["de_see"] + w["de_pee"] + w["d_sde"])
+        assert abs(balance) <= 1e-6 * abs(w["w_ce"]), (name, w)
+    # Through MuJoCo: the muscles' work on the forearm (the only torque, from rest) is its
+    # kinetic energy, up to the force hold over each step (first order in dt): the gap is
+    # a few per cent at most and halves with the step.
+    gap = abs((work["flexor"]["w_mtc"] + work["extensor"]["w_mtc"]) / kinetic - 1.0)
+    work2, kinetic2 = _work_and_kinetic(variant, 5e-5)
+    gap2 = abs((work2["flexor"]["w_mtc"] + work2["extensor"]["w_mtc"]) / kinetic2 - 1.0)
+    assert kinetic > 1e-3 and gap <= 5e-2
+    assert 0.4 <= gap2 / gap <= 0.6, (gap, gap2)
+
+
+def test_muscle_set_work_needs_work_true() -> None:
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    s = _set(model, "haeufle2014")
+    with pytest.raises(hill.HillError, match="work=True"):
+        _ = s.work
