@@ -304,10 +304,13 @@ impl CoupledMuscle {
                 Stepper::new(ode, self.t, self.y, &options).map_err(step)?
             }
         };
-        match self.work.as_mut() {
+        // The ledger is updated only when the whole engine step succeeds.
+        let mut ledger = self.work;
+        match ledger.as_mut() {
             Some(ledger) => work::advance_with_work(&mut stepper, t_end, ledger)?,
             None => stepper.advance_to(t_end).map_err(step)?,
         }
+        self.work = ledger;
         self.ode = *stepper.system();
         self.t = t_end;
         self.y = *stepper.y();
