@@ -72,6 +72,7 @@ pub(super) fn advance_with_work(
 #[cfg(test)]
 mod tests {
     use super::super::CoupledMuscle;
+    use crate::numeric::math;
     use crate::{ActivationDynamics, ActivationModel, ModelVariant, MuscleParams};
 
     /// Drive a muscle along the prescribed path `l_MTC(t) = l₀ + A sin(2π f t)` (exact
@@ -81,7 +82,7 @@ mod tests {
         let dynamics = ActivationDynamics::new(activation);
         let mut c = CoupledMuscle::new(m, variant, dynamics).with_work();
         let (l0, amp, omega) = (0.264, 0.012, 2.0 * core::f64::consts::PI * 2.0);
-        let path = |t: f64| (l0 + amp * (omega * t).sin(), amp * omega * (omega * t).cos());
+        let path = |t: f64| (l0 + amp * math::sin(omega * t), amp * omega * math::cos(omega * t));
         let (l, v) = path(0.0);
         c.reset(0.0, l, v, 0.3).unwrap();
         let steps = (1.0 / dt).round() as usize;
