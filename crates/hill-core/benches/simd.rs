@@ -8,31 +8,14 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hill_core::batch::{self, Columns, Inputs, Level, Selected};
-use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
+use hill_core::{ModelVariant, MtcInput, MuscleParams};
 use std::hint::black_box;
 
-const N: usize = 1_000_000;
+#[path = "support/workload.rs"]
+mod workload;
+use workload::{fifty_muscles, mixed_states};
 
-/// 10⁶ states drawn uniformly (splitmix64) over the physiological domain.
-fn mixed_states(p: &MuscleParams) -> [Vec<f64>; 4] {
-    let mut s = 0x2014_u64;
-    let mut next = move || {
-        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    };
-    let mut cols = [vec![], vec![], vec![], vec![]];
-    for _ in 0..N {
-        let l_ce = (0.5 + 1.1 * next()) * p.l_ce_opt;
-        cols[0].push(l_ce);
-        cols[1].push(l_ce + (0.98 + 0.12 * next()) * p.l_see0);
-        cols[2].push(3.0 * next() - 1.5);
-        cols[3].push(p.q_0.powf(next()));
-    }
-    cols
-}
+const N: usize = 1_000_000;
 
 fn inputs(c: &[Vec<f64>; 4]) -> Inputs<'_> {
     Inputs { l_ce: &c[0], l_mtc: &c[1], dot_l_mtc: &c[2], q: &c[3] }
@@ -45,7 +28,7 @@ fn two<'a>(dot: &'a mut [f64], f_mtc: &'a mut [f64]) -> Selected<'a> {
 
 fn kernel(c: &mut Criterion) {
     let m = MuscleParams::flexor_2014().validate().unwrap();
-    let cols = mixed_states(m.params());
+    let cols = mixed_states(m.params(), N);
     let v = ModelVariant::Haeufle2014;
     let mut all = Columns::new(N);
     let (mut dot, mut f_mtc) = (vec![0.0; N], vec![0.0; N]);
@@ -110,21 +93,9 @@ fn kernel(c: &mut Criterion) {
 /// 50 muscles (flexor and extensor scaled in F_max and lengths), state `i` uses muscle `i % 50`.
 fn each(c: &mut Criterion) {
     let base = MuscleParams::flexor_2014();
-    let table: Vec<Muscle> = (0..50)
-        .map(|k| {
-            let s = 0.8 + 0.4 * k as f64 / 49.0;
-            MuscleParams {
-                f_max: base.f_max * s,
-                l_ce_opt: base.l_ce_opt * s,
-                l_see0: base.l_see0 * s,
-                ..base
-            }
-            .validate()
-            .unwrap()
-        })
-        .collect();
+    let table = fifty_muscles(base);
     // Valid for every muscle (l_CE < l_MTC, q in [q_0, 1]); the region of each state varies with it.
-    let cols = mixed_states(&base);
+    let cols = mixed_states(&base, N);
     let which: Vec<u32> = (0..N as u32).map(|i| i % 50).collect();
     let one: Vec<u32> = vec![0; N];
     let v = ModelVariant::Haeufle2014;

@@ -8,43 +8,11 @@
 //! over 50 interleaved muscles).
 
 use hill_core::batch::{self, Columns, Inputs, Level, Selected};
-use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
+use hill_core::{ModelVariant, MtcInput, MuscleParams};
 
-fn mixed_states(p: &MuscleParams, n: usize) -> [Vec<f64>; 4] {
-    let mut s = 0x2014_u64;
-    let mut next = move || {
-        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    };
-    let mut cols = [vec![], vec![], vec![], vec![]];
-    for _ in 0..n {
-        let l_ce = (0.5 + 1.1 * next()) * p.l_ce_opt;
-        cols[0].push(l_ce);
-        cols[1].push(l_ce + (0.98 + 0.12 * next()) * p.l_see0);
-        cols[2].push(3.0 * next() - 1.5);
-        cols[3].push(p.q_0.powf(next()));
-    }
-    cols
-}
-
-/// 50 muscles scaled in F_max and lengths, as in the bench.
-fn table(base: MuscleParams) -> Vec<Muscle> {
-    (0..50)
-        .map(|k| {
-            let s = 0.8 + 0.4 * k as f64 / 49.0;
-            let p = MuscleParams {
-                f_max: base.f_max * s,
-                l_ce_opt: base.l_ce_opt * s,
-                l_see0: base.l_see0 * s,
-                ..base
-            };
-            p.validate().expect("scaled preset is valid")
-        })
-        .collect()
-}
+#[path = "../benches/support/workload.rs"]
+mod workload;
+use workload::{fifty_muscles, mixed_states};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -61,13 +29,18 @@ fn main() {
     let v = ModelVariant::Haeufle2014;
     let (mut dot, mut f_mtc) = (vec![0.0; n], vec![0.0; n]);
     let mut all = Columns::new(n);
-    let muscles = table(base);
+    let muscles = fifty_muscles(base);
     let which: Vec<u32> = (0..n as u32).map(|i| i % 50).collect();
     let mut sum = 0.0;
     for _ in 0..reps {
         if level == "loop" {
             for i in 0..n {
-                let s = MtcInput { l_ce: cols[0][i], l_mtc: cols[1][i], dot_l_mtc: cols[2][i], q: cols[3][i] };
+                let s = MtcInput {
+                    l_ce: cols[0][i],
+                    l_mtc: cols[1][i],
+                    dot_l_mtc: cols[2][i],
+                    q: cols[3][i],
+                };
                 let o = m.evaluate(v, &s).expect("valid state");
                 dot[i] = o.dot_l_ce;
                 f_mtc[i] = o.f_mtc;
