@@ -148,6 +148,60 @@ fn plantarflexion_prints_and_plots_the_comparison() {
     assert!(err.contains("rtol"), "{err}");
 }
 
+/// The measured energies of energy.md's experiment: (t (s), E (J/kg)) from the shipped file.
+fn measured() -> Vec<(f64, f64)> {
+    let path =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../hill-io/data/plantarflexion/energy_measured.csv");
+    let text = std::fs::read_to_string(path).unwrap();
+    let row = |l: &str| -> (f64, f64) {
+        let c: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        (c[1], c[2])
+    };
+    text.lines().skip(1).filter(|l| !l.trim().is_empty()).map(row).collect()
+}
+
+#[test]
+fn plantarflexion_table_compares_at_the_measurement_times_and_json_balances_for_both_variants() {
+    let want = measured();
+    let (code, table, err) = hill(&["plantarflexion"]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<Vec<f64>> = table
+        .lines()
+        .filter_map(|l| l.split_whitespace().map(|c| c.parse::<f64>().ok()).collect())
+        .filter(|r: &Vec<f64>| r.len() == 5)
+        .collect();
+    assert_eq!(rows.len(), want.len(), "{table}");
+    let (p0, m0) = (rows[0][2], want[0].1);
+    for (r, (t, e)) in rows.iter().zip(&want) {
+        // t and the measured energy as in the file (printed to 0.01 s and 0.1 J/kg);
+        // the "rel. 1.96 s" columns are the raw ones minus their value at 1.96 s.
+        assert!((r[0] - t).abs() <= 0.005 && (r[1] - e).abs() <= 0.05, "{r:?} vs ({t}, {e})");
+        assert!((r[3] - (e - m0)).abs() <= 0.05, "{r:?}");
+        assert!((r[4] - (r[2] - p0)).abs() <= 0.1 + 1e-9, "{r:?}");
+    }
+    assert!(table.contains("at t = 60.00 s: E = ") && table.contains("flags none"), "{table}");
+    let mut energies = Vec::new();
+    for variant in ["haeufle2020", "umberger2003"] {
+        let (code, out, err) = hill(&["plantarflexion", "--format", "json", "--energy", variant]);
+        assert_eq!(code, 0, "{err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        let s = &v["summary"];
+        let f = |k: &str| s[k].as_f64().unwrap();
+        assert_eq!(s["energy_model"], variant);
+        // E = H + |W| (energy.md), no flags, the tendon taut throughout (energy.md).
+        assert!(
+            (f("energy_J_kg") - (f("heat_J_kg") + f("work_J_kg").abs())).abs()
+                <= 1e-9 * f("energy_J_kg")
+        );
+        assert_eq!(s["flags"].as_array().map(Vec::len), Some(0), "{variant}");
+        assert!(f("min_see_stretch_m") > 0.0, "{variant}");
+        assert!(f("energy_balance_residual_J").abs() <= 1e-6, "{variant}");
+        energies.push(f("energy_J_kg"));
+    }
+    // Same mechanics (the same work), different heat models: different energies.
+    assert!((energies[0] - energies[1]).abs() > 0.01 * energies[0], "{energies:?}");
+}
+
 /// `hill arm --work` as JSON with the series, at a tight tolerance.
 fn arm_work_json(extra: &[&str]) -> Value {
     let mut args = vec!["arm", "--work", "--format", "json", "--series", "--rtol", "1e-10"];
