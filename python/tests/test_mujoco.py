@@ -182,3 +182,41 @@ def test_muscle_set_work_needs_work_true() -> None:
     s = _set(model, "haeufle2014")
     with pytest.raises(hill.HillError, match="work=True"):
         _ = s.work
+
+
+def test_first_order_activation_follows_its_closed_form() -> None:
+    # q' = (u - q)/tau from rest q(0) = q_0 under a constant stimulation u:
+    # q(t) = u + (q_0 - u) exp(-t/tau), whatever the muscle does mechanically.
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    data = mujoco.MjData(model)
+    muscles = {"flexor": hill.Params.flexor_2014(), "extensor": hill.Params.extensor_2014()}
+    tau = 0.01
+    s = hm.MuscleSet(model, muscles, activation="first-order", tau_act=tau)
+    data.qpos[0] = math.radians(45)
+    u = np.array([0.66, 0.12])
+    s.reset(data, q=u)
+    q_0 = np.array([p.q_0 for p in muscles.values()])
+    assert s.column("act") == pytest.approx(q_0, rel=1e-12)
+    for _ in range(300):
+        s.step(data, q=u)
+    t = s.column("t")
+    assert t == pytest.approx([0.03, 0.03], rel=1e-12)
+    want = u + (q_0 - u) * np.exp(-t / tau)
+    assert s.column("act") == pytest.approx(want, rel=1e-7)
+
+
+def test_offset_and_scale_map_the_actuator_length_to_l_mtc() -> None:
+    # l_MTC = offset + scale * length; the actuator force is -scale * F_MTC.
+    model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
+    data = mujoco.MjData(model)
+    params = [hill.Params.flexor_2014(), hill.Params.extensor_2014()]
+    offset, scale = np.array([0.004, -0.003]), np.array([1.02, 0.99])
+    s = hm.MuscleSet(
+        model, {"flexor": params[0], "extensor": params[1]}, offset=offset, scale=scale
+    )
+    data.qpos[0] = math.radians(45)
+    s.reset(data, q=Q)
+    l_mtc = offset + scale * data.actuator_length[:2]
+    expected = [float(hill.equilibrium_l_ce(p, l, q)) for p, l, q in zip(params, l_mtc, Q.values())]
+    assert s.l_ce == pytest.approx(expected, rel=1e-12)
+    assert -data.ctrl[:2] == pytest.approx(scale * s.f_mtc, rel=1e-12)
