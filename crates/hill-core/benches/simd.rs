@@ -8,12 +8,12 @@
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hill_core::batch::{self, Columns, Inputs, Level, Selected};
-use hill_core::{ModelVariant, MtcInput, MuscleParams};
+use hill_core::{ModelVariant, MuscleParams};
 use std::hint::black_box;
 
 #[path = "support/workload.rs"]
 mod workload;
-use workload::{fifty_muscles, mixed_states};
+use workload::{fifty_muscles, mixed_states, scalar_loop};
 
 const N: usize = 1_000_000;
 
@@ -37,17 +37,7 @@ fn kernel(c: &mut Criterion) {
     // Today's scalar loop: Muscle::evaluate per state, two outputs stored.
     group.bench_function("scalar_loop/2", |b| {
         b.iter(|| {
-            for i in 0..N {
-                let x = MtcInput {
-                    l_ce: cols[0][i],
-                    l_mtc: cols[1][i],
-                    dot_l_mtc: cols[2][i],
-                    q: cols[3][i],
-                };
-                let o = m.evaluate(v, &x).unwrap();
-                dot[i] = o.dot_l_ce;
-                f_mtc[i] = o.f_mtc;
-            }
+            scalar_loop(&m, v, &cols, &mut dot, &mut f_mtc);
         })
     });
     for level in Level::ALL.into_iter().filter(|l| l.is_available()) {

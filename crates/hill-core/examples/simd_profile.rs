@@ -8,11 +8,11 @@
 //! over 50 interleaved muscles).
 
 use hill_core::batch::{self, Columns, Inputs, Level, Selected};
-use hill_core::{ModelVariant, MtcInput, MuscleParams};
+use hill_core::{ModelVariant, MuscleParams};
 
 #[path = "../benches/support/workload.rs"]
 mod workload;
-use workload::{fifty_muscles, mixed_states};
+use workload::{fifty_muscles, mixed_states, scalar_loop};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -34,17 +34,7 @@ fn main() {
     let mut sum = 0.0;
     for _ in 0..reps {
         if level == "loop" {
-            for i in 0..n {
-                let s = MtcInput {
-                    l_ce: cols[0][i],
-                    l_mtc: cols[1][i],
-                    dot_l_mtc: cols[2][i],
-                    q: cols[3][i],
-                };
-                let o = m.evaluate(v, &s).expect("valid state");
-                dot[i] = o.dot_l_ce;
-                f_mtc[i] = o.f_mtc;
-            }
+            scalar_loop(&m, v, &cols, &mut dot, &mut f_mtc);
         } else {
             let lv = Level::ALL.into_iter().find(|l| l.name() == level).expect("level name");
             let mut sel = if outputs == 2 {

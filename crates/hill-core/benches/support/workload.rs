@@ -1,7 +1,8 @@
 //! The SIMD bench's workload, shared by `benches/simd.rs` and `examples/simd_profile.rs`
-//! (included with `#[path]`): random mixed states and a table of 50 muscles.
+//! (included with `#[path]`): random mixed states, a table of 50 muscles and the scalar
+//! reference loop.
 
-use hill_core::{Muscle, MuscleParams};
+use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
 
 /// `n` states drawn uniformly (splitmix64) over the physiological domain: `l_CE` in
 /// [0.5, 1.6] `l_CE,opt` (both limbs, PEE slack), `l_SEE` in [0.98, 1.10] `l_SEE,0` (every
@@ -40,4 +41,21 @@ pub fn fifty_muscles(base: MuscleParams) -> Vec<Muscle> {
             p.validate().expect("scaled preset is valid")
         })
         .collect()
+}
+
+/// The scalar reference: `Muscle::evaluate` per state of `cols`, `l̇_CE` and `F_MTC` stored.
+pub fn scalar_loop(
+    m: &Muscle,
+    v: ModelVariant,
+    cols: &[Vec<f64>; 4],
+    dot: &mut [f64],
+    f_mtc: &mut [f64],
+) {
+    for i in 0..dot.len() {
+        let x =
+            MtcInput { l_ce: cols[0][i], l_mtc: cols[1][i], dot_l_mtc: cols[2][i], q: cols[3][i] };
+        let o = m.evaluate(v, &x).expect("valid state");
+        dot[i] = o.dot_l_ce;
+        f_mtc[i] = o.f_mtc;
+    }
 }
