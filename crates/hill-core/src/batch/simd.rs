@@ -295,7 +295,7 @@ pub(crate) fn evaluate<const L: usize>(
         );
     }
     // The eccentric pass, Eq. 8–11, where l̇_CE > 0 in the 2014 model.
-    let ecc = dot_l_ce.gt(zero) & Mask([variant == ModelVariant::Haeufle2014; L]);
+    let ecc = dot_l_ce.gt(zero) & Mask::splat(variant == ModelVariant::Haeufle2014);
     if ecc.any() {
         let he = eccentric(m, conc, b.f_isom, x.q);
         let re = root(m, he, &b, x.dot_l_mtc, 1.0);
@@ -381,7 +381,7 @@ mod tests {
                 let close = |a: f64, b: f64| (a - b).abs() <= 1e-13 * b.abs().max(1e-1);
                 assert!(close(o.f_mtc.0[i], s.f_mtc) && close(o.dot_l_ce.0[i], s.dot_l_ce), "{i}");
                 assert!(close(o.f_isom.0[i], s.f_isom) && close(o.f_ce.0[i], s.f_ce), "{i}");
-                assert_eq!(o.eccentric.0[i], s.branch == Branch::Eccentric);
+                assert_eq!(o.eccentric.get(i), s.branch == Branch::Eccentric);
                 assert_eq!(o.flags[i], s.flags.bits());
             }
         }

@@ -22,9 +22,11 @@ use crate::numeric::math;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct F<const L: usize>(pub(crate) [f64; L]);
 
-/// `L` booleans, one per state of a chunk (the result of a lane comparison).
+/// `L` booleans, one per state of a chunk (the result of a lane comparison), each stored as
+/// a 64-bit lane of all ones (true) or all zeros (false), the shape of a vector compare's
+/// result, so that selects compile to blends without converting byte masks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Mask<const L: usize>(pub(crate) [bool; L]);
+pub(crate) struct Mask<const L: usize>(pub(crate) [u64; L]);
 
 impl<const L: usize> F<L> {
     /// Every lane `x`.
@@ -48,7 +50,7 @@ impl<const L: usize> F<L> {
     /// Compare lane by lane.
     #[inline(always)]
     fn cmp(self, o: Self, f: impl Fn(f64, f64) -> bool) -> Mask<L> {
-        Mask(core::array::from_fn(|i| f(self.0[i], o.0[i])))
+        Mask(core::array::from_fn(|i| lane(f(self.0[i], o.0[i]))))
     }
 
     /// `self < o` per lane.
@@ -78,7 +80,7 @@ impl<const L: usize> F<L> {
     /// Finite (neither ±∞ nor NaN) per lane.
     #[inline(always)]
     pub(crate) fn is_finite(self) -> Mask<L> {
-        Mask(core::array::from_fn(|i| math::abs(self.0[i]) < f64::INFINITY))
+        Mask(core::array::from_fn(|i| lane(math::abs(self.0[i]) < f64::INFINITY)))
     }
 
     /// `|x|` per lane.
@@ -100,29 +102,50 @@ impl<const L: usize> F<L> {
     }
 }
 
+/// A mask lane: all ones for `true`, zero for `false`.
+#[inline(always)]
+fn lane(b: bool) -> u64 {
+    (b as u64).wrapping_neg()
+}
+
 impl<const L: usize> Mask<L> {
+    /// Every lane `b`.
+    #[inline(always)]
+    pub(crate) fn splat(b: bool) -> Self {
+        Mask([lane(b); L])
+    }
+
+    /// Whether lane `i` is set.
+    #[cfg(test)]
+    pub(crate) fn get(self, i: usize) -> bool {
+        self.0[i] != 0
+    }
+
     /// Whether some lane is set.
     #[inline(always)]
     pub(crate) fn any(self) -> bool {
-        self.0.iter().fold(false, |a, &b| a | b)
+        self.0.iter().fold(0, |a, &b| a | b) != 0
     }
 
     /// Whether every lane is set.
     #[inline(always)]
     pub(crate) fn all(self) -> bool {
-        self.0.iter().fold(true, |a, &b| a & b)
+        self.0.iter().fold(!0, |a, &b| a & b) != 0
     }
 
-    /// Per lane `if self { t } else { f }`.
+    /// Per lane `if self { t } else { f }` (a bitwise blend).
     #[inline(always)]
     pub(crate) fn select(self, t: F<L>, f: F<L>) -> F<L> {
-        F(core::array::from_fn(|i| if self.0[i] { t.0[i] } else { f.0[i] }))
+        F(core::array::from_fn(|i| {
+            let m = self.0[i];
+            f64::from_bits((t.0[i].to_bits() & m) | (f.0[i].to_bits() & !m))
+        }))
     }
 
     /// Per lane `if self { bit } else { 0 }`, as flag bytes.
     #[inline(always)]
     pub(crate) fn bits(self, bit: u8) -> [u8; L] {
-        core::array::from_fn(|i| bit * self.0[i] as u8)
+        core::array::from_fn(|i| bit & self.0[i] as u8)
     }
 }
 
