@@ -5,7 +5,7 @@
 //!
 //! Usage: `simd_profile <scalar|portable|avx2|avx512|loop> <2|9> <n> <reps> [each50]`
 //! (`loop`: `Muscle::evaluate` per state, 2 stores; `each50`: `evaluate_selected_each_at`
-//! over 50 interleaved muscles).
+//! over 50 interleaved muscles). Prints the median and minimum time per state on stderr.
 
 use hill_core::batch::{self, Columns, Inputs, Level, Selected};
 use hill_core::{ModelVariant, MuscleParams};
@@ -32,7 +32,9 @@ fn main() {
     let muscles = fifty_muscles(base);
     let which: Vec<u32> = (0..n as u32).map(|i| i % 50).collect();
     let mut sum = 0.0;
+    let mut times = Vec::with_capacity(reps);
     for _ in 0..reps {
+        let start = std::time::Instant::now();
         if level == "loop" {
             scalar_loop(&m, v, &cols, &mut dot, &mut f_mtc);
         } else {
@@ -49,7 +51,13 @@ fn main() {
             }
             .expect("valid states");
         }
+        times.push(start.elapsed().as_secs_f64());
         sum += dot[n / 2] + f_mtc[n / 3];
+    }
+    times.sort_by(f64::total_cmp);
+    if let (Some(min), Some(median)) = (times.first(), times.get(reps / 2)) {
+        let ns = |t: f64| t * 1e9 / n as f64;
+        eprintln!("{level} {outputs}: median {:.1} ns/state, min {:.1}", ns(*median), ns(*min));
     }
     println!("{sum}");
 }

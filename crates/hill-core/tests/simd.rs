@@ -254,6 +254,80 @@ fn per_lane_muscles_and_general_exponents_equal_the_scalar_path() {
     }
 }
 
+/// Many muscles: the states are grouped per muscle inside a block, so a bad state of a
+/// muscle processed late can come first in the batch. The error names the first bad
+/// state in batch order, and the states before it are written.
+#[test]
+fn each_reports_the_first_bad_state_in_batch_order() {
+    let base = MuscleParams::flexor_2014();
+    let table: Vec<Muscle> = [base, MuscleParams::extensor_2014(), base, base]
+        .iter()
+        .map(|p| p.validate().unwrap())
+        .collect();
+    const N: usize = 20_000;
+    let mut cols = random_states(N, &base, 17);
+    let which: Vec<u32> = (0..N).map(|i| (i % 4) as u32).collect();
+    // State 101 is muscle 1's, state 400 muscle 0's (its group is evaluated first), 19_999 in a later block.
+    cols[3][400] = -0.5;
+    cols[1][101] = f64::INFINITY;
+    cols[0][19_999] = 0.0;
+    for level in Level::ALL.into_iter().filter(|l| l.is_available()) {
+        let mut out = Columns::new(N);
+        let err = batch::evaluate_selected_each_at(
+            level,
+            &table,
+            &which,
+            ModelVariant::Haeufle2014,
+            &inputs(&cols),
+            &mut Selected::from(out.outputs()),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                BatchError::State {
+                    index: 101,
+                    error: HillError::InvalidInput { name: "l_MTC", .. }
+                }
+            ),
+            "{}: {err}",
+            level.name()
+        );
+        let (v, x) = (ModelVariant::Haeufle2014, state(&cols, 42));
+        let want = table[which[42] as usize].evaluate(v, &x).unwrap();
+        assert_eq!(out.row(42), want, "{}", level.name());
+    }
+}
+
+/// One state per muscle (a simulator's step), a muscle with exactly one chunk, and groups
+/// padded to whole chunks: every row equals the scalar path.
+#[test]
+fn each_with_few_states_per_muscle_equals_the_scalar_path() {
+    let base = MuscleParams::flexor_2014();
+    let table: Vec<Muscle> = (0..60)
+        .map(|k| MuscleParams { f_max: base.f_max * (1.0 + k as f64 / 60.0), ..base })
+        .map(|p| p.validate().unwrap())
+        .collect();
+    let v = ModelVariant::Haeufle2014;
+    // 60 states of 60 muscles; then muscle 7 × 8, muscle 3 × 13, the rest once each.
+    let step: Vec<u32> = (0..60).collect();
+    let mixed: Vec<u32> = (0..60).chain([7; 8]).chain([3; 13]).rev().collect();
+    for which in [step, mixed] {
+        let cols = random_states(which.len(), &base, which.len() as u64);
+        for level in simd_levels() {
+            let mut out = Columns::new(which.len());
+            let mut sel = Selected::from(out.outputs());
+            batch::evaluate_selected_each_at(level, &table, &which, v, &inputs(&cols), &mut sel)
+                .unwrap();
+            for (i, &w) in which.iter().enumerate() {
+                let m = &table[w as usize];
+                let want = m.evaluate(v, &state(&cols, i)).unwrap();
+                assert!(!check_row(&out.row(i), &want, m, &state(&cols, i), level.name()));
+            }
+        }
+    }
+}
+
 /// Far outside the physiological domain (fast stretch, low activity, long CE): outputs,
 /// branch and flag bits must match the scalar path lane for lane.
 #[test]

@@ -78,7 +78,7 @@ impl Level {
 
 /// Where the muscle of state `i` comes from.
 #[derive(Debug, Clone, Copy)]
-pub(crate) enum Source<'a> {
+pub(super) enum Source<'a> {
     /// One muscle for every state.
     One(&'a Muscle),
     /// State `i` uses `table[which[i]]` (indices checked beforehand).
@@ -87,7 +87,7 @@ pub(crate) enum Source<'a> {
 
 impl Source<'_> {
     #[inline(always)]
-    fn muscle(&self, i: usize) -> &Muscle {
+    pub(super) fn muscle(&self, i: usize) -> &Muscle {
         match *self {
             Source::One(m) => m,
             Source::Table(table, which) => &table[which[i] as usize],
@@ -147,9 +147,28 @@ impl<const L: usize> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
     }
 }
 
-/// Run full chunks of `L` states through the kernel, the rest through the scalar path.
+/// Run the states through the kernel: one muscle, or a table of muscles (grouped per
+/// muscle with `alloc`, [`super::grouped`]; in order otherwise).
 #[inline(always)]
 fn lanes<const L: usize>(
+    src: Source<'_>,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+    offset: usize,
+) -> Result<(), BatchError> {
+    #[cfg(feature = "alloc")]
+    if let Source::Table(table, which) = src {
+        return super::grouped::run::<L>(table, which, variant, inputs, out, offset);
+    }
+    in_order::<L>(src, variant, inputs, out, offset)
+}
+
+/// Run full chunks of `L` states in order through the kernel, the rest through the scalar
+/// path. A chunk whose states share one muscle broadcasts its parameters (kept while the
+/// next chunks use the same muscle); a chunk of different muscles gathers them per lane.
+#[inline(always)]
+pub(super) fn in_order<const L: usize>(
     src: Source<'_>,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
@@ -159,20 +178,10 @@ fn lanes<const L: usize>(
     let n = inputs.l_ce.len();
     let full = n - n % L;
     let flags = out.flags.is_some();
-    let one = match src {
-        Source::One(m) => Some(LaneMuscle::<L>::gather(|_| m)),
-        Source::Table(..) => None,
-    };
+    let mut muscles = None;
     let mut i = 0;
     while i < full {
-        let gathered;
-        let m = match &one {
-            Some(m) => m,
-            None => {
-                gathered = LaneMuscle::gather(|j| src.muscle(offset + i + j));
-                &gathered
-            }
-        };
+        let m = ChunkMuscles::at(&mut muscles, src, offset + i);
         let x = LaneInput {
             l_ce: load(inputs.l_ce, i),
             l_mtc: load(inputs.l_mtc, i),
@@ -186,6 +195,37 @@ fn lanes<const L: usize>(
         i += L;
     }
     scalar(src, variant, inputs, out, offset, full, n)
+}
+
+/// The muscle lanes of the current chunk, and which table entry they broadcast (if one).
+struct ChunkMuscles<const L: usize> {
+    broadcast: Option<u32>,
+    lanes: LaneMuscle<L>,
+}
+
+impl<const L: usize> ChunkMuscles<L> {
+    /// The lanes for the chunk of batch states `first..first + L`.
+    #[inline(always)]
+    fn at<'c>(c: &'c mut Option<Self>, src: Source<'_>, first: usize) -> &'c LaneMuscle<L> {
+        let (table, which) = match src {
+            Source::One(m) => {
+                return &c
+                    .get_or_insert_with(|| ChunkMuscles {
+                        broadcast: Some(0),
+                        lanes: LaneMuscle::gather(|_| m),
+                    })
+                    .lanes;
+            }
+            Source::Table(table, which) => (table, &which[first..first + L]),
+        };
+        let uniform = which.iter().all(|&w| w == which[0]);
+        let key = uniform.then_some(which[0]);
+        if !matches!(c, Some(cm) if key.is_some() && cm.broadcast == key) {
+            *c = None;
+        }
+        let gather = || LaneMuscle::gather(|k| &table[which[k] as usize]);
+        &c.get_or_insert_with(|| ChunkMuscles { broadcast: key, lanes: gather() }).lanes
+    }
 }
 
 #[inline(always)]
@@ -213,7 +253,7 @@ fn store<const L: usize>(out: &mut Selected<'_>, i: usize, o: &LaneOutput<L>) {
 }
 
 /// The reference path for states `lo..hi`: [`Muscle::evaluate`] per state.
-fn scalar(
+pub(super) fn scalar(
     src: Source<'_>,
     variant: ModelVariant,
     inputs: &Inputs<'_>,

@@ -1,12 +1,15 @@
 //! Batch evaluation of the MTC over structure-of-arrays columns, without allocation:
 //! `columns` (inputs, outputs, errors), `selected` (only the columns asked for), `simd`
 //! (the branch-free kernel: model.md steps 1–10 on a chunk of lanes), `dispatch` (the
-//! instruction set chosen at run time and the chunk loop with its scalar tail), `serial`
+//! instruction set chosen at run time and the chunk loop with its scalar tail), `grouped`
+//! (many muscles' states sorted per muscle, feature `alloc`), `serial`
 //! (the single-threaded entry points) and `parallel` (rayon driver over the same kernel,
 //! feature `parallel`).
 
 mod columns;
 mod dispatch;
+#[cfg(feature = "alloc")]
+mod grouped;
 #[cfg(feature = "parallel")]
 mod parallel;
 mod selected;
