@@ -17,6 +17,7 @@
 
 use alloc::vec;
 use alloc::vec::Vec;
+use core::ops::Range;
 
 use crate::contraction::ModelVariant;
 use crate::params::Muscle;
@@ -39,7 +40,10 @@ pub(super) fn run<const L: usize>(
 ) -> Result<(), BatchError> {
     let n = inputs.l_ce.len();
     let src = Source::Table(table, which);
-    if table.len() < 2 || n < 4 * L {
+    if let [one] = table {
+        return in_order::<L>(Source::One(one), variant, inputs, out, offset);
+    }
+    if n < 4 * L {
         return in_order::<L>(src, variant, inputs, out, offset);
     }
     let mut s = Scratch::new::<L>(table.len(), BLOCK.min(n));
@@ -48,16 +52,17 @@ pub(super) fn run<const L: usize>(
         let block =
             [inputs.l_ce, inputs.l_mtc, inputs.dot_l_mtc, inputs.q].map(|c| &c[lo..lo + len]);
         let sorted_len = s.sort::<L>(&which[offset + lo..offset + lo + len], block);
-        let [l_ce, l_mtc, dot_l_mtc, q] = &s.inputs;
-        let sorted = Inputs {
-            l_ce: &l_ce[..sorted_len],
-            l_mtc: &l_mtc[..sorted_len],
-            dot_l_mtc: &dot_l_mtc[..sorted_len],
-            q: &q[..sorted_len],
-        };
-        let mut sel = like(out, &mut s.outputs, sorted_len);
-        let sorted_src = Source::Table(table, &s.which[..sorted_len]);
-        if in_order::<L>(sorted_src, variant, &sorted, &mut sel, 0).is_err() {
+        let Scratch { groups, which: sorted_which, inputs: x, outputs, .. } = &mut s;
+        // Whole-chunk groups with their muscle broadcast, then the small groups gathered.
+        let mut ok = true;
+        for &(g, a, b) in groups.iter() {
+            let one = Source::One(&table[g as usize]);
+            ok &= part::<L>(one, variant, x, out, outputs, a as usize..b as usize).is_ok();
+        }
+        let mixed = groups.last().map_or(0, |g| g.2 as usize)..sorted_len;
+        let rest = Source::Table(table, &sorted_which[mixed.clone()]);
+        ok &= part::<L>(rest, variant, x, out, outputs, mixed).is_ok();
+        if !ok {
             // Name the first bad state of the batch (states before it are written).
             return scalar(src, variant, inputs, out, offset, 0, n);
         }
@@ -66,12 +71,30 @@ pub(super) fn run<const L: usize>(
     Ok(())
 }
 
+/// Run the sorted states `r` of a block from the scratch inputs `x` into the scratch
+/// outputs (the columns `out` has).
+#[inline(always)]
+fn part<const L: usize>(
+    src: Source<'_>,
+    variant: ModelVariant,
+    x: &[Vec<f64>; 4],
+    out: &Selected<'_>,
+    outputs: &mut Columns,
+    r: Range<usize>,
+) -> Result<(), BatchError> {
+    let [l_ce, l_mtc, dot_l_mtc, q] = x.each_ref().map(|c| &c[r.clone()]);
+    let sorted = Inputs { l_ce, l_mtc, dot_l_mtc, q };
+    in_order::<L>(src, variant, &sorted, &mut like(out, outputs, r), 0)
+}
+
 /// One block's reordering and its scratch columns.
 struct Scratch {
     /// States per muscle in the block.
     count: Vec<u32>,
     /// Where muscle `g`'s states begin in sorted order (during the sort: the next free slot).
     start: Vec<u32>,
+    /// The whole-chunk groups: muscle, sorted range `begin..end` (padding included).
+    groups: Vec<(u32, u32, u32)>,
     /// `slot[j]`: the sorted position of block state `j`.
     slot: Vec<u32>,
     /// The muscle at each sorted position.
@@ -89,6 +112,7 @@ impl Scratch {
         Scratch {
             count: vec![0; muscles],
             start: vec![0; muscles],
+            groups: Vec::with_capacity(muscles.min(block / L)),
             slot: vec![0; block],
             which: vec![0; room],
             inputs: core::array::from_fn(|_| vec![0.0; room]),
@@ -106,9 +130,14 @@ impl Scratch {
         }
         // Groups of at least L states first, each padded to whole chunks; then the rest.
         let mut end = 0;
-        for (s, &c) in self.start.iter_mut().zip(&self.count).filter(|(_, c)| **c as usize >= L) {
-            *s = end;
-            end += (c as usize).next_multiple_of(L) as u32;
+        self.groups.clear();
+        for (g, (s, &c)) in self.start.iter_mut().zip(&self.count).enumerate() {
+            if c as usize >= L {
+                *s = end;
+                let len = (c as usize).next_multiple_of(L) as u32;
+                self.groups.push((g as u32, end, end + len));
+                end += len;
+            }
         }
         for (s, &c) in self.start.iter_mut().zip(&self.count).filter(|(_, c)| (**c as usize) < L) {
             *s = end;
@@ -124,25 +153,21 @@ impl Scratch {
             (l_ce[k], l_mtc[k], dot_l_mtc[k], q[k]) = (x[0][j], x[1][j], x[2][j], x[3][j]);
         }
         // Padding: repeat each whole-chunk group's first state up to its chunk boundary.
-        for (g, (&next, &c)) in self.start.iter().zip(&self.count).enumerate() {
-            let (next, c) = (next as usize, c as usize);
-            if c >= L {
-                let (first, pad) = (next - c, next..next - c + c.next_multiple_of(L));
-                self.which[pad.clone()].fill(g as u32);
-                for column in &mut self.inputs {
-                    let v = column[first];
-                    column[pad.clone()].fill(v);
-                }
+        for &(g, begin, end) in &self.groups {
+            let (first, pad) = (begin as usize, self.start[g as usize] as usize..end as usize);
+            for column in &mut self.inputs {
+                let v = column[first];
+                column[pad.clone()].fill(v);
             }
         }
         end as usize
     }
 }
 
-/// The scratch columns (first `len` states) that `out` has.
-fn like<'c>(out: &Selected<'_>, c: &'c mut Columns, len: usize) -> Selected<'c> {
+/// The scratch columns (states `r`) that `out` has.
+fn like<'c>(out: &Selected<'_>, c: &'c mut Columns, r: Range<usize>) -> Selected<'c> {
     let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut c.real;
-    let real = |has: bool, c: &'c mut Vec<f64>| has.then(|| &mut c[..len]);
+    let real = |has: bool, c: &'c mut Vec<f64>| has.then(|| &mut c[r.clone()]);
     Selected {
         dot_l_ce: real(out.dot_l_ce.is_some(), dot_l_ce),
         f_mtc: real(out.f_mtc.is_some(), f_mtc),
@@ -151,8 +176,8 @@ fn like<'c>(out: &Selected<'_>, c: &'c mut Columns, len: usize) -> Selected<'c> 
         f_isom: real(out.f_isom.is_some(), f_isom),
         f_ce: real(out.f_ce.is_some(), f_ce),
         f_sde: real(out.f_sde.is_some(), f_sde),
-        branch: out.branch.is_some().then(|| &mut c.branch[..len]),
-        flags: out.flags.is_some().then(|| &mut c.flags[..len]),
+        branch: out.branch.is_some().then(|| &mut c.branch[r.clone()]),
+        flags: out.flags.is_some().then(|| &mut c.flags[r.clone()]),
     }
 }
 
