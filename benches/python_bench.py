@@ -285,16 +285,23 @@ def bench_evaluate(n: int, repeat: int) -> None:
         print(f"   numba loop agrees with hill.evaluate, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
         t_numba = median_time(lambda: kernel(*cols, dot_out, f_out), repeat)
         rows.append(("numba @njit loop (2 outputs)", t_numba))
+    def rust(fresh: bool, **kw: object) -> float:
+        return statistics.median(
+            hill._hill._bench_batch(p, *cols, model=model, threads=1, repeat=repeat, fresh=fresh, **kw)
+        )
+
     t_hill2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=1, outputs=two), repeat)
-    t_rust2 = statistics.median(hill._hill._bench_batch(p, *cols, model=model, threads=1, repeat=repeat, outputs=two))
+    t_rust2, t_rust2_new = rust(False, outputs=two), rust(True, outputs=two)
     t_hill = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=1), repeat)
-    t_rust = statistics.median(hill._hill._bench_batch(p, *cols, model=model, threads=1, repeat=repeat))
+    t_rust, t_rust_new = rust(False), rust(True)
     t_hill_t2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=2, outputs=two), repeat)
     rows += [
         ("hill.evaluate, 2 outputs", t_hill2),
         ("Rust batch alone, 2 outputs", t_rust2),
+        ("Rust alone, 2 outputs, new columns", t_rust2_new),
         ("hill.evaluate, all outputs", t_hill),
         ("Rust batch alone, all outputs", t_rust),
+        ("Rust alone, all outputs, new columns", t_rust_new),
         ("hill.evaluate, 2 outputs, threads=2", t_hill_t2),
     ]
     t_numpy = rows[0][1]
@@ -303,7 +310,8 @@ def bench_evaluate(n: int, repeat: int) -> None:
     if kernel is not None:
         print(f"   hill.evaluate (2 outputs) vs numba: x{t_numba / t_hill2:.2f} faster (goal >= 6)")
     print(f"   hill.evaluate / Rust batch alone: {t_hill2 / t_rust2:.2f} (2 outputs), "
-          f"{t_hill / t_rust:.2f} (all; goal <= 1.15)")  # fmt: skip
+          f"{t_hill / t_rust:.2f} (all; goal <= 1.15); with new output columns in Rust too (the same "
+          f"work): {t_hill2 / t_rust2_new:.2f} / {t_hill / t_rust_new:.2f}")  # fmt: skip
 
 
 def bench_small(repeat: int) -> None:

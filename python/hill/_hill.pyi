@@ -337,6 +337,7 @@ def _bench_batch(
     threads: int | None = None,
     repeat: int = 5,
     outputs: str | Sequence[str] | None = None,
+    fresh: bool = False,
 ) -> list[float]: ...
 def read_grid(path: str | os.PathLike[str]) -> tuple[list[str], list[NDArray[np.float64]]]:
     """Read a sweep grid file (.toml axes or .csv rows): the names and one column per name."""

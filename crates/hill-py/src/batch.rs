@@ -64,12 +64,14 @@ pub fn equilibrium_l_ce_flat<'py>(
     Ok(PyArray1::from_vec(py, out))
 }
 
-/// Time the Rust side of hill.evaluate alone (no Python, no allocation in the loop):
-/// seconds per run, `repeat` runs over the given flat arrays, only `outputs` kept.
+/// Time the Rust side of hill.evaluate alone (no Python): seconds per run, `repeat` runs
+/// over the given flat arrays, only `outputs` kept. The output columns are allocated once
+/// (`fresh = False`) or, as hill.evaluate does, anew in every run (`fresh = True`: the
+/// first writes then pay the page faults of fresh memory).
 ///
 /// For benches/python_bench.py: the work hill.evaluate does, without its conversions.
 #[pyfunction]
-#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014", threads = None, repeat = 5, outputs = None))]
+#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014", threads = None, repeat = 5, outputs = None, fresh = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn _bench_batch<'py>(
     py: Python<'py>,
@@ -82,6 +84,7 @@ pub fn _bench_batch<'py>(
     threads: Option<&Bound<'py, PyAny>>,
     repeat: usize,
     outputs: Option<&Bound<'py, PyAny>>,
+    fresh: bool,
 ) -> PyResult<Vec<f64>> {
     let (variant, threads, sel) =
         (variant(model)?, thread_count(threads)?, Selection::parse(outputs)?);
@@ -93,13 +96,18 @@ pub fn _bench_batch<'py>(
     ];
     let n = l_ce.len()?;
     let m: Muscle = *params.muscle();
-    let mut real: Vec<Vec<f64>> = (0..7).map(|_| vec![0.0; n]).collect();
-    let (mut branch, mut flags) = (vec![0u8; n], vec![0u8; n]);
+    let size = |k: usize| if sel.has(k) { n } else { 0 };
+    let columns =
+        || ((0..7).map(|k| vec![0.0; size(k)]).collect(), [size(7), size(8)].map(|s| vec![0u8; s]));
+    let (mut real, [mut branch, mut flags]): (Vec<Vec<f64>>, _) = columns();
     py.detach(|| {
-        let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);
         (0..repeat)
             .map(|_| {
                 let start = Instant::now();
+                if fresh {
+                    (real, [branch, flags]) = columns();
+                }
+                let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);
                 fill(&m, variant, &src, n, &mut dest, threads, false)?;
                 Ok(start.elapsed().as_secs_f64())
             })

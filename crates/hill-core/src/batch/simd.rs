@@ -12,7 +12,7 @@
 //! path, which names the first bad state.
 
 use crate::contraction::{C2_RELATIVE_FLOOR, Flags, ModelVariant};
-use crate::numeric::lanes::{self, F, Mask};
+use crate::numeric::lanes::{self, F, Mask, each_lane};
 use crate::numeric::power::Power;
 use crate::params::Muscle;
 
@@ -70,7 +70,7 @@ impl<const L: usize> LanePower<L> {
             LanePower::Uniform(Power::FiveHalves) => x * x * x.sqrt(),
             LanePower::Uniform(Power::Three) => x * x * x,
             LanePower::Uniform(Power::General(nu)) => lanes::powf::<L>(x, F::splat(nu)),
-            LanePower::Mixed(p) => F(core::array::from_fn(|i| p[i].of(x.0[i]))),
+            LanePower::Mixed(p) => F(each_lane!(L, 0.0, |i| p[i].of(x.0[i]))),
         }
     }
 }
@@ -109,34 +109,45 @@ impl<const L: usize> LaneMuscle<L> {
     /// Lane `i` uses `muscle(i)`.
     #[inline(always)]
     pub(crate) fn gather<'m>(muscle: impl Fn(usize) -> &'m Muscle) -> Self {
-        let m: [&Muscle; L] = core::array::from_fn(muscle);
-        let f = |g: fn(&Muscle) -> f64| F(core::array::from_fn(|i| g(m[i])));
-        let pow = |k: usize| LanePower::gather(core::array::from_fn(|i| m[i].powers()[k]));
+        let mut m: [&Muscle; L] = [muscle(0); L];
+        for (i, m) in m.iter_mut().enumerate().skip(1) {
+            *m = muscle(i);
+        }
+        macro_rules! f {
+            ($g:expr) => {
+                F(each_lane!(L, 0.0, |i| $g(m[i])))
+            };
+        }
+        macro_rules! pow {
+            ($k:expr) => {
+                LanePower::gather(each_lane!(L, Power::One, |i| m[i].powers()[$k]))
+            };
+        }
         LaneMuscle {
-            f_max: f(|m| m.params().f_max),
-            inv_f_max: f(Muscle::inv_f_max),
-            l_ce_opt: f(|m| m.params().l_ce_opt),
-            inv_l_ce_opt: f(Muscle::inv_l_ce_opt),
-            inv_w_des: f(|m| m.inv_widths().0),
-            inv_w_asc: f(|m| m.inv_widths().1),
-            a_rel0: f(|m| m.params().a_rel0),
-            b_rel0: f(|m| m.params().b_rel0),
-            s_e: f(|m| m.params().s_e),
-            f_e: f(|m| m.params().f_e),
-            l_pee0: f(Muscle::l_pee0),
-            k_pee: f(Muscle::k_pee),
-            l_see0: f(|m| m.params().l_see0),
-            l_see_nll: f(Muscle::l_see_nll),
-            k_see_nl: f(Muscle::k_see_nl),
-            k_see_l: f(Muscle::k_see_l),
-            delta_f_see0: f(|m| m.params().delta_f_see0),
-            d_se_max: f(Muscle::d_se_max),
-            r_se: f(|m| m.params().r_se),
-            q_0: f(|m| m.params().q_0),
-            pow_ce_des: pow(0),
-            pow_ce_asc: pow(1),
-            pow_pee: pow(2),
-            pow_see: pow(3),
+            f_max: f!(|m: &Muscle| m.params().f_max),
+            inv_f_max: f!(Muscle::inv_f_max),
+            l_ce_opt: f!(|m: &Muscle| m.params().l_ce_opt),
+            inv_l_ce_opt: f!(Muscle::inv_l_ce_opt),
+            inv_w_des: f!(|m: &Muscle| m.inv_widths().0),
+            inv_w_asc: f!(|m: &Muscle| m.inv_widths().1),
+            a_rel0: f!(|m: &Muscle| m.params().a_rel0),
+            b_rel0: f!(|m: &Muscle| m.params().b_rel0),
+            s_e: f!(|m: &Muscle| m.params().s_e),
+            f_e: f!(|m: &Muscle| m.params().f_e),
+            l_pee0: f!(Muscle::l_pee0),
+            k_pee: f!(Muscle::k_pee),
+            l_see0: f!(|m: &Muscle| m.params().l_see0),
+            l_see_nll: f!(Muscle::l_see_nll),
+            k_see_nl: f!(Muscle::k_see_nl),
+            k_see_l: f!(Muscle::k_see_l),
+            delta_f_see0: f!(|m: &Muscle| m.params().delta_f_see0),
+            d_se_max: f!(Muscle::d_se_max),
+            r_se: f!(|m: &Muscle| m.params().r_se),
+            q_0: f!(|m: &Muscle| m.params().q_0),
+            pow_ce_des: pow!(0),
+            pow_ce_asc: pow!(1),
+            pow_pee: pow!(2),
+            pow_see: pow!(3),
         }
     }
 }
@@ -345,7 +356,7 @@ pub(crate) fn evaluate<const L: usize>(
 
 #[inline(always)]
 fn or<const L: usize>(a: [u8; L], b: [u8; L]) -> [u8; L] {
-    core::array::from_fn(|i| a[i] | b[i])
+    each_lane!(L, 0, |i| a[i] | b[i])
 }
 
 #[cfg(test)]

@@ -18,6 +18,23 @@ use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 use crate::numeric::math;
 
+/// `[e(0), …, e(L − 1)]`, written as a loop with `e` in its body (no closure, no
+/// `core::array::from_fn`): the batch kernel runs inside a function compiled for AVX2 or
+/// AVX-512, and only code inlined into it gets those instructions, while a closure or
+/// `from_fn` that LLVM keeps out of line is compiled for the baseline target.
+macro_rules! each_lane {
+    ($len:expr, $zero:expr, |$i:ident| $e:expr) => {{
+        let mut out = [$zero; $len];
+        let mut $i = 0;
+        while $i < $len {
+            out[$i] = $e;
+            $i += 1;
+        }
+        out
+    }};
+}
+pub(crate) use each_lane;
+
 /// `L` values of `f64`, one per state of a chunk.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct F<const L: usize>(pub(crate) [f64; L]);
@@ -36,21 +53,15 @@ impl<const L: usize> F<L> {
     }
 
     /// Apply `f` to every lane.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        F(core::array::from_fn(|i| f(self.0[i])))
-    }
-
-    /// Apply `f` lane by lane to `self` and `o`.
-    #[inline(always)]
-    pub(crate) fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        F(core::array::from_fn(|i| f(self.0[i], o.0[i])))
+        F(each_lane!(L, 0.0, |i| f(self.0[i])))
     }
 
     /// Compare lane by lane.
     #[inline(always)]
     fn cmp(self, o: Self, f: impl Fn(f64, f64) -> bool) -> Mask<L> {
-        Mask(core::array::from_fn(|i| lane(f(self.0[i], o.0[i]))))
+        Mask(each_lane!(L, 0, |i| lane(f(self.0[i], o.0[i]))))
     }
 
     /// `self < o` per lane.
@@ -80,25 +91,25 @@ impl<const L: usize> F<L> {
     /// Finite (neither ±∞ nor NaN) per lane.
     #[inline(always)]
     pub(crate) fn is_finite(self) -> Mask<L> {
-        Mask(core::array::from_fn(|i| lane(math::abs(self.0[i]) < f64::INFINITY)))
+        Mask(each_lane!(L, 0, |i| lane(math::abs(self.0[i]) < f64::INFINITY)))
     }
 
     /// `|x|` per lane.
     #[inline(always)]
     pub(crate) fn abs(self) -> Self {
-        self.map(math::abs)
+        F(each_lane!(L, 0.0, |i| math::abs(self.0[i])))
     }
 
     /// `√x` per lane (IEEE, as the scalar `sqrt`).
     #[inline(always)]
     pub(crate) fn sqrt(self) -> Self {
-        self.map(math::sqrt)
+        F(each_lane!(L, 0.0, |i| math::sqrt(self.0[i])))
     }
 
     /// `max(x, o)` per lane (the `maxNum` of the scalar code).
     #[inline(always)]
     pub(crate) fn max(self, o: Self) -> Self {
-        self.zip(o, f64::max)
+        F(each_lane!(L, 0.0, |i| self.0[i].max(o.0[i])))
     }
 }
 
@@ -136,16 +147,15 @@ impl<const L: usize> Mask<L> {
     /// Per lane `if self { t } else { f }` (a bitwise blend).
     #[inline(always)]
     pub(crate) fn select(self, t: F<L>, f: F<L>) -> F<L> {
-        F(core::array::from_fn(|i| {
-            let m = self.0[i];
-            f64::from_bits((t.0[i].to_bits() & m) | (f.0[i].to_bits() & !m))
-        }))
+        F(each_lane!(L, 0.0, |i| f64::from_bits(
+            (t.0[i].to_bits() & self.0[i]) | (f.0[i].to_bits() & !self.0[i])
+        )))
     }
 
     /// Per lane `if self { bit } else { 0 }`, as flag bytes.
     #[inline(always)]
     pub(crate) fn bits(self, bit: u8) -> [u8; L] {
-        core::array::from_fn(|i| bit & self.0[i] as u8)
+        each_lane!(L, 0, |i| bit & self.0[i] as u8)
     }
 }
 
@@ -155,21 +165,21 @@ macro_rules! lane_op {
             type Output = F<L>;
             #[inline(always)]
             fn $f(self, o: F<L>) -> F<L> {
-                F(core::array::from_fn(|i| self.0[i] $op o.0[i]))
+                F(each_lane!(L, 0.0, |i| self.0[i] $op o.0[i]))
             }
         }
         impl<const L: usize> $tr<f64> for F<L> {
             type Output = F<L>;
             #[inline(always)]
             fn $f(self, o: f64) -> F<L> {
-                F(core::array::from_fn(|i| self.0[i] $op o))
+                F(each_lane!(L, 0.0, |i| self.0[i] $op o))
             }
         }
         impl<const L: usize> $tr<F<L>> for f64 {
             type Output = F<L>;
             #[inline(always)]
             fn $f(self, o: F<L>) -> F<L> {
-                F(core::array::from_fn(|i| self $op o.0[i]))
+                F(each_lane!(L, 0.0, |i| self $op o.0[i]))
             }
         }
     };
@@ -183,7 +193,7 @@ impl<const L: usize> Neg for F<L> {
     type Output = F<L>;
     #[inline(always)]
     fn neg(self) -> F<L> {
-        self.map(|x| -x)
+        F(each_lane!(L, 0.0, |i| -self.0[i]))
     }
 }
 
@@ -193,7 +203,7 @@ macro_rules! mask_op {
             type Output = Mask<L>;
             #[inline(always)]
             fn $f(self, o: Mask<L>) -> Mask<L> {
-                Mask(core::array::from_fn(|i| self.0[i] $op o.0[i]))
+                Mask(each_lane!(L, 0, |i| self.0[i] $op o.0[i]))
             }
         }
     };
@@ -205,7 +215,7 @@ impl<const L: usize> Not for Mask<L> {
     type Output = Mask<L>;
     #[inline(always)]
     fn not(self) -> Mask<L> {
-        Mask(self.0.map(|b| !b))
+        Mask(each_lane!(L, 0, |i| !self.0[i]))
     }
 }
 
@@ -283,7 +293,7 @@ fn exp1(x: f64) -> f64 {
 /// [`exp_one`] is the same function on one value (the scalar path's `F_isom`).
 #[inline(always)]
 pub(crate) fn exp<const L: usize>(x: F<L>) -> F<L> {
-    x.map(exp1)
+    F(each_lane!(L, 0.0, |i| exp1(x.0[i])))
 }
 
 /// [`exp`] of one value (used by the scalar path, so that both paths agree bit for bit).
@@ -336,7 +346,7 @@ fn ln1(x: f64) -> f64 {
 /// and the product `ν ln x` is rounded once (e.g. ≤ 3 × 10⁻¹⁵ for `x ≥ 10⁻⁴`, `ν ≤ 3`).
 #[inline(always)]
 pub(crate) fn powf<const L: usize>(x: F<L>, nu: F<L>) -> F<L> {
-    F(core::array::from_fn(|i| powf_one(x.0[i], nu.0[i])))
+    F(each_lane!(L, 0.0, |i| powf_one(x.0[i], nu.0[i])))
 }
 
 /// [`powf`] of one value (the scalar path's general exponents).
