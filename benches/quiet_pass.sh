@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One sequential benchmark pass (the headline table of BENCHMARKS.md): every criterion
-# bench, the CLI's plantarflexion run, the rapier example and the Python benches, one
+# bench, the branch-free C++ peer (benches/peer), the CLI's plantarflexion run, the rapier example and the Python benches, one
 # after the other, with `uptime` before and after. Run it on an otherwise idle machine.
 # Usage: benches/quiet_pass.sh [OUT_DIR]   (default: target/bench-pass)
 set -euo pipefail
@@ -13,6 +13,7 @@ cargo build -q --release -p hill-cli
 cargo build -q --release -p hill-rapier --example elbow
 uptime | tee "$out/uptime.txt"
 cargo bench -p hill-core --features parallel --bench simd "${crit[@]}" > "$out/simd.txt" 2>&1
+benches/peer/run.sh 1000000 15 > "$out/peer.txt" 2>&1   # the branch-free C++ limit, same states
 cargo bench -p hill-core --features parallel --bench core "${crit[@]}" > "$out/core.txt" 2>&1
 cargo bench -p hill-core --bench jacobian "${crit[@]}" > "$out/jacobian.txt" 2>&1
 cargo bench -p hill-io --bench energy "${crit[@]}" > "$out/energy.txt" 2>&1

@@ -74,6 +74,12 @@ pub fn evaluate_selected_at(
 
 /// Evaluate many muscles: state `i` uses `table[which[i]]`.
 ///
+/// With feature `alloc` (default) the states are grouped per muscle in blocks of 8192
+/// (a counting sort into scratch columns, about 0.9 MB per call, results copied back in
+/// order), so that a muscle's states run with its parameters broadcast; without it, and
+/// for muscles with fewer states than one chunk, the parameters are gathered per lane.
+/// The results are the same either way, lane for lane.
+///
 /// # Errors
 /// As [`evaluate`]; an out-of-range `which[i]` is a [`BatchError::State`] naming `muscle index`.
 pub fn evaluate_each(
