@@ -109,6 +109,10 @@ fn simd_kernel_equals_the_scalar_path_on_a_million_random_states_per_variant() {
                 "{what}: {N} states ({eccentric} eccentric, {flagged} flagged): \
                  {near_zero} branch/flag differences, all with |concentric root| <= 1e-12"
             );
+            // Stronger than the bound: the same IEEE operations in the same order, and the
+            // same exp, give every row bit for bit (what BENCHMARKS.md and the docs claim).
+            let differ = (0..N).filter(|&i| out.row(i) != want[i]).count();
+            assert_eq!(differ, 0, "{what}: {differ} rows not bit-equal to Muscle::evaluate");
         }
     }
 }
