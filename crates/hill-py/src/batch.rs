@@ -96,16 +96,13 @@ pub fn _bench_batch<'py>(
     ];
     let n = l_ce.len()?;
     let m: Muscle = *params.muscle();
-    let size = |k: usize| if sel.has(k) { n } else { 0 };
-    let columns =
-        || ((0..7).map(|k| vec![0.0; size(k)]).collect(), [size(7), size(8)].map(|s| vec![0u8; s]));
-    let (mut real, [mut branch, mut flags]): (Vec<Vec<f64>>, _) = columns();
+    let (mut real, [mut branch, mut flags]) = sel.columns(n);
     py.detach(|| {
         (0..repeat)
             .map(|_| {
                 let start = Instant::now();
                 if fresh {
-                    (real, [branch, flags]) = columns();
+                    (real, [branch, flags]) = sel.columns(n);
                 }
                 let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);
                 fill(&m, variant, &src, n, &mut dest, threads, false)?;

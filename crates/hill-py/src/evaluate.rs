@@ -56,6 +56,13 @@ impl Selection {
         self.0 & (1 << k) != 0
     }
 
+    /// Zeroed output columns for `n` states: the seven real ones and `[branch, flags]`,
+    /// each of length `n` if requested, empty otherwise.
+    pub fn columns(self, n: usize) -> (Vec<Vec<f64>>, [Vec<u8>; 2]) {
+        let size = |k: usize| if self.has(k) { n } else { 0 };
+        ((0..7).map(|k| vec![0.0; size(k)]).collect(), [7, 8].map(|k| vec![0u8; size(k)]))
+    }
+
     /// Parse `outputs=`: `None` (all), one name, or an iterable of names (any case).
     pub fn parse(outputs: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let Some(outputs) = outputs.filter(|o| !o.is_none()) else {
@@ -574,9 +581,7 @@ pub fn evaluate<'py>(
         .collect::<Result<_, _>>()
         .map_err(|_| hill_error("input is not contiguous"))?;
     let src: [Src<'_>; 4] = [src[0], src[1], src[2], src[3]];
-    let size = |k: usize| if sel.has(k) { n } else { 0 };
-    let mut real: Vec<Vec<f64>> = (0..7).map(|k| vec![0.0; size(k)]).collect();
-    let [mut branch, mut flags] = [vec![0u8; size(7)], vec![0u8; size(8)]];
+    let (mut real, [mut branch, mut flags]) = sel.columns(n);
     let m = *params.get().muscle();
     let result = {
         let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);

@@ -165,8 +165,7 @@ fn lanes<const L: usize>(
 }
 
 /// Run full chunks of `L` states in order through the kernel, the rest through the scalar
-/// path. A chunk whose states share one muscle broadcasts its parameters (kept while the
-/// next chunks use the same muscle); a chunk of different muscles gathers them per lane.
+/// path: one muscle's parameters broadcast, a table's gathered per lane.
 #[inline(always)]
 pub(super) fn in_order<const L: usize>(
     src: Source<'_>,
@@ -177,54 +176,47 @@ pub(super) fn in_order<const L: usize>(
 ) -> Result<(), BatchError> {
     let n = inputs.l_ce.len();
     let full = n - n % L;
-    let flags = out.flags.is_some();
-    let mut muscles = None;
-    let mut i = 0;
-    while i < full {
-        let m = ChunkMuscles::at(&mut muscles, src, offset + i);
-        let x = LaneInput {
-            l_ce: load(inputs.l_ce, i),
-            l_mtc: load(inputs.l_mtc, i),
-            dot_l_mtc: load(inputs.dot_l_mtc, i),
-            q: load(inputs.q, i),
-        };
-        match simd::evaluate::<L>(m, variant, &x, flags) {
-            Some(o) => store(out, i, &o),
-            None => scalar(src, variant, inputs, out, offset, i, i + L)?,
+    match src {
+        Source::One(m) => {
+            let m = LaneMuscle::<L>::gather(|_| m);
+            for i in (0..full).step_by(L) {
+                chunk(&m, src, variant, inputs, out, offset, i)?;
+            }
         }
-        i += L;
+        Source::Table(..) => {
+            for i in (0..full).step_by(L) {
+                let m = LaneMuscle::<L>::gather(|j| src.muscle(offset + i + j));
+                chunk(&m, src, variant, inputs, out, offset, i)?;
+            }
+        }
     }
     scalar(src, variant, inputs, out, offset, full, n)
 }
 
-/// The muscle lanes of the current chunk, and which table entry they broadcast (if one).
-struct ChunkMuscles<const L: usize> {
-    broadcast: Option<u32>,
-    lanes: LaneMuscle<L>,
-}
-
-impl<const L: usize> ChunkMuscles<L> {
-    /// The lanes for the chunk of batch states `first..first + L`.
-    #[inline(always)]
-    fn at<'c>(c: &'c mut Option<Self>, src: Source<'_>, first: usize) -> &'c LaneMuscle<L> {
-        let (table, which) = match src {
-            Source::One(m) => {
-                return &c
-                    .get_or_insert_with(|| ChunkMuscles {
-                        broadcast: Some(0),
-                        lanes: LaneMuscle::gather(|_| m),
-                    })
-                    .lanes;
-            }
-            Source::Table(table, which) => (table, &which[first..first + L]),
-        };
-        let uniform = which.iter().all(|&w| w == which[0]);
-        let key = uniform.then_some(which[0]);
-        if !matches!(c, Some(cm) if key.is_some() && cm.broadcast == key) {
-            *c = None;
+/// Evaluate states `i..i + L` with the muscle lanes `m`; a chunk the kernel declines runs
+/// through the scalar path.
+#[inline(always)]
+fn chunk<const L: usize>(
+    m: &LaneMuscle<L>,
+    src: Source<'_>,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+    offset: usize,
+    i: usize,
+) -> Result<(), BatchError> {
+    let x = LaneInput {
+        l_ce: load(inputs.l_ce, i),
+        l_mtc: load(inputs.l_mtc, i),
+        dot_l_mtc: load(inputs.dot_l_mtc, i),
+        q: load(inputs.q, i),
+    };
+    match simd::evaluate::<L>(m, variant, &x, out.flags.is_some()) {
+        Some(o) => {
+            store(out, i, &o);
+            Ok(())
         }
-        let gather = || LaneMuscle::gather(|k| &table[which[k] as usize]);
-        &c.get_or_insert_with(|| ChunkMuscles { broadcast: key, lanes: gather() }).lanes
+        None => scalar(src, variant, inputs, out, offset, i, i + L),
     }
 }
 
