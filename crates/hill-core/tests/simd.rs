@@ -130,6 +130,17 @@ fn scalar_level_is_the_reference_bit_for_bit() {
     }
 }
 
+/// `err` is an invalid input `name` at batch state `index`.
+fn assert_invalid_input_at(err: &BatchError, index: usize, name: &str, level: Level) {
+    let got = match err {
+        BatchError::State { index, error: HillError::InvalidInput { name, .. } } => {
+            Some((*index, *name))
+        }
+        _ => None,
+    };
+    assert_eq!(got, Some((index, name)), "{}: {err}", level.name());
+}
+
 #[test]
 fn every_level_reports_the_first_bad_state_with_its_value() {
     let m = MuscleParams::flexor_2014().validate().unwrap();
@@ -148,17 +159,7 @@ fn every_level_reports_the_first_bad_state_with_its_value() {
             &mut Selected::from(out.outputs()),
         )
         .unwrap_err();
-        assert!(
-            matches!(
-                err,
-                BatchError::State {
-                    index: 410,
-                    error: HillError::InvalidInput { name: "l_CE", .. }
-                }
-            ),
-            "{}: {err}",
-            level.name()
-        );
+        assert_invalid_input_at(&err, 410, "l_CE", level);
         assert_eq!(err.to_string(), "state 410: invalid input l_CE = NaN: must be finite and > 0");
         // States before the failing chunk are written.
         let (v, x) = (ModelVariant::Haeufle2014, state(&cols, 3));
@@ -286,17 +287,7 @@ fn each_reports_the_first_bad_state_in_batch_order() {
             &mut Selected::from(out.outputs()),
         )
         .unwrap_err();
-        assert!(
-            matches!(
-                err,
-                BatchError::State {
-                    index: 101,
-                    error: HillError::InvalidInput { name: "l_MTC", .. }
-                }
-            ),
-            "{}: {err}",
-            level.name()
-        );
+        assert_invalid_input_at(&err, 101, "l_MTC", level);
         let (v, x) = (ModelVariant::Haeufle2014, state(&cols, 42));
         let want = table[which[42] as usize].evaluate(v, &x).unwrap();
         assert_eq!(out.row(42), want, "{}", level.name());
