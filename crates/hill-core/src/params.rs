@@ -283,73 +283,73 @@ impl Muscle {
 
 impl Muscle {
     /// `1/l_CE,opt` (1/m).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn inv_l_ce_opt(&self) -> f64 {
         self.inv_l_ce_opt
     }
 
     /// `1/ΔW_des`, `1/ΔW_asc` (1).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn inv_widths(&self) -> (f64, f64) {
         (self.inv_delta_w_des, self.inv_delta_w_asc)
     }
 
     /// `1/F_max` (1/N).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn inv_f_max(&self) -> f64 {
         self.inv_f_max
     }
 
     /// The exponents `ν_CE,des`, `ν_CE,asc`, `ν_PEE`, `ν_SEE` as classified for [`Power::of`].
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn powers(&self) -> [Power; 4] {
         [self.pow_ce_des, self.pow_ce_asc, self.pow_pee, self.pow_see]
     }
 
     /// `x^ν_CE,des` (descending limb, Eq. 2).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn pow_ce_des(&self, x: f64) -> f64 {
         self.pow_ce_des.of(x)
     }
 
     /// `x^ν_CE,asc` (ascending limb, Eq. 2).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn pow_ce_asc(&self, x: f64) -> f64 {
         self.pow_ce_asc.of(x)
     }
 
     /// `x^ν_PEE` (Eq. 12).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn pow_pee(&self, x: f64) -> f64 {
         self.pow_pee.of(x)
     }
 
     /// `x^ν_SEE` (Eq. 14).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn pow_see(&self, x: f64) -> f64 {
         self.pow_see.of(x)
     }
 
     /// `d(x^ν_CE,des)/dx = ν x^(ν−1)` (Eq. 2), finite at `x = 0` for `ν ≥ 1`.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn d_pow_ce_des(&self, x: f64) -> f64 {
         self.pow_ce_des.slope(x)
     }
 
     /// `d(x^ν_CE,asc)/dx` (Eq. 2).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn d_pow_ce_asc(&self, x: f64) -> f64 {
         self.pow_ce_asc.slope(x)
     }
 
     /// `d(x^ν_PEE)/dx` (Eq. 12).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn d_pow_pee(&self, x: f64) -> f64 {
         self.pow_pee.slope(x)
     }
 
     /// `d(x^ν_SEE)/dx` (Eq. 14).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn d_pow_see(&self, x: f64) -> f64 {
         self.pow_see.slope(x)
     }

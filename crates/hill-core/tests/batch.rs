@@ -1,7 +1,7 @@
 //! The batch API equals the scalar path (to the ≤ 1 ulp of the SIMD kernel's `exp`).
 #![allow(clippy::needless_range_loop)] // columns are indexed in parallel
 
-use hill_core::batch::{self, BatchError, Columns, Inputs};
+use hill_core::batch::{self, BatchError, Columns, Inputs, Level, Selected};
 use hill_core::{Branch, HillError, ModelVariant, MtcInput, Muscle, MuscleParams};
 
 /// The test's view of the batch columns: compare state `i` with the scalar call (real outputs
@@ -181,4 +181,42 @@ fn parallel_per_muscle_batch_equals_serial() {
     assert_eq!(par.real, serial.real);
     assert_eq!(par.real[0], serial.real[0]);
     assert_eq!(par.flags, serial.flags);
+}
+
+/// A simulator may evaluate its muscles on a spawned thread (2 MiB of stack by default) or
+/// on a controller's small stack: every dispatch level runs, one muscle and a table, with
+/// good and bad states, on a thread of 256 KiB, and gives the main thread's results.
+#[test]
+fn the_batch_runs_on_a_small_stack_at_every_level() {
+    let table = [
+        MuscleParams::flexor_2014().validate().unwrap(),
+        MuscleParams::extensor_2014().validate().unwrap(),
+    ];
+    let mut cols = states(300, table[0].params());
+    let which: Vec<u32> = (0..300).map(|i| (i % 7 % 2) as u32).collect();
+    let mut run = move || {
+        let mut results = vec![];
+        for level in Level::ALL {
+            let mut one = Columns::new(300);
+            let mut each = Columns::new(300);
+            let v = ModelVariant::Haeufle2014;
+            let sel = &mut Selected::from(one.outputs());
+            batch::evaluate_selected_at(level, &table[0], v, &inputs(&cols), sel).unwrap();
+            let sel = &mut Selected::from(each.outputs());
+            batch::evaluate_selected_each_at(level, &table, &which, v, &inputs(&cols), sel)
+                .unwrap();
+            cols[3][200] = f64::NAN;
+            let sel = &mut Selected::from(one.outputs());
+            let err = batch::evaluate_selected_at(level, &table[0], v, &inputs(&cols), sel);
+            cols[3][200] = 0.5;
+            results.push((one.real, each.real, err.unwrap_err().to_string()));
+        }
+        results
+    };
+    let small = std::thread::Builder::new().stack_size(256 * 1024).spawn(run.clone()).unwrap();
+    let on_small_stack = small.join().expect("the small-stack thread ran to the end");
+    assert_eq!(on_small_stack, run());
+    for (_, _, err) in &on_small_stack {
+        assert_eq!(err, "state 200: invalid input q = NaN: must be in [0.001, 1]");
+    }
 }

@@ -86,7 +86,7 @@ pub(super) enum Source<'a> {
 }
 
 impl Source<'_> {
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(super) fn muscle(&self, i: usize) -> &Muscle {
         match *self {
             Source::One(m) => m,
@@ -141,7 +141,7 @@ struct Kernel<'s, 'i, 'o, 'p, const L: usize> {
 impl<const L: usize> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
     type Output = Result<(), BatchError>;
 
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
         lanes::<L>(self.src, self.variant, self.inputs, self.out, self.offset)
     }
@@ -149,7 +149,7 @@ impl<const L: usize> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
 
 /// Run the states through the kernel: one muscle, or a table of muscles (grouped per
 /// muscle with `alloc`, [`super::grouped`]; in order otherwise).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn lanes<const L: usize>(
     src: Source<'_>,
     variant: ModelVariant,
@@ -166,7 +166,7 @@ fn lanes<const L: usize>(
 
 /// Run full chunks of `L` states in order through the kernel, the rest through the scalar
 /// path: one muscle's parameters broadcast, a table's gathered per lane.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 pub(super) fn in_order<const L: usize>(
     src: Source<'_>,
     variant: ModelVariant,
@@ -195,7 +195,7 @@ pub(super) fn in_order<const L: usize>(
 
 /// Evaluate states `i..i + L` with the muscle lanes `m`; a chunk the kernel declines runs
 /// through the scalar path.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn chunk<const L: usize>(
     m: &LaneMuscle<L>,
     src: Source<'_>,
@@ -220,7 +220,7 @@ fn chunk<const L: usize>(
     }
 }
 
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn load<const L: usize>(column: &[f64], i: usize) -> F<L> {
     let mut lanes = [0.0; L];
     lanes.copy_from_slice(&column[i..i + L]);
@@ -228,7 +228,7 @@ fn load<const L: usize>(column: &[f64], i: usize) -> F<L> {
 }
 
 /// Write the present columns of lanes `i..i + L`.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn store<const L: usize>(out: &mut Selected<'_>, i: usize, o: &LaneOutput<L>) {
     macro_rules! put {
         ($($f:ident),*) => {$(

@@ -29,7 +29,7 @@ use super::{BatchError, Columns, Inputs, Selected};
 const BLOCK: usize = 8_192;
 
 /// Evaluate `inputs`, state `j` on `table[which[offset + j]]` (indices checked), grouped.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 pub(super) fn run<const L: usize>(
     table: &[Muscle],
     which: &[u32],
@@ -73,7 +73,7 @@ pub(super) fn run<const L: usize>(
 
 /// Run the sorted states `r` of a block from the scratch inputs `x` into the scratch
 /// outputs (the columns `out` has).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn part<const L: usize>(
     src: Source<'_>,
     variant: ModelVariant,

@@ -61,7 +61,7 @@ impl<const L: usize> LanePower<L> {
 
     /// `x^ν` per lane for `x ≥ 0`: the products of `x` and `√x` of [`Power::of`], the
     /// vector [`lanes::powf`] for a uniform general exponent, `powf` per lane when mixed.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     fn of(&self, x: F<L>) -> F<L> {
         match *self {
             LanePower::Uniform(Power::One) => x,
@@ -107,7 +107,7 @@ pub(crate) struct LaneMuscle<const L: usize> {
 
 impl<const L: usize> LaneMuscle<L> {
     /// Lane `i` uses `muscle(i)`.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn gather<'m>(muscle: impl Fn(usize) -> &'m Muscle) -> Self {
         let mut m: [&Muscle; L] = [muscle(0); L];
         for (i, m) in m.iter_mut().enumerate().skip(1) {
@@ -182,7 +182,7 @@ struct Root<const L: usize> {
 }
 
 /// Validation as a mask: the conditions of [`Muscle::check_input`], lane by lane.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn valid<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Mask<L> {
     let zero = F::splat(0.0);
     x.l_ce.gt(zero)
@@ -194,7 +194,7 @@ fn valid<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Mask<L> {
 }
 
 /// Element forces and the shared terms of the force balance (model.md steps 1–4).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn balance<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Balance<L> {
     let zero = F::splat(0.0);
     // Eq. 2: F_isom = exp(−|(l_CE/l_CE,opt − 1)/ΔW_limb|^ν_CE,limb), limb selected.
@@ -228,7 +228,7 @@ fn balance<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>) -> Balance<L> {
 }
 
 /// Concentric Hill parameters, Eq. 4–7 (`L_A = 1` on the ascending limb).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn concentric<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>, f_isom: F<L>) -> Hill<L> {
     let l_a = x.l_ce.lt(m.l_ce_opt).select(F::splat(1.0), f_isom);
     Hill {
@@ -238,7 +238,7 @@ fn concentric<const L: usize>(m: &LaneMuscle<L>, x: &LaneInput<L>, f_isom: F<L>)
 }
 
 /// Eccentric Hill parameters, Eq. 10–11, from the concentric ones.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn eccentric<const L: usize>(m: &LaneMuscle<L>, c: Hill<L>, f_isom: F<L>, q: F<L>) -> Hill<L> {
     let qf = q * f_isom;
     Hill { a_rel: -m.f_e * qf, b_rel: c.b_rel * qf * (1.0 - m.f_e) / (m.s_e * (qf + c.a_rel)) }
@@ -247,7 +247,7 @@ fn eccentric<const L: usize>(m: &LaneMuscle<L>, c: Hill<L>, f_isom: F<L>, q: F<L
 /// The root `(−C_1 + sign √(C_1² − 4 C_2 C_0)) / (2 C_2)` of Eq. 16–19 on hyperbola `h`,
 /// in the form [`crate::Quadratic`] picks: the cancellation-free `2 C_0 / (−C_1 − sign √D)`
 /// where `−C_1` and `sign √D` have opposite signs, one division per lane either way.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn root<const L: usize>(
     m: &LaneMuscle<L>,
     h: Hill<L>,
@@ -281,7 +281,7 @@ fn root<const L: usize>(
 /// Evaluate `L` states; `None` when a lane is invalid or would be an error.
 ///
 /// `flags` says whether the flag bits are wanted (they cost a few mask operations).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 pub(crate) fn evaluate<const L: usize>(
     m: &LaneMuscle<L>,
     variant: ModelVariant,
@@ -354,7 +354,7 @@ pub(crate) fn evaluate<const L: usize>(
     })
 }
 
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn or<const L: usize>(a: [u8; L], b: [u8; L]) -> [u8; L] {
     each_lane!(L, 0, |i| a[i] | b[i])
 }

@@ -12,6 +12,12 @@
 //! for bit. That is why no step is fused (an FMA would differ from the scalar code on CPUs
 //! and targets without one); `exp` stays within 1 ulp of the correctly rounded result.
 //!
+//! Lane operations are `#[inline(always)]` in builds without debug assertions (release):
+//! that puts all of the kernel into the dispatched function. An unoptimised build does not
+//! share stack slots between inlined calls, and the fully inlined kernel would need a
+//! frame of more than 2 MiB (a spawned thread's whole stack), so debug builds leave the
+//! inlining to the compiler. The results are the same bit for bit either way.
+//!
 //! [`Muscle::evaluate`]: crate::Muscle::evaluate
 
 use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
@@ -47,7 +53,7 @@ pub(crate) struct Mask<const L: usize>(pub(crate) [u64; L]);
 
 impl<const L: usize> F<L> {
     /// Every lane `x`.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn splat(x: f64) -> Self {
         F([x; L])
     }
@@ -59,69 +65,69 @@ impl<const L: usize> F<L> {
     }
 
     /// Compare lane by lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     fn cmp(self, o: Self, f: impl Fn(f64, f64) -> bool) -> Mask<L> {
         Mask(each_lane!(L, 0, |i| lane(f(self.0[i], o.0[i]))))
     }
 
     /// `self < o` per lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn lt(self, o: Self) -> Mask<L> {
         self.cmp(o, |a, b| a < b)
     }
 
     /// `self ≤ o` per lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn le(self, o: Self) -> Mask<L> {
         self.cmp(o, |a, b| a <= b)
     }
 
     /// `self > o` per lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn gt(self, o: Self) -> Mask<L> {
         self.cmp(o, |a, b| a > b)
     }
 
     /// `self ≥ o` per lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn ge(self, o: Self) -> Mask<L> {
         self.cmp(o, |a, b| a >= b)
     }
 
     /// Finite (neither ±∞ nor NaN) per lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn is_finite(self) -> Mask<L> {
         Mask(each_lane!(L, 0, |i| lane(math::abs(self.0[i]) < f64::INFINITY)))
     }
 
     /// `|x|` per lane.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn abs(self) -> Self {
         F(each_lane!(L, 0.0, |i| math::abs(self.0[i])))
     }
 
     /// `√x` per lane (IEEE, as the scalar `sqrt`).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn sqrt(self) -> Self {
         F(each_lane!(L, 0.0, |i| math::sqrt(self.0[i])))
     }
 
     /// `max(x, o)` per lane (the `maxNum` of the scalar code).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn max(self, o: Self) -> Self {
         F(each_lane!(L, 0.0, |i| self.0[i].max(o.0[i])))
     }
 }
 
 /// A mask lane: all ones for `true`, zero for `false`.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn lane(b: bool) -> u64 {
     (b as u64).wrapping_neg()
 }
 
 impl<const L: usize> Mask<L> {
     /// Every lane `b`.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn splat(b: bool) -> Self {
         Mask([lane(b); L])
     }
@@ -133,19 +139,19 @@ impl<const L: usize> Mask<L> {
     }
 
     /// Whether some lane is set.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn any(self) -> bool {
         self.0.iter().fold(0, |a, &b| a | b) != 0
     }
 
     /// Whether every lane is set.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn all(self) -> bool {
         self.0.iter().fold(!0, |a, &b| a & b) != 0
     }
 
     /// Per lane `if self { t } else { f }` (a bitwise blend).
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn select(self, t: F<L>, f: F<L>) -> F<L> {
         F(each_lane!(L, 0.0, |i| f64::from_bits(
             (t.0[i].to_bits() & self.0[i]) | (f.0[i].to_bits() & !self.0[i])
@@ -153,7 +159,7 @@ impl<const L: usize> Mask<L> {
     }
 
     /// Per lane `if self { bit } else { 0 }`, as flag bytes.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn bits(self, bit: u8) -> [u8; L] {
         each_lane!(L, 0, |i| bit & self.0[i] as u8)
     }
@@ -163,21 +169,21 @@ macro_rules! lane_op {
     ($tr:ident, $f:ident, $op:tt) => {
         impl<const L: usize> $tr for F<L> {
             type Output = F<L>;
-            #[inline(always)]
+            #[cfg_attr(not(debug_assertions), inline(always))]
             fn $f(self, o: F<L>) -> F<L> {
                 F(each_lane!(L, 0.0, |i| self.0[i] $op o.0[i]))
             }
         }
         impl<const L: usize> $tr<f64> for F<L> {
             type Output = F<L>;
-            #[inline(always)]
+            #[cfg_attr(not(debug_assertions), inline(always))]
             fn $f(self, o: f64) -> F<L> {
                 F(each_lane!(L, 0.0, |i| self.0[i] $op o))
             }
         }
         impl<const L: usize> $tr<F<L>> for f64 {
             type Output = F<L>;
-            #[inline(always)]
+            #[cfg_attr(not(debug_assertions), inline(always))]
             fn $f(self, o: F<L>) -> F<L> {
                 F(each_lane!(L, 0.0, |i| self $op o.0[i]))
             }
@@ -191,7 +197,7 @@ lane_op!(Div, div, /);
 
 impl<const L: usize> Neg for F<L> {
     type Output = F<L>;
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     fn neg(self) -> F<L> {
         F(each_lane!(L, 0.0, |i| -self.0[i]))
     }
@@ -201,7 +207,7 @@ macro_rules! mask_op {
     ($tr:ident, $f:ident, $op:tt) => {
         impl<const L: usize> $tr for Mask<L> {
             type Output = Mask<L>;
-            #[inline(always)]
+            #[cfg_attr(not(debug_assertions), inline(always))]
             fn $f(self, o: Mask<L>) -> Mask<L> {
                 Mask(each_lane!(L, 0, |i| self.0[i] $op o.0[i]))
             }
@@ -213,7 +219,7 @@ mask_op!(BitOr, bitor, |);
 
 impl<const L: usize> Not for Mask<L> {
     type Output = Mask<L>;
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     fn not(self) -> Mask<L> {
         Mask(each_lane!(L, 0, |i| !self.0[i]))
     }
@@ -221,7 +227,7 @@ impl<const L: usize> Not for Mask<L> {
 
 /// `a b + c`, two roundings on every platform (no FMA): the scalar path calls the same
 /// functions, so that every dispatch level and the scalar reference agree bit for bit.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn mul_add(a: f64, b: f64, c: f64) -> f64 {
     a * b + c
 }
@@ -257,13 +263,13 @@ const EXP_TAIL: [f64; 12] = [
 ];
 
 /// `2ᵏ` for an integer-valued `k ∈ [−1022, 1023]`, built from its exponent bits.
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn pow2(k: f64) -> f64 {
     f64::from_bits((k + BIAS).to_bits() << 52)
 }
 
 /// `e^x` for one lane; see [`exp`].
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn exp1(x: f64) -> f64 {
     // Clamp so that every step stays finite; e^710 overflows and e^−746 underflows anyway.
     let xc = x.clamp(-746.0, 710.0);
@@ -291,7 +297,7 @@ fn exp1(x: f64) -> f64 {
 /// ```
 /// `+∞` above 709.78, `0` (through the subnormals) below −745.13, NaN stays NaN.
 /// [`exp_one`] is the same function on one value (the scalar path's `F_isom`).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 pub(crate) fn exp<const L: usize>(x: F<L>) -> F<L> {
     F(each_lane!(L, 0.0, |i| exp1(x.0[i])))
 }
@@ -318,7 +324,7 @@ const LG: [f64; 7] = [
 const TWO52: f64 = 4_503_599_627_370_496.0;
 
 /// `ln x` for one lane, `x > 0` finite (fdlibm's reduction, ≤ 1 ulp); see [`powf`].
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 fn ln1(x: f64) -> f64 {
     // Subnormals: scale by 2⁵⁴ first.
     let tiny = x < f64::MIN_POSITIVE;
@@ -344,13 +350,13 @@ fn ln1(x: f64) -> f64 {
 ///
 /// The relative error is at most `(|ν ln x| + 2)` ulp: `ln` and `exp` are within 1 ulp each
 /// and the product `ν ln x` is rounded once (e.g. ≤ 3 × 10⁻¹⁵ for `x ≥ 10⁻⁴`, `ν ≤ 3`).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 pub(crate) fn powf<const L: usize>(x: F<L>, nu: F<L>) -> F<L> {
     F(each_lane!(L, 0.0, |i| powf_one(x.0[i], nu.0[i])))
 }
 
 /// [`powf`] of one value (the scalar path's general exponents).
-#[inline(always)]
+#[cfg_attr(not(debug_assertions), inline(always))]
 pub(crate) fn powf_one(x: f64, nu: f64) -> f64 {
     let y = exp1(nu * ln1(x));
     if x == 0.0 { 0.0 } else { y }

@@ -38,7 +38,7 @@ impl Power {
     }
 
     /// Return `x^ν` for `x ≥ 0`.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn of(self, x: f64) -> f64 {
         match self {
             Power::One => x,
@@ -55,7 +55,7 @@ impl Power {
 impl Power {
     /// Return `d(x^ν)/dx = ν x^(ν−1)` for `x ≥ 0` in closed form (`1.5 √x` for `x √x`), so
     /// that `x = 0` gives `0` for `ν > 1`, `1` for `ν = 1` and `+∞` for `ν < 1` — never `0 · ∞`.
-    #[inline(always)]
+    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn slope(self, x: f64) -> f64 {
         match self {
             Power::One => 1.0,
