@@ -7,13 +7,12 @@
 //! strided views) returns `None`, and `hill/__init__.py` feeds it here chunk by chunk
 //! as 1-D float64 pieces, so no broadcast input is ever materialised in full.
 //!
-//! Only the outputs asked for are returned. Until hill-core's batch can skip columns,
-//! the unrequested ones are written to per-block scratch buffers in [`run_block`], the
-//! one place to switch to a column-selecting core call. With `errors="nan"` an invalid
+//! Only the outputs asked for are computed into columns and returned: [`run_block`] hands
+//! hill-core's selected batch the requested columns alone. With `errors="nan"` an invalid
 //! state gets NaN outputs and the [`INVALID_INPUT`] flag; the rest of its block is then
 //! evaluated state by state with the scalar `Muscle::evaluate` (no model maths here).
 
-use hill_core::batch::{self, BatchError, Inputs, Outputs};
+use hill_core::batch::{self, BatchError, Inputs, Selected};
 use hill_core::contraction::{Branch, MtcInput, MtcOutput};
 use hill_core::{HillError as CoreError, ModelVariant, Muscle};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
@@ -37,7 +36,7 @@ pub const NAMES: [&str; 9] =
 /// order: rows of 4 partials of `l̇_CE`, `F_MTC`, `F_SEE`, `F_CE`, then the kink bits.
 pub const JACOBIAN_NAMES: [&str; 5] = ["d_dot_l_ce", "d_f_mtc", "d_f_see", "d_f_ce", "kinks"];
 
-/// States per thread in one block (scratch columns are this long).
+/// States per thread in one block (a broadcast input value is copied this many times).
 const BLOCK: usize = 1 << 16;
 
 /// Below this many states the GIL is kept: releasing it costs more than the work.
@@ -169,65 +168,32 @@ impl<'a> Dest<'a> {
     }
 }
 
-/// Scratch columns for the outputs that were not requested, one block long (two allocations).
-struct Scratch {
-    real: Vec<f64>,
-    small: Vec<u8>,
-    len: usize,
-}
-
-impl Scratch {
-    fn new(len: usize, dest: &Dest<'_>) -> Self {
-        let real = dest.real.iter().filter(|c| c.is_none()).count();
-        let small = usize::from(dest.branch.is_none()) + usize::from(dest.flags.is_none());
-        Scratch { real: vec![0.0; real * len], small: vec![0; small * len], len }
-    }
-}
-
-/// Pick `dest[start..end]` if requested, else the next scratch column's first `end - start`.
-fn pick<'b, T>(
-    dest: &'b mut Option<&mut [T]>,
-    scratch: &mut &'b mut [T],
-    len: usize,
-    r: (usize, usize),
-) -> &'b mut [T] {
-    match dest {
-        Some(d) => &mut d[r.0..r.1],
-        None => {
-            let (col, rest) = core::mem::take(scratch).split_at_mut(len);
-            *scratch = rest;
-            &mut col[..r.1 - r.0]
-        }
-    }
-}
-
-/// Evaluate states `start..end` into `dest` (unrequested columns into `scratch`).
-///
-/// The single place that adapts "only these outputs" to hill-core's all-columns batch.
+/// Evaluate states `r.0..r.1` into the requested columns of `dest` only (hill-core's
+/// selected batch: the unrequested outputs are neither computed into columns nor stored).
 fn run_block(
     m: &Muscle,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
     dest: &mut Dest<'_>,
-    scratch: &mut Scratch,
     r: (usize, usize),
     threads: usize,
 ) -> Result<(), BatchError> {
+    fn part<'b, T>(col: &'b mut Option<&mut [T]>, r: (usize, usize)) -> Option<&'b mut [T]> {
+        col.as_deref_mut().map(|c| &mut c[r.0..r.1])
+    }
     let [d0, d1, d2, d3, d4, d5, d6] = &mut dest.real;
-    let len = scratch.len;
-    let (real, small) = (&mut scratch.real.as_mut_slice(), &mut scratch.small.as_mut_slice());
-    let out = Outputs {
-        dot_l_ce: pick(d0, real, len, r),
-        f_mtc: pick(d1, real, len, r),
-        f_see: pick(d2, real, len, r),
-        f_pee: pick(d3, real, len, r),
-        f_isom: pick(d4, real, len, r),
-        f_ce: pick(d5, real, len, r),
-        f_sde: pick(d6, real, len, r),
-        branch: pick(&mut dest.branch, small, len, r),
-        flags: pick(&mut dest.flags, small, len, r),
+    let out = Selected {
+        dot_l_ce: part(d0, r),
+        f_mtc: part(d1, r),
+        f_see: part(d2, r),
+        f_pee: part(d3, r),
+        f_isom: part(d4, r),
+        f_ce: part(d5, r),
+        f_sde: part(d6, r),
+        branch: part(&mut dest.branch, r),
+        flags: part(&mut dest.flags, r),
     };
-    batch::evaluate_parallel(m, variant, inputs, out, threads)
+    batch::evaluate_selected_parallel(m, variant, inputs, out, threads)
 }
 
 /// Evaluate `n` states of `src` into `dest`, in blocks, on `threads` threads.
@@ -244,7 +210,6 @@ pub fn fill(
     nan: bool,
 ) -> Result<(), BatchError> {
     let block = (BLOCK * threads).min(n);
-    let mut scratch = Scratch::new(block, dest);
     // Broadcast values: one block of copies each (Vec::new() for slices).
     let values: Vec<Vec<f64>> = src
         .iter()
@@ -268,7 +233,7 @@ pub fn fill(
             dot_l_mtc: col(2, start, end),
             q: col(3, start, end),
         };
-        match run_block(m, variant, &inputs, dest, &mut scratch, (start, end), threads) {
+        match run_block(m, variant, &inputs, dest, (start, end), threads) {
             Ok(()) => {}
             Err(BatchError::State { index, .. }) if nan => {
                 // States before `index` are written; the rest of the block state by state.
