@@ -5,14 +5,14 @@
 //!
 //! Usage: `simd_profile <scalar|portable|avx2|avx512|loop> <2|9> <n> <reps> [each50]`
 //! (`loop`: `Muscle::evaluate` per state, 2 stores; `each50`: `evaluate_selected_each_at`
-//! over 50 interleaved muscles). Prints the median and minimum time per state on stderr.
+//! over 50 interleaved muscles, each state drawn over its own muscle's domain). Prints the median and minimum time per state on stderr.
 
 use hill_core::batch::{self, Columns, Inputs, Level, Selected};
 use hill_core::{ModelVariant, MuscleParams};
 
 #[path = "../benches/support/workload.rs"]
 mod workload;
-use workload::{fifty_muscles, mixed_states, scalar_loop};
+use workload::{fifty_muscles, interleaved_states, mixed_states, scalar_loop};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -24,13 +24,13 @@ fn main() {
     let each = arg(5, "") == "each50";
     let base = MuscleParams::flexor_2014();
     let m = base.validate().expect("preset is valid");
-    let cols = mixed_states(&base, n);
+    let muscles = fifty_muscles(base);
+    let (cols, which) =
+        if each { interleaved_states(&muscles, n) } else { (mixed_states(&base, n), vec![]) };
     let inputs = Inputs { l_ce: &cols[0], l_mtc: &cols[1], dot_l_mtc: &cols[2], q: &cols[3] };
     let v = ModelVariant::Haeufle2014;
     let (mut dot, mut f_mtc) = (vec![0.0; n], vec![0.0; n]);
     let mut all = Columns::new(n);
-    let muscles = fifty_muscles(base);
-    let which: Vec<u32> = (0..n as u32).map(|i| i % 50).collect();
     let mut sum = 0.0;
     let mut times = Vec::with_capacity(reps);
     for _ in 0..reps {

@@ -227,11 +227,14 @@ fn per_lane_muscles_and_general_exponents_equal_the_scalar_path() {
     .collect();
     const N: usize = 40_005;
     let cols = random_states(N, &base, 9);
-    // Interleaved (every lane a different muscle), then uniform runs of general exponents.
+    // Interleaved (every lane a different muscle), uniform runs of general exponents, and
+    // two whole blocks (8192 states each) of one muscle before interleaved states.
     let interleaved: Vec<u32> = (0..N).map(|i| (i % table.len()) as u32).collect();
     let runs: Vec<u32> = (0..N).map(|i| ((i / 64) % table.len()) as u32).collect();
+    let blocks: Vec<u32> =
+        (0..N).map(|i| if i < 16_384 { 2 } else { (i % table.len()) as u32 }).collect();
     for variant in ModelVariant::ALL {
-        for which in [&interleaved, &runs] {
+        for which in [&interleaved, &runs, &blocks] {
             // Keep states that are valid for their own muscle (l_CE < l_MTC for every table entry).
             for level in simd_levels() {
                 let mut out = Columns::new(N);

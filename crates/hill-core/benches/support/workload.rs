@@ -8,7 +8,12 @@ use hill_core::{ModelVariant, MtcInput, Muscle, MuscleParams};
 /// [0.5, 1.6] `l_CE,opt` (both limbs, PEE slack), `l_SEE` in [0.98, 1.10] `l_SEE,0` (every
 /// SEE region), `l̇_MTC` in [−1.5, 1.5] m/s (both branches), `q` log-uniform in [`q_0`, 1].
 pub fn mixed_states(p: &MuscleParams, n: usize) -> [Vec<f64>; 4] {
-    let mut s = 0x2014_u64;
+    seeded_states(p, n, 0x2014)
+}
+
+/// [`mixed_states`] from the stream `seed`.
+fn seeded_states(p: &MuscleParams, n: usize, seed: u64) -> [Vec<f64>; 4] {
+    let mut s = seed;
     let mut next = move || {
         s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = s;
@@ -41,6 +46,17 @@ pub fn fifty_muscles(base: MuscleParams) -> Vec<Muscle> {
             p.validate().expect("scaled preset is valid")
         })
         .collect()
+}
+
+/// `n` states of the muscles of `table` interleaved (state `i` is muscle `i % table.len()`'s),
+/// each drawn like [`mixed_states`] over its own muscle's domain (its own stream), and the
+/// muscle index per state.
+pub fn interleaved_states(table: &[Muscle], n: usize) -> ([Vec<f64>; 4], Vec<u32>) {
+    let k = table.len();
+    let own: Vec<_> =
+        table.iter().zip(0..).map(|(m, s)| seeded_states(m.params(), n.div_ceil(k), s)).collect();
+    let cols = core::array::from_fn(|c| (0..n).map(|i| own[i % k][c][i / k]).collect());
+    (cols, (0..n).map(|i| (i % k) as u32).collect())
 }
 
 /// The scalar reference: `Muscle::evaluate` per state of `cols`, `l̇_CE` and `F_MTC` stored.

@@ -11,7 +11,7 @@
 use core::sync::atomic::{AtomicU8, Ordering};
 
 use crate::contraction::ModelVariant;
-use crate::numeric::lanes::F;
+use crate::numeric::lanes::{F, each_lane};
 use crate::params::Muscle;
 
 use super::simd::{self, LaneInput, LaneMuscle, LaneOutput};
@@ -218,6 +218,65 @@ fn chunk<const L: usize>(
         }
         None => scalar(src, variant, inputs, out, offset, i, i + L),
     }
+}
+
+/// Evaluate the states `lo + idx[k]`, one per lane (`idx` has `L` entries; a repeated one
+/// is evaluated twice, to the same result), with the muscle lanes `m`, and write their
+/// outputs in place; a chunk the kernel declines runs through the scalar path.
+#[cfg_attr(not(debug_assertions), inline(always))]
+#[allow(clippy::too_many_arguments)] // the chunk's place: source, inputs, outputs, offset, states
+pub(super) fn chunk_at<const L: usize>(
+    m: &LaneMuscle<L>,
+    src: Source<'_>,
+    variant: ModelVariant,
+    inputs: &Inputs<'_>,
+    out: &mut Selected<'_>,
+    offset: usize,
+    lo: usize,
+    idx: &[u32],
+) -> Result<(), BatchError> {
+    let x = LaneInput {
+        l_ce: load_at(inputs.l_ce, lo, idx),
+        l_mtc: load_at(inputs.l_mtc, lo, idx),
+        dot_l_mtc: load_at(inputs.dot_l_mtc, lo, idx),
+        q: load_at(inputs.q, lo, idx),
+    };
+    match simd::evaluate::<L>(m, variant, &x, out.flags.is_some()) {
+        Some(o) => {
+            store_at(out, lo, idx, &o);
+            Ok(())
+        }
+        None => idx.iter().try_for_each(|&j| {
+            let j = lo + j as usize;
+            scalar(src, variant, inputs, out, offset, j, j + 1)
+        }),
+    }
+}
+
+#[cfg_attr(not(debug_assertions), inline(always))]
+fn load_at<const L: usize>(column: &[f64], lo: usize, idx: &[u32]) -> F<L> {
+    F(each_lane!(L, 0.0, |k| column[lo + idx[k] as usize]))
+}
+
+/// Write the present columns of the states `lo + idx[k]` from lane `k`.
+#[cfg_attr(not(debug_assertions), inline(always))]
+fn store_at<const L: usize>(out: &mut Selected<'_>, lo: usize, idx: &[u32], o: &LaneOutput<L>) {
+    fn put<T: Copy, const L: usize>(c: Option<&mut [T]>, lo: usize, idx: &[u32], v: &[T; L]) {
+        if let Some(c) = c {
+            for (&j, &v) in idx.iter().zip(v) {
+                c[lo + j as usize] = v;
+            }
+        }
+    }
+    put(out.dot_l_ce.as_deref_mut(), lo, idx, &o.dot_l_ce.0);
+    put(out.f_mtc.as_deref_mut(), lo, idx, &o.f_mtc.0);
+    put(out.f_see.as_deref_mut(), lo, idx, &o.f_see.0);
+    put(out.f_pee.as_deref_mut(), lo, idx, &o.f_pee.0);
+    put(out.f_isom.as_deref_mut(), lo, idx, &o.f_isom.0);
+    put(out.f_ce.as_deref_mut(), lo, idx, &o.f_ce.0);
+    put(out.f_sde.as_deref_mut(), lo, idx, &o.f_sde.0);
+    put(out.branch.as_deref_mut(), lo, idx, &o.eccentric.bits(1));
+    put(out.flags.as_deref_mut(), lo, idx, &o.flags);
 }
 
 #[cfg_attr(not(debug_assertions), inline(always))]

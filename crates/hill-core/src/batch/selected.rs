@@ -186,6 +186,19 @@ impl Selected<'_> {
         }
     }
 
+    /// Reborrow the rows `lo..lo + len` of every present column.
+    ///
+    /// # Panics
+    /// If a present column has fewer than `lo + len` rows.
+    pub fn rows(&mut self, lo: usize, len: usize) -> Selected<'_> {
+        macro_rules! rows {
+            ($($f:ident),*) => {
+                Selected { $($f: self.$f.as_deref_mut().map(|c| &mut c[lo..lo + len])),* }
+            };
+        }
+        rows!(dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags)
+    }
+
     /// Split every present column at `mid`.
     #[cfg(feature = "parallel")]
     pub(crate) fn split_at(self, mid: usize) -> (Self, Self) {
