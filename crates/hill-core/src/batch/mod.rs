@@ -1,5 +1,5 @@
 //! Batch evaluation of the MTC over structure-of-arrays columns, without allocation (except
-//! `evaluate_each`'s grouping scratch with `alloc`):
+//! `evaluate_each`'s sorted state indices with `alloc`):
 //! `columns` (inputs, outputs, errors), `selected` (only the columns asked for), `simd`
 //! (the branch-free kernel: model.md steps 1–10 on a chunk of lanes), `dispatch` (the
 //! instruction set chosen at run time and the chunk loop with its scalar tail), `grouped`

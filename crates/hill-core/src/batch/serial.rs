@@ -75,8 +75,9 @@ pub fn evaluate_selected_at(
 /// Evaluate many muscles: state `i` uses `table[which[i]]`.
 ///
 /// With feature `alloc` (default) the states are grouped per muscle in blocks of 8192
-/// (a counting sort into scratch columns, about 0.9 MB per call, results copied back in
-/// order), so that a muscle's states run with its parameters broadcast; without it, and
+/// (a counting sort of their indices, at most 64 KB of scratch per call; each chunk loads
+/// its states' inputs and writes their outputs in place), so that a muscle's states run
+/// with its parameters broadcast; without it, and
 /// for muscles with fewer states than one chunk, the parameters are gathered per lane.
 /// The results are the same either way, lane for lane.
 ///
