@@ -119,16 +119,9 @@ pub enum Src<'a> {
     Value(f64),
 }
 
-/// Destination columns; `None` where the output was not requested.
+/// Destination columns: hill-core's [`Selected`], `None` where the output was not requested.
 #[derive(Debug, Default)]
-pub struct Dest<'a> {
-    /// `l̇_CE`, `F_MTC`, `F_SEE`, `F_PEE`, `F_isom`, `F_CE`, `F_SDE`, in [`NAMES`] order.
-    pub real: [Option<&'a mut [f64]>; 7],
-    /// Branch (0 concentric, 1 eccentric).
-    pub branch: Option<&'a mut [u8]>,
-    /// Flags bits.
-    pub flags: Option<&'a mut [u8]>,
-}
+pub struct Dest<'a>(Selected<'a>);
 
 impl<'a> Dest<'a> {
     /// Borrow the selected columns of owned buffers (seven real, branch, flags).
@@ -138,10 +131,20 @@ impl<'a> Dest<'a> {
         branch: &'a mut [u8],
         flags: &'a mut [u8],
     ) -> Self {
-        let mut it = real.iter_mut();
-        let real =
-            core::array::from_fn(|k| it.next().filter(|_| sel.has(k)).map(|v| v.as_mut_slice()));
-        Dest { real, branch: sel.has(7).then_some(branch), flags: sel.has(8).then_some(flags) }
+        let mut it =
+            real.iter_mut().enumerate().map(|(k, v)| sel.has(k).then_some(v.as_mut_slice()));
+        let mut next = || it.next().flatten();
+        Dest(Selected {
+            dot_l_ce: next(),
+            f_mtc: next(),
+            f_see: next(),
+            f_pee: next(),
+            f_isom: next(),
+            f_ce: next(),
+            f_sde: next(),
+            branch: sel.has(7).then_some(branch),
+            flags: sel.has(8).then_some(flags),
+        })
     }
 
     /// Write state `i` (a scalar result, or NaN + [`INVALID_INPUT`] for an error).
@@ -154,16 +157,17 @@ impl<'a> Dest<'a> {
             ),
             Err(_) => ([f64::NAN; 7], 0, INVALID_INPUT),
         };
-        for (col, x) in self.real.iter_mut().zip(real) {
+        let d = &mut self.0;
+        let cols = [&mut d.dot_l_ce, &mut d.f_mtc, &mut d.f_see, &mut d.f_pee, &mut d.f_isom];
+        for (col, x) in cols.into_iter().chain([&mut d.f_ce, &mut d.f_sde]).zip(real) {
             if let Some(col) = col {
                 col[i] = x;
             }
         }
-        if let Some(b) = &mut self.branch {
-            b[i] = branch;
-        }
-        if let Some(f) = &mut self.flags {
-            f[i] = flags;
+        for (col, x) in [(&mut d.branch, branch), (&mut d.flags, flags)] {
+            if let Some(col) = col {
+                col[i] = x;
+            }
         }
     }
 }
@@ -178,21 +182,7 @@ fn run_block(
     r: (usize, usize),
     threads: usize,
 ) -> Result<(), BatchError> {
-    fn part<'b, T>(col: &'b mut Option<&mut [T]>, r: (usize, usize)) -> Option<&'b mut [T]> {
-        col.as_deref_mut().map(|c| &mut c[r.0..r.1])
-    }
-    let [d0, d1, d2, d3, d4, d5, d6] = &mut dest.real;
-    let out = Selected {
-        dot_l_ce: part(d0, r),
-        f_mtc: part(d1, r),
-        f_see: part(d2, r),
-        f_pee: part(d3, r),
-        f_isom: part(d4, r),
-        f_ce: part(d5, r),
-        f_sde: part(d6, r),
-        branch: part(&mut dest.branch, r),
-        flags: part(&mut dest.flags, r),
-    };
+    let out = dest.0.rows(r.0, r.1 - r.0);
     batch::evaluate_selected_parallel(m, variant, inputs, out, threads)
 }
 

@@ -175,6 +175,14 @@ impl Inputs<'_> {
         )
     }
 
+    /// The rows `lo..lo + len` of every column.
+    #[cfg(feature = "alloc")]
+    pub(super) fn rows(&self, lo: usize, len: usize) -> Self {
+        let [l_ce, l_mtc, dot_l_mtc, q] =
+            [self.l_ce, self.l_mtc, self.dot_l_mtc, self.q].map(|c| &c[lo..lo + len]);
+        Inputs { l_ce, l_mtc, dot_l_mtc, q }
+    }
+
     pub(super) fn get(&self, i: usize) -> MtcInput {
         MtcInput {
             l_ce: self.l_ce[i],

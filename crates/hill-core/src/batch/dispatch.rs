@@ -11,7 +11,9 @@
 use core::sync::atomic::{AtomicU8, Ordering};
 
 use crate::contraction::ModelVariant;
-use crate::numeric::lanes::{F, each_lane};
+use crate::numeric::lanes::F;
+#[cfg(feature = "alloc")]
+use crate::numeric::lanes::each_lane;
 use crate::params::Muscle;
 
 use super::simd::{self, LaneInput, LaneMuscle, LaneOutput};
@@ -223,6 +225,7 @@ fn chunk<const L: usize>(
 /// Evaluate the states `lo + idx[k]`, one per lane (`idx` has `L` entries; a repeated one
 /// is evaluated twice, to the same result), with the muscle lanes `m`, and write their
 /// outputs in place; a chunk the kernel declines runs through the scalar path.
+#[cfg(feature = "alloc")]
 #[cfg_attr(not(debug_assertions), inline(always))]
 #[allow(clippy::too_many_arguments)] // the chunk's place: source, inputs, outputs, offset, states
 pub(super) fn chunk_at<const L: usize>(
@@ -253,11 +256,13 @@ pub(super) fn chunk_at<const L: usize>(
     }
 }
 
+#[cfg(feature = "alloc")]
 #[cfg_attr(not(debug_assertions), inline(always))]
 fn load_at<const L: usize>(column: &[f64], lo: usize, idx: &[u32]) -> F<L> {
     F(each_lane!(L, 0.0, |k| column[lo + idx[k] as usize]))
 }
 
+#[cfg(feature = "alloc")]
 /// Write the present columns of the states `lo + idx[k]` from lane `k`.
 #[cfg_attr(not(debug_assertions), inline(always))]
 fn store_at<const L: usize>(out: &mut Selected<'_>, lo: usize, idx: &[u32], o: &LaneOutput<L>) {

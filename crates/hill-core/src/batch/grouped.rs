@@ -77,12 +77,9 @@ fn block<const L: usize>(
     let block_which = &which[offset + lo..offset + lo + len];
     if let Some(g) = s.sort::<L>(block_which) {
         // One muscle: the block in order, its parameters broadcast.
-        let block =
-            [inputs.l_ce, inputs.l_mtc, inputs.dot_l_mtc, inputs.q].map(|c| &c[lo..lo + len]);
-        let [l_ce, l_mtc, dot_l_mtc, q] = block;
-        let part = Inputs { l_ce, l_mtc, dot_l_mtc, q };
         let one = Source::One(&table[g as usize]);
-        return in_order::<L>(one, variant, &part, &mut out.rows(lo, len), offset + lo);
+        let rows = &inputs.rows(lo, len);
+        return in_order::<L>(one, variant, rows, &mut out.rows(lo, len), offset + lo);
     }
     // Whole-chunk groups with their muscle broadcast, then the small groups gathered.
     for &(g, a, b) in &s.groups {
