@@ -18,24 +18,30 @@ pub enum ActivationModel {
     Hatze,
     /// Umberger et al. (2003) after He et al. (1991): `ȧ = (u − a)(c₁ u + c₂)`, `q = a`.
     Umberger,
+    /// MuJoCo's muscle activation (after Millard et al. 2013): first order with separate,
+    /// activation-dependent time constants for activation and deactivation, `q = a`.
+    Millard,
 }
 
 impl ActivationModel {
     /// Every model, in declaration order.
-    pub const ALL: [ActivationModel; 4] = [
+    pub const ALL: [ActivationModel; 5] = [
         ActivationModel::None,
         ActivationModel::FirstOrder,
         ActivationModel::Hatze,
         ActivationModel::Umberger,
+        ActivationModel::Millard,
     ];
 
-    /// Return the name used by files and front ends (`none`, `first-order`, `hatze`, `umberger`).
+    /// Return the name used by files and front ends (`none`, `first-order`, `hatze`,
+    /// `umberger`, `millard`).
     pub const fn name(self) -> &'static str {
         match self {
             ActivationModel::None => "none",
             ActivationModel::FirstOrder => "first-order",
             ActivationModel::Hatze => "hatze",
             ActivationModel::Umberger => "umberger",
+            ActivationModel::Millard => "millard",
         }
     }
 
@@ -218,6 +224,101 @@ impl Umberger {
     }
 }
 
+/// MuJoCo's muscle activation dynamics, after Millard et al. (2013):
+///
+/// ```text
+/// ȧ = (ũ − a)/τ,    ũ = clamp(u, 0, 1),  â = clamp(a, 0, 1)
+/// τ = τ_act (0.5 + 1.5 â)        where ũ > a   (activation)
+///   = τ_deact / (0.5 + 1.5 â)    otherwise     (deactivation)
+/// ```
+///
+/// With a smoothing width `w > 0` the two blend, `τ = τ_d + (τ_a − τ_d) S((ũ − a)/w + ½)`
+/// with the quintic smoothstep `S(x) = x³(10 − 15x + 6x²)` on `[0, 1]` (MuJoCo's
+/// `tausmooth`). MuJoCo's defaults (`timeconst="0.01 0.04"`) are [`Millard::MUJOCO`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Millard {
+    /// `τ_act` (s): activation time constant at `a = 0` (`timeconst[0]`).
+    pub tau_act: f64,
+    /// `τ_deact` (s): deactivation time constant at `a = 0` (`timeconst[1]`).
+    pub tau_deact: f64,
+    /// `w` (1): width of the blend between the two (0: a hard switch).
+    pub smoothing: f64,
+}
+
+impl Millard {
+    /// MuJoCo's default muscle time constants: `τ_act = 0.01 s`, `τ_deact = 0.04 s`, no smoothing.
+    pub const MUJOCO: Millard = Millard { tau_act: 0.01, tau_deact: 0.04, smoothing: 0.0 };
+
+    /// Check `τ_act > 0`, `τ_deact > 0`, `w ≥ 0`.
+    ///
+    /// # Errors
+    /// [`HillError::InvalidParameter`] naming `tau_act`, `tau_deact` or `tau_smooth`.
+    pub fn validate(&self) -> Result<(), HillError> {
+        HillError::check_parameter("tau_act", self.tau_act, Allowed::Above(0.0))?;
+        HillError::check_parameter("tau_deact", self.tau_deact, Allowed::Above(0.0))?;
+        HillError::check_parameter("tau_smooth", self.smoothing, Allowed::AtLeast(0.0))?;
+        Ok(())
+    }
+
+    /// Return the time constant `τ` (s) for stimulation `u` and activation `a`.
+    pub fn time_constant(&self, u: f64, a: f64) -> f64 {
+        self.time_constant_slopes(u, a).0
+    }
+
+    /// Return `(τ, ∂τ/∂u, ∂τ/∂a)` (s, s, s) for stimulation `u` and activation `a`.
+    fn time_constant_slopes(&self, u: f64, a: f64) -> (f64, f64, f64) {
+        let (u_c, du_c) = clamp_slope(u);
+        let (a_c, da_c) = clamp_slope(a);
+        let scale = 0.5 + 1.5 * a_c;
+        let (ta, dta) = (self.tau_act * scale, self.tau_act * 1.5 * da_c);
+        let (td, dtd) = (self.tau_deact / scale, -self.tau_deact * 1.5 * da_c / (scale * scale));
+        let d = u_c - a;
+        if self.smoothing <= 0.0 {
+            return if d > 0.0 { (ta, 0.0, dta) } else { (td, 0.0, dtd) };
+        }
+        let x = d / self.smoothing + 0.5;
+        let (s, ds) = if x <= 0.0 {
+            (0.0, 0.0)
+        } else if x >= 1.0 {
+            (1.0, 0.0)
+        } else {
+            (x * x * x * (10.0 + x * (6.0 * x - 15.0)), 30.0 * x * x * (x - 1.0) * (x - 1.0))
+        };
+        let tau = td + (ta - td) * s;
+        // ∂x/∂u = ũ'/w, ∂x/∂a = −1/w.
+        let dtau_dx = (ta - td) * ds;
+        let dtau_du = dtau_dx * du_c / self.smoothing;
+        let dtau_da = dtd + (dta - dtd) * s - dtau_dx / self.smoothing;
+        (tau, dtau_du, dtau_da)
+    }
+
+    /// Return `ȧ` (1/s) for stimulation `u` and activation `a`.
+    pub fn rate(&self, u: f64, a: f64) -> f64 {
+        (u.clamp(0.0, 1.0) - a) / self.time_constant(u, a)
+    }
+
+    /// Return `∂ȧ/∂a` and `∂ȧ/∂u` (1/s), one-sided at the hard switch `ũ = a` (the side
+    /// the value uses).
+    pub fn rate_slopes(&self, u: f64, a: f64) -> (f64, f64) {
+        let (tau, dtau_du, dtau_da) = self.time_constant_slopes(u, a);
+        let (u_c, du_c) = clamp_slope(u);
+        let d = u_c - a;
+        let rate = d / tau;
+        ((-1.0 - rate * dtau_da) / tau, (du_c - rate * dtau_du) / tau)
+    }
+}
+
+/// `clamp(x, 0, 1)` and its slope (1 inside, 0 outside).
+fn clamp_slope(x: f64) -> (f64, f64) {
+    if x < 0.0 {
+        (0.0, 0.0)
+    } else if x > 1.0 {
+        (1.0, 0.0)
+    } else {
+        (x, 1.0)
+    }
+}
+
 /// Activation dynamics with its constants: the one place that turns a stimulation `u`
 /// and an activation state into the activity `q` a muscle sees, for the arm scenario
 /// and for co-simulation ([`crate::cosim`]) alike.
@@ -231,17 +332,20 @@ pub struct ActivationDynamics {
     pub hatze: Hatze,
     /// Umberger/He constants (used with [`ActivationModel::Umberger`]).
     pub umberger: Umberger,
+    /// MuJoCo's muscle-activation constants (used with [`ActivationModel::Millard`]).
+    pub millard: Millard,
 }
 
 impl Default for ActivationDynamics {
-    /// No dynamics; `τ = 0.01 s`, [`Hatze::KISTEMAKER_2006`] and Umberger's constants for
-    /// 45 % fast-twitch fibres when switched on.
+    /// No dynamics; `τ = 0.01 s`, [`Hatze::KISTEMAKER_2006`], Umberger's constants for
+    /// 45 % fast-twitch fibres and [`Millard::MUJOCO`] when switched on.
     fn default() -> Self {
         ActivationDynamics {
             model: ActivationModel::None,
             first_order: FirstOrder { tau: 0.01 },
             hatze: Hatze::KISTEMAKER_2006,
             umberger: Umberger::from_fast_twitch(0.45),
+            millard: Millard::MUJOCO,
         }
     }
 }
@@ -262,6 +366,7 @@ impl ActivationDynamics {
             ActivationModel::FirstOrder => self.first_order.validate(),
             ActivationModel::Hatze => self.hatze.validate(),
             ActivationModel::Umberger => self.umberger.validate(),
+            ActivationModel::Millard => self.millard.validate(),
         }
     }
 
@@ -294,7 +399,7 @@ impl ActivationDynamics {
             ActivationModel::FirstOrder => Ok(self.first_order.activity(act, q_0)),
             ActivationModel::Hatze => self.hatze.activity(act, l_ce / l_ce_opt),
             // q = a, kept in the model's domain [q_0, 1] as the first-order model does.
-            ActivationModel::Umberger => Ok(act.clamp(q_0, 1.0)),
+            ActivationModel::Umberger | ActivationModel::Millard => Ok(act.clamp(q_0, 1.0)),
         }
     }
 
@@ -307,6 +412,65 @@ impl ActivationDynamics {
             ActivationModel::FirstOrder => self.first_order.rate(u, act),
             ActivationModel::Hatze => self.hatze.rate(u, act),
             ActivationModel::Umberger => self.umberger.rate(u, act),
+            ActivationModel::Millard => self.millard.rate(u, act),
+        }
+    }
+
+    /// Return the relaxation rate `k` (1/s) and target `ũ` of the activation state under
+    /// stimulation `u`: every model here has the form `act' = k (ũ − act)` (first order
+    /// `k = 1/τ`, Hatze `k = m`, Umberger/He `k = c₁u + c₂`, all with `ũ = u`; MuJoCo's
+    /// muscle `k = 1/τ(u, act)` with `ũ = clamp(u, 0, 1)`; 0 without dynamics).
+    #[inline]
+    pub fn relaxation(&self, u: f64, act: f64) -> (f64, f64) {
+        match self.model {
+            ActivationModel::None => (0.0, u),
+            ActivationModel::FirstOrder => (1.0 / self.first_order.tau, u),
+            ActivationModel::Hatze => (self.hatze.m, u),
+            ActivationModel::Umberger => (self.umberger.c1 * u + self.umberger.c2, u),
+            ActivationModel::Millard => {
+                (1.0 / self.millard.time_constant(u, act), u.clamp(0.0, 1.0))
+            }
+        }
+    }
+
+    /// Return the activation state `h` s later under stimulation `u` held constant:
+    /// `ũ + (act − ũ) e^{−k h}`, the exact solution of `act' = k (ũ − act)` for the rate
+    /// and target of [`Self::relaxation`] at the start (exact for every model whose rate
+    /// does not depend on `act`; MuJoCo's muscle rate is held at its start value; the
+    /// state itself without dynamics).
+    #[inline]
+    pub fn relax(&self, u: f64, act: f64, h: f64) -> f64 {
+        match self.model {
+            ActivationModel::None => act,
+            _ => {
+                let (k, target) = self.relaxation(u, act);
+                target + (act - target) * math::exp(-k * h)
+            }
+        }
+    }
+
+    /// Return `(∂q/∂act, ∂q/∂l_CE)` (1, 1/m) of [`Self::activity`]: zero without dynamics
+    /// (`q = u`), the clamp's slope for first order and Umberger/He, Hatze's slopes.
+    ///
+    /// # Errors
+    /// As [`Self::activity`].
+    #[inline]
+    pub fn activity_slopes(
+        &self,
+        act: f64,
+        l_ce: f64,
+        q_0: f64,
+        l_ce_opt: f64,
+    ) -> Result<(f64, f64), HillError> {
+        match self.model {
+            ActivationModel::None => Ok((0.0, 0.0)),
+            ActivationModel::FirstOrder | ActivationModel::Umberger | ActivationModel::Millard => {
+                Ok((self.first_order.activity_slope(act, q_0), 0.0))
+            }
+            ActivationModel::Hatze => {
+                let (d_gamma, d_rel) = self.hatze.activity_slopes(act, l_ce / l_ce_opt)?;
+                Ok((d_gamma, d_rel / l_ce_opt))
+            }
         }
     }
 
@@ -385,6 +549,32 @@ mod tests {
         assert!((f.rate(1.0, 0.0) - 100.0).abs() < 1e-12);
         assert_eq!(f.activity(-0.1, 0.001), 0.001);
         assert!(FirstOrder { tau: 0.0 }.validate().is_err());
+    }
+
+    #[test]
+    fn millard_rates_at_the_ends_follow_the_time_constants() {
+        let m = Millard::MUJOCO;
+        // u = 1, a = 0: τ = τ_act · 0.5; u = 0, a = 1: τ = τ_deact / 2.
+        assert!((m.rate(1.0, 0.0) - 1.0 / 0.005).abs() < 1e-9);
+        assert!((m.rate(0.0, 1.0) + 1.0 / 0.02).abs() < 1e-9);
+        // The stimulation is clamped to [0, 1].
+        assert_eq!(m.rate(1.7, 0.3), m.rate(1.0, 0.3));
+        assert!(Millard { tau_deact: 0.0, ..m }.validate().is_err());
+    }
+
+    #[test]
+    fn millard_slopes_match_central_differences_off_the_switch() {
+        for smoothing in [0.0, 0.3] {
+            let m = Millard { smoothing, ..Millard::MUJOCO };
+            for (u, a) in [(0.8, 0.2), (0.1, 0.7), (0.5, 0.45), (0.3, 0.5), (0.9, 0.05)] {
+                let (da, du) = m.rate_slopes(u, a);
+                let h = 1e-6;
+                let fd_a = (m.rate(u, a + h) - m.rate(u, a - h)) / (2.0 * h);
+                let fd_u = (m.rate(u + h, a) - m.rate(u - h, a)) / (2.0 * h);
+                assert!((da - fd_a).abs() <= 1e-6 * fd_a.abs().max(1.0), "{u} {a}: {da} {fd_a}");
+                assert!((du - fd_u).abs() <= 1e-6 * fd_u.abs().max(1.0), "{u} {a}: {du} {fd_u}");
+            }
+        }
     }
 
     #[test]

@@ -54,6 +54,8 @@ mod numeric;
 
 pub mod activation;
 pub mod arm;
+#[cfg(feature = "alloc")]
+pub mod bank;
 pub mod batch;
 pub mod contraction;
 pub mod cosim;

@@ -19,14 +19,22 @@ fn model(activation: ActivationModel, v: ModelVariant, g: Geometry) -> ArmModel 
     scenario(activation, g).model(v).unwrap()
 }
 
-/// States along a run, away from the branch switch (central differences would straddle it).
+/// States along a run, away from the branch switch and, for MuJoCo's muscle activation,
+/// from its hard switch between the activation and deactivation time constants at
+/// `u = act` (central differences would straddle either).
 fn states(m: &ArmModel) -> Vec<Vec<f64>> {
     let t: Vec<f64> = (1..=60).map(|i| i as f64 * 0.005).collect();
     let run = m.run(Tolerances::default(), Some(&t)).unwrap();
+    let u = [m.arm().q_flex, m.arm().q_ext];
+    let off_switch = |y: &[f64]| {
+        m.arm().activation != ActivationModel::Millard
+            || (0..2).all(|k| (y[4 + k] - u[k]).abs() > 1e-4)
+    };
     run.samples
         .iter()
         .filter(|s| s.muscles.iter().all(|ms| ms.mtc.dot_l_ce.abs() > 2e-3))
         .map(|s| s.y[..m.dim()].to_vec())
+        .filter(|y| off_switch(y))
         .collect()
 }
 

@@ -31,7 +31,7 @@ pub const MUSCLE_KEYS: [(&str, &str); 20] = [
 ///
 /// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` and `geometry` are strings;
 /// every other key is a number.
-pub const ARM_KEYS: [(&str, &str); 21] = [
+pub const ARM_KEYS: [(&str, &str); 22] = [
     ("I", "I (kg·m²): forearm and hand inertia about the elbow"),
     ("q_flex", "q_flex (1): flexor activity (stimulation u with dynamics)"),
     ("q_ext", "q_ext (1): extensor activity (stimulation u with dynamics)"),
@@ -41,8 +41,12 @@ pub const ARM_KEYS: [(&str, &str); 21] = [
     ("t_end", "T (s): simulated time"),
     ("flex_lmtc", "(m): flexor l_MTC = c0 + c1 φ + c2 φ², φ in rad"),
     ("ext_lmtc", "(m): extensor l_MTC = c0 + c1 φ + c2 φ², φ in rad"),
-    ("activation", "activation dynamics: \"none\", \"first-order\", \"hatze\" or \"umberger\""),
-    ("tau_act", "τ (s): first-order activation time constant"),
+    (
+        "activation",
+        "activation dynamics: \"none\", \"first-order\", \"hatze\", \"umberger\" or \"millard\"",
+    ),
+    ("tau_act", "τ (s): first-order activation time constant (millard: at a = 0)"),
+    ("tau_deact", "τ_deact (s): millard deactivation time constant at a = 0"),
     ("hatze_m", "m (1/s): Hatze rate constant"),
     ("hatze_c", "c (mol/l): Hatze constant"),
     ("hatze_eta", "η (l/mol): Hatze constant"),

@@ -72,6 +72,10 @@ impl ArmModel {
                 let clamp = FirstOrder { tau: a.tau_act }.activity_slope(act, q_0);
                 (clamp, 0.0, a.umberger.rate_slopes(m.u, act))
             }
+            ActivationModel::Millard => {
+                let clamp = FirstOrder { tau: a.tau_act }.activity_slope(act, q_0);
+                (clamp, 0.0, a.activation_dynamics().millard.rate_slopes(m.u, act))
+            }
         };
         let omega = y[state::OMEGA];
         let phi = y[state::PHI];

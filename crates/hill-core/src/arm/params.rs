@@ -3,7 +3,9 @@
 //! time, activation dynamics), the full [`ArmScenario`] with both muscles' parameters,
 //! and the index of each component of the state vector ([`state`]).
 
-use crate::activation::{ActivationDynamics, ActivationModel, FirstOrder, Hatze, Umberger};
+use crate::activation::{
+    ActivationDynamics, ActivationModel, FirstOrder, Hatze, Millard, Umberger,
+};
 use crate::params::MuscleParams;
 
 /// The scenario's numbers (arm-scenario.md "Field names"); every one a default that may be overridden.
@@ -29,8 +31,11 @@ pub struct ArmParams {
     pub ext_lmtc: [f64; 3],
     /// `activation`: activation dynamics.
     pub activation: ActivationModel,
-    /// `tau_act` (s): first-order activation time constant.
+    /// `tau_act` (s): first-order activation time constant (and MuJoCo's muscle activation
+    /// time constant with `activation = "millard"`).
     pub tau_act: f64,
+    /// `tau_deact` (s): deactivation time constant of `activation = "millard"`.
+    pub tau_deact: f64,
     /// Hatze constants `hatze_m`, `hatze_c`, `hatze_eta`, `hatze_k`, `hatze_q0`, `hatze_nu`.
     pub hatze: Hatze,
     /// Umberger/He constants `umberger_c1`, `umberger_c2` (1/s); default: energy.md's
@@ -99,6 +104,7 @@ impl Default for ArmParams {
             ext_lmtc: [0.2260, 0.025, 0.0],
             activation: ActivationModel::None,
             tau_act: 0.01,
+            tau_deact: 0.04,
             hatze: Hatze::KISTEMAKER_2006,
             umberger: Umberger::from_fast_twitch(0.45),
             geometry: Geometry::Polynomials,
@@ -111,7 +117,7 @@ impl ArmParams {
     /// The arm-scenario.md field names, in its order: as keys of the `[arm]` section of
     /// a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are 3-element
     /// polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
-    pub const KEYS: [&'static str; 21] = [
+    pub const KEYS: [&'static str; 22] = [
         "I",
         "q_flex",
         "q_ext",
@@ -123,6 +129,7 @@ impl ArmParams {
         "ext_lmtc",
         "activation",
         "tau_act",
+        "tau_deact",
         "hatze_m",
         "hatze_c",
         "hatze_eta",
@@ -137,7 +144,7 @@ impl ArmParams {
 
     /// Names of the scalar fields reachable by [`Self::get_mut`]: the scalar [`Self::KEYS`]
     /// and the polynomial coefficients `flex_lmtc[0]` … `ext_lmtc[2]`.
-    pub const NAMES: [&'static str; 23] = [
+    pub const NAMES: [&'static str; 24] = [
         "I",
         "q_flex",
         "q_ext",
@@ -152,6 +159,7 @@ impl ArmParams {
         "ext_lmtc[1]",
         "ext_lmtc[2]",
         "tau_act",
+        "tau_deact",
         "hatze_m",
         "hatze_c",
         "hatze_eta",
@@ -180,6 +188,7 @@ impl ArmParams {
             "ext_lmtc[1]" => &mut self.ext_lmtc[1],
             "ext_lmtc[2]" => &mut self.ext_lmtc[2],
             "tau_act" => &mut self.tau_act,
+            "tau_deact" => &mut self.tau_deact,
             "hatze_m" => &mut self.hatze.m,
             "hatze_c" => &mut self.hatze.c,
             "hatze_eta" => &mut self.hatze.eta,
@@ -200,6 +209,7 @@ impl ArmParams {
             first_order: FirstOrder { tau: self.tau_act },
             hatze: self.hatze,
             umberger: self.umberger,
+            millard: Millard { tau_act: self.tau_act, tau_deact: self.tau_deact, smoothing: 0.0 },
         }
     }
 

@@ -14,6 +14,7 @@ mod quadratic;
 pub mod residual;
 
 pub use flags::Flags;
+pub(crate) use flags::named_bits;
 pub(crate) use quadratic::C2_RELATIVE_FLOOR;
 
 /// Which model to evaluate.

@@ -5,4 +5,4 @@
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("hill-core needs one of the features `std` or `libm` for its float functions");
 
-pub(crate) use hill_ode::math::{abs, cos, powf, sin, sqrt};
+pub(crate) use hill_ode::math::{abs, cos, exp, powf, sin, sqrt};
