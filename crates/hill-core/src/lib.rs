@@ -50,6 +50,7 @@ extern crate std;
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+mod constants;
 mod numeric;
 
 pub mod activation;

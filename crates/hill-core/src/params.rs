@@ -1,9 +1,8 @@
 //! Muscle parameters (model.md, "Parameter set of the 2014 publication") and the
 //! validated [`Muscle`] with its derived constants.
 
+use crate::constants::Consts;
 use crate::error::{Allowed, HillError};
-use crate::numeric::math;
-use crate::numeric::power::Power;
 
 /// Primary parameters of one muscle–tendon complex (SI units).
 ///
@@ -198,46 +197,13 @@ impl MuscleParams {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Muscle {
     p: MuscleParams,
-    l_pee0: f64,
-    k_pee: f64,
-    d_se_max: f64,
-    l_see_nll: f64,
+    c: Consts<f64>,
     nu_see: f64,
-    k_see_nl: f64,
-    k_see_l: f64,
-    pow_ce_des: Power,
-    pow_ce_asc: Power,
-    pow_pee: Power,
-    pow_see: Power,
-    /// `1/l_CE,opt`, `1/ΔW_des`, `1/ΔW_asc`, `1/F_max`: multiplications on the hot path.
-    inv_l_ce_opt: f64,
-    inv_delta_w_des: f64,
-    inv_delta_w_asc: f64,
-    inv_f_max: f64,
 }
 
 impl Muscle {
     fn derive(p: MuscleParams) -> Self {
-        let nu_see = p.delta_u_see_nll / p.delta_u_see_l;
-        Muscle {
-            l_pee0: p.l_pee0_rel * p.l_ce_opt,
-            k_pee: p.f_pee * p.f_max
-                / math::powf(p.l_ce_opt * (p.delta_w_des + 1.0 - p.l_pee0_rel), p.nu_pee),
-            d_se_max: p.d_se * p.f_max * p.a_rel0 / (p.l_ce_opt * p.b_rel0),
-            l_see_nll: (1.0 + p.delta_u_see_nll) * p.l_see0,
-            nu_see,
-            k_see_nl: p.delta_f_see0 / math::powf(p.delta_u_see_nll * p.l_see0, nu_see),
-            k_see_l: p.delta_f_see0 / (p.delta_u_see_l * p.l_see0),
-            pow_ce_des: Power::new(p.nu_ce_des),
-            pow_ce_asc: Power::new(p.nu_ce_asc),
-            pow_pee: Power::new(p.nu_pee),
-            pow_see: Power::new(nu_see),
-            inv_l_ce_opt: 1.0 / p.l_ce_opt,
-            inv_delta_w_des: 1.0 / p.delta_w_des,
-            inv_delta_w_asc: 1.0 / p.delta_w_asc,
-            inv_f_max: 1.0 / p.f_max,
-            p,
-        }
+        Muscle { c: Consts::derive(&p), nu_see: p.delta_u_see_nll / p.delta_u_see_l, p }
     }
 
     /// Return the primary parameters.
@@ -245,24 +211,30 @@ impl Muscle {
         &self.p
     }
 
+    /// The constants the model's equations read.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn consts(&self) -> &Consts<f64> {
+        &self.c
+    }
+
     /// `l_PEE,0 = 𝓛_PEE,0 · l_CE,opt` (m), Eq. 12.
     pub fn l_pee0(&self) -> f64 {
-        self.l_pee0
+        self.c.l_pee0
     }
 
     /// `K_PEE = 𝓕_PEE F_max / (l_CE,opt (ΔW_des + 1 − 𝓛_PEE,0))^ν_PEE` (N/m^ν_PEE), Eq. 12.
     pub fn k_pee(&self) -> f64 {
-        self.k_pee
+        self.c.k_pee
     }
 
     /// `d_SE,max = D_SE F_max A_rel,0 / (l_CE,opt B_rel,0)` (N·s/m), Eq. 13 as coded.
     pub fn d_se_max(&self) -> f64 {
-        self.d_se_max
+        self.c.d_se_max
     }
 
     /// `l_SEE,nll = (1 + ΔU_SEE,nll) l_SEE,0` (m), Eq. 14.
     pub fn l_see_nll(&self) -> f64 {
-        self.l_see_nll
+        self.c.l_see_nll
     }
 
     /// `ν_SEE = ΔU_SEE,nll / ΔU_SEE,l` (1), Eq. 14.
@@ -272,86 +244,17 @@ impl Muscle {
 
     /// `K_SEE,nl = ΔF_SEE,0 / (ΔU_SEE,nll l_SEE,0)^ν_SEE` (N/m^ν_SEE), Eq. 14.
     pub fn k_see_nl(&self) -> f64 {
-        self.k_see_nl
+        self.c.k_see_nl
     }
 
     /// `K_SEE,l = ΔF_SEE,0 / (ΔU_SEE,l l_SEE,0)` (N/m), Eq. 14.
     pub fn k_see_l(&self) -> f64 {
-        self.k_see_l
+        self.c.k_see_l
     }
-}
 
-impl Muscle {
     /// `1/l_CE,opt` (1/m).
-    #[cfg_attr(not(debug_assertions), inline(always))]
     pub(crate) fn inv_l_ce_opt(&self) -> f64 {
-        self.inv_l_ce_opt
-    }
-
-    /// `1/ΔW_des`, `1/ΔW_asc` (1).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn inv_widths(&self) -> (f64, f64) {
-        (self.inv_delta_w_des, self.inv_delta_w_asc)
-    }
-
-    /// `1/F_max` (1/N).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn inv_f_max(&self) -> f64 {
-        self.inv_f_max
-    }
-
-    /// The exponents `ν_CE,des`, `ν_CE,asc`, `ν_PEE`, `ν_SEE` as classified for [`Power::of`].
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn powers(&self) -> [Power; 4] {
-        [self.pow_ce_des, self.pow_ce_asc, self.pow_pee, self.pow_see]
-    }
-
-    /// `x^ν_CE,des` (descending limb, Eq. 2).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn pow_ce_des(&self, x: f64) -> f64 {
-        self.pow_ce_des.of(x)
-    }
-
-    /// `x^ν_CE,asc` (ascending limb, Eq. 2).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn pow_ce_asc(&self, x: f64) -> f64 {
-        self.pow_ce_asc.of(x)
-    }
-
-    /// `x^ν_PEE` (Eq. 12).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn pow_pee(&self, x: f64) -> f64 {
-        self.pow_pee.of(x)
-    }
-
-    /// `x^ν_SEE` (Eq. 14).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn pow_see(&self, x: f64) -> f64 {
-        self.pow_see.of(x)
-    }
-
-    /// `d(x^ν_CE,des)/dx = ν x^(ν−1)` (Eq. 2), finite at `x = 0` for `ν ≥ 1`.
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn d_pow_ce_des(&self, x: f64) -> f64 {
-        self.pow_ce_des.slope(x)
-    }
-
-    /// `d(x^ν_CE,asc)/dx` (Eq. 2).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn d_pow_ce_asc(&self, x: f64) -> f64 {
-        self.pow_ce_asc.slope(x)
-    }
-
-    /// `d(x^ν_PEE)/dx` (Eq. 12).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn d_pow_pee(&self, x: f64) -> f64 {
-        self.pow_pee.slope(x)
-    }
-
-    /// `d(x^ν_SEE)/dx` (Eq. 14).
-    #[cfg_attr(not(debug_assertions), inline(always))]
-    pub(crate) fn d_pow_see(&self, x: f64) -> f64 {
-        self.pow_see.slope(x)
+        self.c.inv_l_ce_opt
     }
 }
 

@@ -22,8 +22,10 @@ fn a_slack_tendon_with_a_pushing_ce_is_flagged_negative_force_and_see_slack() {
     assert_eq!(out.f_see, 0.0);
     assert!(out.flags.contains(Flags::NEGATIVE_FORCE | Flags::SEE_SLACK), "{}", out.flags);
     assert_eq!(out.flags.to_string(), "negative_force|see_slack");
-    assert_eq!(Flags::NAMES.len(), 6);
-    assert_eq!(Flags::from_bits_truncate(0xff).names().count(), 6);
+    // Seven named flags (bits 1 to 64); bit 128 is left free (Python's INVALID_INPUT).
+    assert_eq!(Flags::NAMES.len(), 7);
+    assert_eq!(Flags::from_bits_truncate(0xff).names().count(), 7);
+    assert_eq!(Flags::from_bits_truncate(0xff).bits(), 0x7f);
 }
 
 #[test]

@@ -1,10 +1,12 @@
 //! The columns of a batch: borrowed structure-of-arrays inputs ([`Inputs`]: `l_CE`,
-//! `l_MTC`, `l̇_MTC`, `q`) and outputs ([`Outputs`]: `l̇_CE`, the element forces, branch
-//! and flags; [`Selected`](super::Selected) when only some are wanted), owned output columns ([`Columns`], with `alloc`), and [`BatchError`] naming
-//! the column or the state that failed.
+//! `l_MTC`, `l̇_MTC`, `q`), owned output columns ([`Columns`], with `alloc`; the borrowed
+//! ones are [`Outputs`](super::Outputs) and [`Selected`](super::Selected)), and
+//! [`BatchError`] naming the column or the state that failed.
 
 use core::fmt;
 
+#[cfg(feature = "alloc")]
+use super::Outputs;
 use crate::contraction::MtcInput;
 #[cfg(feature = "alloc")]
 use crate::contraction::{Branch, MtcOutput};
@@ -23,29 +25,6 @@ pub struct Inputs<'a> {
     pub q: &'a [f64],
 }
 
-/// Output columns of a batch, each as long as the inputs.
-#[derive(Debug)]
-pub struct Outputs<'a> {
-    /// `l̇_CE` (m/s).
-    pub dot_l_ce: &'a mut [f64],
-    /// `F_MTC` (N).
-    pub f_mtc: &'a mut [f64],
-    /// `F_SEE` (N).
-    pub f_see: &'a mut [f64],
-    /// `F_PEE` (N).
-    pub f_pee: &'a mut [f64],
-    /// `F_isom` (1).
-    pub f_isom: &'a mut [f64],
-    /// `F_CE` (N).
-    pub f_ce: &'a mut [f64],
-    /// `F_SDE` (N).
-    pub f_sde: &'a mut [f64],
-    /// Branch: 0 concentric, 1 eccentric.
-    pub branch: &'a mut [u8],
-    /// [`crate::Flags`] bits.
-    pub flags: &'a mut [u8],
-}
-
 /// Owned output columns for `n` states (needs the `alloc` feature): the buffers a
 /// front end hands out as arrays after [`evaluate`](super::evaluate) filled them through [`Self::outputs`].
 #[cfg(feature = "alloc")]
@@ -60,55 +39,44 @@ pub struct Columns {
 }
 
 #[cfg(feature = "alloc")]
-impl Columns {
-    /// Names of the real columns, in [`Columns::real`] order.
-    pub const REAL_NAMES: [&'static str; 7] =
-        ["dot_l_CE", "F_MTC", "F_SEE", "F_PEE", "F_isom", "F_CE", "F_SDE"];
+macro_rules! columns_impl {
+    ($([$f:ident, $col:ident, $name:literal, $unit:literal, $doc:literal])*) => {
+        impl Columns {
+            /// Names of the real columns, in [`Columns::real`] order.
+            pub const REAL_NAMES: [&'static str; 7] = [$($name,)*];
 
-    /// Allocate zeroed columns for `n` states.
-    pub fn new(n: usize) -> Self {
-        Columns {
-            real: core::array::from_fn(|_| alloc::vec![0.0; n]),
-            branch: alloc::vec![0; n],
-            flags: alloc::vec![0; n],
-        }
-    }
+            /// Allocate zeroed columns for `n` states.
+            pub fn new(n: usize) -> Self {
+                Columns {
+                    real: core::array::from_fn(|_| alloc::vec![0.0; n]),
+                    branch: alloc::vec![0; n],
+                    flags: alloc::vec![0; n],
+                }
+            }
 
-    /// Return state `i` as the [`MtcOutput`] the scalar call gives.
-    ///
-    /// # Panics
-    /// If `i` is out of range.
-    pub fn row(&self, i: usize) -> MtcOutput {
-        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &self.real;
-        MtcOutput {
-            dot_l_ce: dot_l_ce[i],
-            f_mtc: f_mtc[i],
-            f_see: f_see[i],
-            f_pee: f_pee[i],
-            f_isom: f_isom[i],
-            f_ce: f_ce[i],
-            f_sde: f_sde[i],
-            branch: if self.branch[i] == 1 { Branch::Eccentric } else { Branch::Concentric },
-            flags: crate::Flags::from_bits_truncate(self.flags[i]),
-        }
-    }
+            /// Return state `i` as the [`MtcOutput`] the scalar call gives.
+            ///
+            /// # Panics
+            /// If `i` is out of range.
+            pub fn row(&self, i: usize) -> MtcOutput {
+                let [$($f,)*] = &self.real;
+                MtcOutput {
+                    $($f: $f[i],)*
+                    branch: if self.branch[i] == 1 { Branch::Eccentric } else { Branch::Concentric },
+                    flags: crate::Flags::from_bits_truncate(self.flags[i]),
+                }
+            }
 
-    /// Borrow the columns as the [`Outputs`] of a batch call.
-    pub fn outputs(&mut self) -> Outputs<'_> {
-        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = &mut self.real;
-        Outputs {
-            dot_l_ce,
-            f_mtc,
-            f_see,
-            f_pee,
-            f_isom,
-            f_ce,
-            f_sde,
-            branch: &mut self.branch,
-            flags: &mut self.flags,
+            /// Borrow the columns as the [`Outputs`] of a batch call.
+            pub fn outputs(&mut self) -> Outputs<'_> {
+                let [$($f,)*] = &mut self.real;
+                Outputs { $($f,)* branch: &mut self.branch, flags: &mut self.flags }
+            }
         }
-    }
+    };
 }
+#[cfg(feature = "alloc")]
+crate::contraction::real_outputs!(columns_impl!());
 
 /// A batch failed at `index` (the lowest failing index).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -176,7 +144,6 @@ impl Inputs<'_> {
     }
 
     /// The rows `lo..lo + len` of every column.
-    #[cfg(feature = "alloc")]
     pub(super) fn rows(&self, lo: usize, len: usize) -> Self {
         let [l_ce, l_mtc, dot_l_mtc, q] =
             [self.l_ce, self.l_mtc, self.dot_l_mtc, self.q].map(|c| &c[lo..lo + len]);
@@ -189,23 +156,6 @@ impl Inputs<'_> {
             l_mtc: self.l_mtc[i],
             dot_l_mtc: self.dot_l_mtc[i],
             q: self.q[i],
-        }
-    }
-}
-
-impl Outputs<'_> {
-    /// Reborrow every column for a shorter call (e.g. `Selected::from(out.reborrow())`).
-    pub fn reborrow(&mut self) -> Outputs<'_> {
-        Outputs {
-            dot_l_ce: self.dot_l_ce,
-            f_mtc: self.f_mtc,
-            f_see: self.f_see,
-            f_pee: self.f_pee,
-            f_isom: self.f_isom,
-            f_ce: self.f_ce,
-            f_sde: self.f_sde,
-            branch: self.branch,
-            flags: self.flags,
         }
     }
 }

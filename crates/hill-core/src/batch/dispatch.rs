@@ -1,35 +1,35 @@
 //! Runtime choice of the instruction set for the batch kernel and the chunk loop around it.
 //!
-//! The states of a batch run in structure-of-arrays chunks of `L` lanes through
-//! [`simd::evaluate`] (4 lanes with AVX2, 8 with AVX-512, 4 portable lanes with the
-//! target's compile-time features otherwise), the remainder through the scalar
-//! [`Muscle::evaluate`]. A chunk the kernel declines (an invalid input or an error state) is
-//! re-run through the scalar path, so that the error names the first bad state and its value.
-//! On x86-64 `pulp` detects the CPU once and runs the kernel inside a function compiled for
-//! that instruction set; the crate itself has no `unsafe`.
+//! The states of a batch run in structure-of-arrays chunks of lanes through the model's
+//! generic evaluation ([`simd::chunk`]: one AVX2 register of 4 lanes or one AVX-512 register
+//! of 8 with fused multiply-adds, 4 portable lanes with the target's compile-time features
+//! otherwise), the remainder through the scalar [`Muscle::evaluate`]. A chunk the kernel
+//! declines (an invalid input or an error state) is re-run through the scalar path, so that
+//! the error names the first bad state and its value. On x86-64 `pulp` detects the CPU once
+//! and runs the kernel inside a function compiled for that instruction set; the crate itself
+//! has no `unsafe`.
 
 use core::sync::atomic::{AtomicU8, Ordering};
 
+use crate::constants::Consts;
 use crate::contraction::ModelVariant;
-use crate::numeric::lanes::F;
-#[cfg(feature = "alloc")]
-use crate::numeric::lanes::each_lane;
+use crate::numeric::lanes::{F, Lanes};
 use crate::params::Muscle;
 
-use super::simd::{self, LaneInput, LaneMuscle, LaneOutput};
+use super::simd::{self, Place, Run};
 use super::{BatchError, Inputs, Selected};
 
 /// An instruction set the batch kernel runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum Level {
-    /// The reference loop: [`Muscle::evaluate`] per state, bit for bit.
+    /// The reference loop: [`Muscle::evaluate`] per state.
     Scalar,
-    /// Branch-free lanes with the target's compile-time features (SSE2 on x86-64).
+    /// Lanes with the target's compile-time features (SSE2 on x86-64), no FMA.
     Portable,
-    /// AVX2 (x86-64-v3), 4 lanes (detected at run time).
+    /// AVX2 + FMA (x86-64-v3), 4 lanes in one register (detected at run time).
     Avx2,
-    /// AVX-512F/DQ/VL, 8 lanes (x86-64, detected at run time).
+    /// AVX-512F/DQ/VL, 8 lanes in one register (x86-64, detected at run time).
     Avx512,
 }
 
@@ -113,25 +113,30 @@ pub(crate) fn run(
         Level::Scalar => scalar(src, variant, inputs, out, offset, 0, n),
         #[cfg(target_arch = "x86_64")]
         Level::Avx512 | Level::Avx2 => {
-            if let (Level::Avx512, Some(simd)) = (level, pulp::x86::V4::try_new()) {
-                let op = Kernel::<8> { src, variant, inputs, out, offset };
-                return pulp::Simd::vectorize(simd, op);
+            use crate::numeric::native::V;
+            use pulp::Simd;
+            use pulp::x86::{V3, V4};
+            if let (Level::Avx512, Some(t)) = (level, V4::try_new()) {
+                return Simd::vectorize(
+                    t,
+                    Kernel::<V<V4>> { t, src, variant, inputs, out, offset },
+                );
             }
-            match pulp::x86::V3::try_new() {
-                Some(simd) => {
-                    let op = Kernel::<4> { src, variant, inputs, out, offset };
-                    pulp::Simd::vectorize(simd, op)
+            match V3::try_new() {
+                Some(t) => {
+                    Simd::vectorize(t, Kernel::<V<V3>> { t, src, variant, inputs, out, offset })
                 }
-                None => lanes::<4>(src, variant, inputs, out, offset),
+                None => lanes::<F<4>>((), src, variant, inputs, out, offset),
             }
         }
-        _ => lanes::<4>(src, variant, inputs, out, offset),
+        _ => lanes::<F<4>>((), src, variant, inputs, out, offset),
     }
 }
 
 /// The chunk loop as a `pulp` operation (compiled inside the instruction set's function).
 #[cfg(target_arch = "x86_64")]
-struct Kernel<'s, 'i, 'o, 'p, const L: usize> {
+struct Kernel<'s, 'i, 'o, 'p, L: Lanes> {
+    t: L::Token,
     src: Source<'s>,
     variant: ModelVariant,
     inputs: &'i Inputs<'i>,
@@ -140,36 +145,54 @@ struct Kernel<'s, 'i, 'o, 'p, const L: usize> {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl<const L: usize> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
+impl<L: Lanes> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
     type Output = Result<(), BatchError>;
 
     #[cfg_attr(not(debug_assertions), inline(always))]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        lanes::<L>(self.src, self.variant, self.inputs, self.out, self.offset)
+        lanes::<L>(self.t, self.src, self.variant, self.inputs, self.out, self.offset)
     }
 }
 
-/// Run the states through the kernel: one muscle, or a table of muscles (grouped per
-/// muscle with `alloc`, [`super::grouped`]; in order otherwise).
+/// Run the states through the kernel: one muscle in order, a table grouped per muscle
+/// ([`super::grouped`]).
 #[cfg_attr(not(debug_assertions), inline(always))]
-fn lanes<const L: usize>(
+fn lanes<L: Lanes>(
+    t: L::Token,
     src: Source<'_>,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
     out: &mut Selected<'_>,
     offset: usize,
 ) -> Result<(), BatchError> {
-    #[cfg(feature = "alloc")]
-    if let Source::Table(table, which) = src {
-        return super::grouped::run::<L>(table, which, variant, inputs, out, offset);
+    match src {
+        Source::Table(table, which) => {
+            super::grouped::run::<L>(t, table, which, variant, inputs, out, offset)
+        }
+        Source::One(_) => in_order::<L>(t, src, variant, inputs, out, offset),
     }
-    in_order::<L>(src, variant, inputs, out, offset)
 }
 
+/// Run `$body` with the lane constants `$c`; where every lane has the exponents of the 2014
+/// sets, restate them first so that the compiler sees them as constants (`$body` is
+/// compiled twice: with fixed powers, and choosing the power per call — same results).
+macro_rules! with_known_exponents {
+    ($c:ident, $body:block) => {
+        if $c.has_2014_exponents() {
+            $c.restate_2014_exponents();
+            $body
+        } else {
+            $body
+        }
+    };
+}
+pub(super) use with_known_exponents;
+
 /// Run full chunks of `L` states in order through the kernel, the rest through the scalar
-/// path: one muscle's parameters broadcast, a table's gathered per lane.
+/// path: one muscle's constants broadcast, a table's gathered per lane.
 #[cfg_attr(not(debug_assertions), inline(always))]
-pub(super) fn in_order<const L: usize>(
+pub(super) fn in_order<L: Lanes>(
+    t: L::Token,
     src: Source<'_>,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
@@ -177,135 +200,49 @@ pub(super) fn in_order<const L: usize>(
     offset: usize,
 ) -> Result<(), BatchError> {
     let n = inputs.l_ce.len();
-    let full = n - n % L;
+    let full = n - n % L::LANES;
+    // Every column re-sliced to exactly n rows: the chunks' bounds checks fold away.
+    let inputs = &inputs.rows(0, n);
+    let out = &mut out.rows(0, n);
     match src {
         Source::One(m) => {
-            let m = LaneMuscle::<L>::gather(|_| m);
-            for i in (0..full).step_by(L) {
-                chunk(&m, src, variant, inputs, out, offset, i)?;
-            }
+            let mut c = Consts::<L>::gather(t, |_| m.consts());
+            with_known_exponents!(c, {
+                for i in (0..full).step_by(L::LANES) {
+                    chunk_or_scalar(t, &c, src, variant, inputs, out, offset, Run(i))?;
+                }
+            });
         }
         Source::Table(..) => {
-            for i in (0..full).step_by(L) {
-                let m = LaneMuscle::<L>::gather(|j| src.muscle(offset + i + j));
-                chunk(&m, src, variant, inputs, out, offset, i)?;
+            for i in (0..full).step_by(L::LANES) {
+                let c = Consts::<L>::gather(t, |k| src.muscle(offset + i + k).consts());
+                chunk_or_scalar(t, &c, src, variant, inputs, out, offset, Run(i))?;
             }
         }
     }
     scalar(src, variant, inputs, out, offset, full, n)
 }
 
-/// Evaluate states `i..i + L` with the muscle lanes `m`; a chunk the kernel declines runs
-/// through the scalar path.
+/// Evaluate the chunk at `place`; a chunk the kernel declines runs through the scalar path.
 #[cfg_attr(not(debug_assertions), inline(always))]
-fn chunk<const L: usize>(
-    m: &LaneMuscle<L>,
+#[allow(clippy::too_many_arguments)] // the chunk: level, muscle lanes, source, inputs, outputs, place
+pub(super) fn chunk_or_scalar<L: Lanes, P: Place>(
+    t: L::Token,
+    c: &Consts<L>,
     src: Source<'_>,
     variant: ModelVariant,
     inputs: &Inputs<'_>,
     out: &mut Selected<'_>,
     offset: usize,
-    i: usize,
+    place: P,
 ) -> Result<(), BatchError> {
-    let x = LaneInput {
-        l_ce: load(inputs.l_ce, i),
-        l_mtc: load(inputs.l_mtc, i),
-        dot_l_mtc: load(inputs.dot_l_mtc, i),
-        q: load(inputs.q, i),
-    };
-    match simd::evaluate::<L>(m, variant, &x, out.flags.is_some()) {
-        Some(o) => {
-            store(out, i, &o);
-            Ok(())
-        }
-        None => scalar(src, variant, inputs, out, offset, i, i + L),
+    if simd::chunk(t, c, variant, inputs, out, place) {
+        return Ok(());
     }
-}
-
-/// Evaluate the states `lo + idx[k]`, one per lane (`idx` has `L` entries; a repeated one
-/// is evaluated twice, to the same result), with the muscle lanes `m`, and write their
-/// outputs in place; a chunk the kernel declines runs through the scalar path.
-#[cfg(feature = "alloc")]
-#[cfg_attr(not(debug_assertions), inline(always))]
-#[allow(clippy::too_many_arguments)] // the chunk's place: source, inputs, outputs, offset, states
-pub(super) fn chunk_at<const L: usize>(
-    m: &LaneMuscle<L>,
-    src: Source<'_>,
-    variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: &mut Selected<'_>,
-    offset: usize,
-    lo: usize,
-    idx: &[u32],
-) -> Result<(), BatchError> {
-    let x = LaneInput {
-        l_ce: load_at(inputs.l_ce, lo, idx),
-        l_mtc: load_at(inputs.l_mtc, lo, idx),
-        dot_l_mtc: load_at(inputs.dot_l_mtc, lo, idx),
-        q: load_at(inputs.q, lo, idx),
-    };
-    match simd::evaluate::<L>(m, variant, &x, out.flags.is_some()) {
-        Some(o) => {
-            store_at(out, lo, idx, &o);
-            Ok(())
-        }
-        None => idx.iter().try_for_each(|&j| {
-            let j = lo + j as usize;
-            scalar(src, variant, inputs, out, offset, j, j + 1)
-        }),
-    }
-}
-
-#[cfg(feature = "alloc")]
-#[cfg_attr(not(debug_assertions), inline(always))]
-fn load_at<const L: usize>(column: &[f64], lo: usize, idx: &[u32]) -> F<L> {
-    F(each_lane!(L, 0.0, |k| column[lo + idx[k] as usize]))
-}
-
-#[cfg(feature = "alloc")]
-/// Write the present columns of the states `lo + idx[k]` from lane `k`.
-#[cfg_attr(not(debug_assertions), inline(always))]
-fn store_at<const L: usize>(out: &mut Selected<'_>, lo: usize, idx: &[u32], o: &LaneOutput<L>) {
-    fn put<T: Copy, const L: usize>(c: Option<&mut [T]>, lo: usize, idx: &[u32], v: &[T; L]) {
-        if let Some(c) = c {
-            for (&j, &v) in idx.iter().zip(v) {
-                c[lo + j as usize] = v;
-            }
-        }
-    }
-    put(out.dot_l_ce.as_deref_mut(), lo, idx, &o.dot_l_ce.0);
-    put(out.f_mtc.as_deref_mut(), lo, idx, &o.f_mtc.0);
-    put(out.f_see.as_deref_mut(), lo, idx, &o.f_see.0);
-    put(out.f_pee.as_deref_mut(), lo, idx, &o.f_pee.0);
-    put(out.f_isom.as_deref_mut(), lo, idx, &o.f_isom.0);
-    put(out.f_ce.as_deref_mut(), lo, idx, &o.f_ce.0);
-    put(out.f_sde.as_deref_mut(), lo, idx, &o.f_sde.0);
-    put(out.branch.as_deref_mut(), lo, idx, &o.eccentric.bits(1));
-    put(out.flags.as_deref_mut(), lo, idx, &o.flags);
-}
-
-#[cfg_attr(not(debug_assertions), inline(always))]
-fn load<const L: usize>(column: &[f64], i: usize) -> F<L> {
-    let mut lanes = [0.0; L];
-    lanes.copy_from_slice(&column[i..i + L]);
-    F(lanes)
-}
-
-/// Write the present columns of lanes `i..i + L`.
-#[cfg_attr(not(debug_assertions), inline(always))]
-fn store<const L: usize>(out: &mut Selected<'_>, i: usize, o: &LaneOutput<L>) {
-    macro_rules! put {
-        ($($f:ident),*) => {$(
-            if let Some(c) = out.$f.as_deref_mut() { c[i..i + L].copy_from_slice(&o.$f.0); }
-        )*};
-    }
-    put!(dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde);
-    if let Some(c) = out.branch.as_deref_mut() {
-        c[i..i + L].copy_from_slice(&o.eccentric.bits(1));
-    }
-    if let Some(c) = out.flags.as_deref_mut() {
-        c[i..i + L].copy_from_slice(&o.flags);
-    }
+    (0..L::LANES).try_for_each(|k| {
+        let j = place.state(k);
+        scalar(src, variant, inputs, out, offset, j, j + 1)
+    })
 }
 
 /// The reference path for states `lo..hi`: [`Muscle::evaluate`] per state.

@@ -1,38 +1,35 @@
-//! [`crate::batch::evaluate_each`] with the states grouped per muscle (feature `alloc`).
+//! [`crate::batch::evaluate_each`] with the states grouped per muscle, without allocation.
 //!
-//! Gathering twenty parameters per lane costs more than the model itself (a chunk of 8
+//! Gathering twenty constants per lane costs more than the model itself (a chunk of 8
 //! lanes from 8 muscles needs 160 scalar loads and inserts). So a batch of many muscles
-//! runs in blocks of [`BLOCK`] states: each block's state indices are counting-sorted by
-//! muscle, and every chunk of `L` sorted indices loads its states' inputs from the
-//! caller's columns, runs, and writes its outputs straight back to those states. A muscle
-//! with at least `L` states in the block gets whole chunks (its index list padded to a
-//! multiple of `L` with its first state, evaluated again to the same result), so that
-//! every chunk of it broadcasts its parameters; the muscles with fewer states share chunks
-//! at the end, gathered per lane. A block of one muscle runs in order, unsorted, and so
-//! does a simulator's step with a state or two per muscle (gathered, as in order).
+//! runs in blocks of [`BLOCK`] states: each block's state indices are sorted by muscle (a
+//! stable radix sort, one pass per byte of the muscle index, in two index arrays on the
+//! stack), and every muscle's states run in whole chunks with its constants broadcast; what
+//! is left of each muscle (fewer states than a chunk) is moved to the front of the index
+//! array and runs in chunks gathered per lane, the last few through the scalar path. A
+//! block of one muscle runs in order, unsorted, and so does a batch too small to sort.
 //!
 //! The results are those of the in-order loop lane for lane (no lane's arithmetic depends
 //! on its neighbours). On an error the sorted order would name some bad state, not
 //! necessarily the first: the batch is then re-run in order through the scalar path,
 //! which names the first one.
 
-use alloc::vec;
-use alloc::vec::Vec;
-
+use crate::constants::Consts;
 use crate::contraction::ModelVariant;
+use crate::numeric::lanes::Lanes;
 use crate::params::Muscle;
 
-use super::dispatch::{Source, chunk_at, in_order, scalar};
-use super::simd::LaneMuscle;
+use super::dispatch::{Source, chunk_or_scalar, in_order, scalar, with_known_exponents};
+use super::simd::At;
 use super::{BatchError, Inputs, Selected};
 
-/// States per block: the block's inputs (4 × 64 KiB) and its sorted indices stay in L2
-/// while its chunks load from them.
-const BLOCK: usize = 8_192;
+/// States per block: two `u16` index arrays of this length live on the stack (16 KiB).
+const BLOCK: usize = 4096;
 
 /// Evaluate `inputs`, state `j` on `table[which[offset + j]]` (indices checked), grouped.
 #[cfg_attr(not(debug_assertions), inline(always))]
-pub(super) fn run<const L: usize>(
+pub(super) fn run<L: Lanes>(
+    t: L::Token,
     table: &[Muscle],
     which: &[u32],
     variant: ModelVariant,
@@ -43,15 +40,25 @@ pub(super) fn run<const L: usize>(
     let n = inputs.l_ce.len();
     let src = Source::Table(table, which);
     if let [one] = table {
-        return in_order::<L>(Source::One(one), variant, inputs, out, offset);
+        return in_order::<L>(t, Source::One(one), variant, inputs, out, offset);
     }
-    if n < 4 * L {
-        return in_order::<L>(src, variant, inputs, out, offset);
+    if n < 4 * L::LANES {
+        return in_order::<L>(t, src, variant, inputs, out, offset);
     }
-    let mut s = Order::new::<L>(table.len(), BLOCK.min(n));
+    let (mut order, mut spare) = ([0u16; BLOCK], [0u16; BLOCK]);
     for lo in (0..n).step_by(BLOCK) {
         let len = BLOCK.min(n - lo);
-        if block::<L>(&mut s, table, which, variant, inputs, out, offset, lo, len).is_err() {
+        let block_which = &which[offset + lo..offset + lo + len];
+        if block_which.iter().all(|&w| w == block_which[0]) {
+            // One muscle: the block in order, its constants broadcast.
+            let one = Source::One(&table[block_which[0] as usize]);
+            let rows = &inputs.rows(lo, len);
+            in_order::<L>(t, one, variant, rows, &mut out.rows(lo, len), offset + lo)?;
+            continue;
+        }
+        sort(block_which, table.len(), &mut order[..len], &mut spare[..len]);
+        let block = Block::<L> { t, table, which, variant, inputs, offset, lo };
+        if block.run(&mut order[..len], out).is_err() {
             // Name the first bad state of the batch (states before it are written).
             return scalar(src, variant, inputs, out, offset, 0, n);
         }
@@ -59,113 +66,110 @@ pub(super) fn run<const L: usize>(
     Ok(())
 }
 
-/// Evaluate the states `lo..lo + len` of a block, grouped by muscle.
-#[cfg_attr(not(debug_assertions), inline(always))]
-#[allow(clippy::too_many_arguments)] // run's arguments plus the block and its order
-fn block<const L: usize>(
-    s: &mut Order,
-    table: &[Muscle],
-    which: &[u32],
+/// One sorted block: states `lo + k` of the batch part, `k < BLOCK`.
+struct Block<'a, L: Lanes> {
+    t: L::Token,
+    table: &'a [Muscle],
+    which: &'a [u32],
     variant: ModelVariant,
-    inputs: &Inputs<'_>,
-    out: &mut Selected<'_>,
+    inputs: &'a Inputs<'a>,
     offset: usize,
     lo: usize,
-    len: usize,
-) -> Result<(), BatchError> {
-    let src = Source::Table(table, which);
-    let block_which = &which[offset + lo..offset + lo + len];
-    if let Some(g) = s.sort::<L>(block_which) {
-        // One muscle: the block in order, its parameters broadcast.
-        let one = Source::One(&table[g as usize]);
-        let rows = &inputs.rows(lo, len);
-        return in_order::<L>(one, variant, rows, &mut out.rows(lo, len), offset + lo);
-    }
-    // Whole-chunk groups with their muscle broadcast, then the small groups gathered.
-    for &(g, a, b) in &s.groups {
-        let m = LaneMuscle::<L>::gather(|_| &table[g as usize]);
-        for idx in s.order[a as usize..b as usize].chunks_exact(L) {
-            chunk_at(&m, src, variant, inputs, out, offset, lo, idx)?;
-        }
-    }
-    let mixed = s.groups.last().map_or(0, |g| g.2 as usize)..s.len;
-    let mut chunks = s.order[mixed].chunks_exact(L);
-    for idx in &mut chunks {
-        let m = LaneMuscle::<L>::gather(|k| src.muscle(offset + lo + idx[k] as usize));
-        chunk_at(&m, src, variant, inputs, out, offset, lo, idx)?;
-    }
-    for &j in chunks.remainder() {
-        let j = lo + j as usize;
-        scalar(src, variant, inputs, out, offset, j, j + 1)?;
-    }
-    Ok(())
 }
 
-/// One block's order: its state indices sorted by muscle.
-struct Order {
-    /// States per muscle in the block.
-    count: Vec<u32>,
-    /// Where muscle `g`'s states begin in sorted order (during the sort: the next free slot).
-    start: Vec<u32>,
-    /// The whole-chunk groups: muscle, sorted range `begin..end` (padding included).
-    groups: Vec<(u32, u32, u32)>,
-    /// `order[k]`: the block state at sorted position `k`.
-    order: Vec<u32>,
-    /// The sorted length (the states and the padding).
-    len: usize,
-}
-
-impl Order {
-    /// Room for a block of `block` states and the padding of `muscles` groups.
-    fn new<const L: usize>(muscles: usize, block: usize) -> Self {
-        let room = block + (L - 1) * muscles.min(block / L);
-        Order {
-            count: vec![0; muscles],
-            start: vec![0; muscles],
-            groups: Vec::with_capacity(muscles.min(block / L)),
-            order: vec![0; room],
-            len: 0,
-        }
+impl<L: Lanes> Block<'_, L> {
+    /// The muscle of block state `k`.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    fn muscle(&self, k: u16) -> u32 {
+        self.which[self.offset + self.lo + k as usize]
     }
 
-    /// Sort one block's states by muscle (stable), `which[j]` the muscle of block state `j`.
-    /// Return the muscle if there is only one (then nothing is sorted).
-    fn sort<const L: usize>(&mut self, which: &[u32]) -> Option<u32> {
-        self.count.fill(0);
-        for &w in which {
-            self.count[w as usize] += 1;
-        }
-        if let Some(&w) = which.first()
-            && self.count[w as usize] as usize == which.len()
-        {
-            return Some(w);
-        }
-        // Groups of at least L states first, each padded to whole chunks; then the rest.
-        let mut end = 0;
-        self.groups.clear();
-        for (g, (s, &c)) in self.start.iter_mut().zip(&self.count).enumerate() {
-            if c as usize >= L {
-                *s = end;
-                let len = (c as usize).next_multiple_of(L) as u32;
-                self.groups.push((g as u32, end, end + len));
-                end += len;
+    /// Evaluate the block's states in sorted `order` (which it reuses for the leftovers).
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    fn run(&self, order: &mut [u16], out: &mut Selected<'_>) -> Result<(), BatchError> {
+        let src = Source::Table(self.table, self.which);
+        let (variant, inputs, offset) = (self.variant, self.inputs, self.offset);
+        // Whole chunks of each muscle, its constants broadcast; leftovers to the front.
+        let (mut read, mut left) = (0, 0);
+        while read < order.len() {
+            let g = self.muscle(order[read]);
+            let end = read + order[read..].iter().take_while(|&&k| self.muscle(k) == g).count();
+            let whole = end - (end - read) % L::LANES;
+            if whole > read {
+                let mut c = Consts::<L>::gather(self.t, |_| self.table[g as usize].consts());
+                with_known_exponents!(c, {
+                    for k in (read..whole).step_by(L::LANES) {
+                        let place = At(self.lo, &order[k..k + L::LANES]);
+                        chunk_or_scalar(self.t, &c, src, variant, inputs, out, offset, place)?;
+                    }
+                });
             }
+            order.copy_within(whole..end, left);
+            left += end - whole;
+            read = end;
         }
-        for (s, &c) in self.start.iter_mut().zip(&self.count).filter(|(_, c)| (**c as usize) < L) {
-            *s = end;
-            end += c;
+        // The leftovers of all muscles, gathered per lane; the last few one by one.
+        let mut chunks = order[..left].chunks_exact(L::LANES);
+        for idx in &mut chunks {
+            let c =
+                Consts::<L>::gather(self.t, |k| self.table[self.muscle(idx[k]) as usize].consts());
+            chunk_or_scalar(self.t, &c, src, variant, inputs, out, offset, At(self.lo, idx))?;
         }
-        for (j, &w) in which.iter().enumerate() {
-            let k = self.start[w as usize];
-            self.start[w as usize] = k + 1;
-            self.order[k as usize] = j as u32;
+        for &k in chunks.remainder() {
+            let j = self.lo + k as usize;
+            scalar(src, variant, inputs, out, offset, j, j + 1)?;
         }
-        // Padding: repeat each whole-chunk group's first state up to its chunk boundary.
-        for &(g, begin, end) in &self.groups {
-            let first = self.order[begin as usize];
-            self.order[self.start[g as usize] as usize..end as usize].fill(first);
+        Ok(())
+    }
+}
+
+/// Sort the block indices `0..which.len()` by muscle `which[k]` (stable): a least-significant
+/// digit radix sort, one pass per byte of the largest muscle index.
+fn sort(which: &[u32], muscles: usize, order: &mut [u16], spare: &mut [u16]) {
+    for (k, o) in order.iter_mut().enumerate() {
+        *o = k as u16;
+    }
+    let passes = (usize::BITS - (muscles.max(2) - 1).leading_zeros()).div_ceil(8);
+    let (mut src, mut dst) = (order, spare);
+    for pass in 0..passes {
+        let digit = |k: u16| ((which[k as usize] >> (8 * pass)) & 0xff) as usize;
+        let mut start = [0u32; 257];
+        for &k in src.iter() {
+            start[digit(k) + 1] += 1;
         }
-        self.len = end as usize;
-        None
+        for d in 0..256 {
+            start[d + 1] += start[d];
+        }
+        for &k in src.iter() {
+            let d = digit(k);
+            dst[start[d] as usize] = k;
+            start[d] += 1;
+        }
+        core::mem::swap(&mut src, &mut dst);
+    }
+    if passes % 2 == 1 {
+        // The sorted indices are in `spare`: copy them back.
+        dst.copy_from_slice(src);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_radix_sort_is_a_stable_sort_by_muscle() {
+        for muscles in [2usize, 7, 256, 257, 70_000] {
+            let which: [u32; 600] = core::array::from_fn(|k| ((k * 7919 + 13) % muscles) as u32);
+            let (mut order, mut spare) = ([0u16; 600], [0u16; 600]);
+            sort(&which, muscles, &mut order, &mut spare);
+            for w in order.windows(2) {
+                let (a, b) = (which[w[0] as usize], which[w[1] as usize]);
+                assert!(a < b || (a == b && w[0] < w[1]), "{muscles}: {w:?}");
+            }
+            let mut seen = order;
+            seen.sort_unstable();
+            assert!(seen.iter().enumerate().all(|(k, &o)| o as usize == k), "a permutation");
+        }
     }
 }

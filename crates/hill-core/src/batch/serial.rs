@@ -10,8 +10,9 @@ use crate::params::Muscle;
 use super::dispatch::{self, Level, Source};
 use super::{BatchError, Inputs, Outputs, Selected};
 
-/// Evaluate one muscle over many states; output `i` equals [`Muscle::evaluate`] of input `i`
-/// (bit for bit at every [`Level`]).
+/// Evaluate one muscle over many states; output `i` is [`Muscle::evaluate`] of input `i`
+/// (bit for bit at [`Level::Scalar`], to ≤ 1e-12 relative on the lane levels, which fuse
+/// multiply-adds and evaluate `e^x` in vector registers).
 ///
 /// Runs the SIMD kernel on the best instruction set of the CPU ([`Level::detect`]).
 ///
@@ -74,12 +75,11 @@ pub fn evaluate_selected_at(
 
 /// Evaluate many muscles: state `i` uses `table[which[i]]`.
 ///
-/// With feature `alloc` (default) the states are grouped per muscle in blocks of 8192
-/// (a counting sort of their indices, at most 64 KB of scratch per call; each chunk loads
-/// its states' inputs and writes their outputs in place), so that a muscle's states run
-/// with its parameters broadcast; without it, and
-/// for muscles with fewer states than one chunk, the parameters are gathered per lane.
-/// The results are the same either way, lane for lane.
+/// The states are grouped per muscle in blocks of 4096 (a radix sort of their indices on
+/// the stack, no allocation; each chunk loads its states' inputs and writes their outputs
+/// in place), so that a muscle's states run with its constants broadcast; the states of
+/// muscles with fewer states than one chunk in a block run with their constants gathered
+/// per lane. The results are the same either way, lane for lane.
 ///
 /// # Errors
 /// As [`evaluate`]; an out-of-range `which[i]` is a [`BatchError::State`] naming `muscle index`.

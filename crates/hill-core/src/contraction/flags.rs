@@ -1,5 +1,10 @@
 //! [`Flags`]: the numerical corner cases one MTC evaluation met (clamped discriminants of
-//! Eq. 19, a vanishing `C_2` of Eq. 17, …), as a bit set with names for display.
+//! Eq. 19, a vanishing `C_2` of Eq. 17, …), as a bit set with names for display, and the
+//! same corner cases as masks of any number type while an evaluation runs ([`FlagMasks`]).
+
+use crate::numeric::real::{Mask, Real};
+
+use super::quadratic::Root;
 
 /// Implement the bit-set methods (`bits`, `from_bits_truncate`, `contains`, `is_empty`,
 /// `from_name`, `names`), `|`, `|=` and `Display` (names joined by `|`) for a `struct T(u8)` with a
@@ -94,26 +99,97 @@ impl Flags {
     /// The SEE is slack: `l_SEE = |l_MTC − l_CE| ≤ l_SEE,0`, so `F_SEE = 0` (Eq. 14) and
     /// the MTC transmits only the damping force `F_SDE`.
     pub const SEE_SLACK: Flags = Flags(32);
+    /// The CE is so far from its optimal length that it can produce almost no force:
+    /// `F_isom < 10⁻⁶` (Eq. 2; `l_CE/l_CE,opt` outside about `[0.16, 3.0]` with the 2014
+    /// sets). The values are the model's, but no muscle operates there (e.g. `l_CE = 10⁻³⁰⁰`
+    /// gives `l̇_CE` of thousands of m/s).
+    pub const CE_OUT_OF_RANGE: Flags = Flags(64);
+
+    /// `F_isom` below which [`Flags::CE_OUT_OF_RANGE`] is set.
+    pub const OUT_OF_RANGE_F_ISOM: f64 = 1e-6;
 
     /// Every flag with its name, in bit order.
-    const NAMED: [(Flags, &'static str); 6] = [
+    const NAMED: [(Flags, &'static str); 7] = [
         (Flags::CONCENTRIC_DISCRIMINANT_CLAMPED, "concentric_discriminant_clamped"),
         (Flags::ECCENTRIC_DISCRIMINANT_CLAMPED, "eccentric_discriminant_clamped"),
         (Flags::C2_NEAR_ZERO, "c2_near_zero"),
         (Flags::ECCENTRIC_ROOT_NEGATIVE, "eccentric_root_negative"),
         (Flags::NEGATIVE_FORCE, "negative_force"),
         (Flags::SEE_SLACK, "see_slack"),
+        (Flags::CE_OUT_OF_RANGE, "ce_out_of_range"),
     ];
 
     /// Every flag's name, in bit order (bit `i` is named `NAMES[i]`).
-    pub const NAMES: [&'static str; 6] = [
+    pub const NAMES: [&'static str; 7] = [
         "concentric_discriminant_clamped",
         "eccentric_discriminant_clamped",
         "c2_near_zero",
         "eccentric_root_negative",
         "negative_force",
         "see_slack",
+        "ce_out_of_range",
     ];
 }
 
-named_bits!(Flags, 0x3f, "flag");
+named_bits!(Flags, 0x7f, "flag");
+
+/// The corner cases of [`Flags`] as masks of one evaluation in progress, one per flag in
+/// bit order.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FlagMasks<M> {
+    masks: [M; 7],
+}
+
+impl<M: Mask> FlagMasks<M> {
+    /// The corner cases of the concentric root.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn concentric<R: Real<Mask = M>>(root: &Root<R>) -> Self {
+        let none = root.clamped & !root.clamped;
+        FlagMasks { masks: [root.clamped, none, root.c2_small, none, none, none, none] }
+    }
+
+    /// Add the corner cases of the eccentric root where `eccentric`.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn add_eccentric<R: Real<Mask = M>>(&mut self, eccentric: M, root: &Root<R>) {
+        self.masks[1] = eccentric & root.clamped;
+        self.masks[2] = self.masks[2] | (eccentric & root.c2_small);
+        self.masks[3] = eccentric & root.value.lt(root.value.constant(0.0));
+    }
+
+    /// Add the physical corner cases: a negative force, a slack SEE, `F_isom` so small that
+    /// the CE is out of its range.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn add_physical<R: Real<Mask = M>>(&mut self, negative: M, slack: M, f_isom: R) {
+        self.masks[4] = negative;
+        self.masks[5] = slack;
+        self.masks[6] = f_isom.lt(f_isom.constant(Flags::OUT_OF_RANGE_F_ISOM));
+    }
+
+    /// The flags of lane `k` (`lanes[j]` the lanes of mask `j`, from [`Self::lanes`]).
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn lane(lanes: &[u64; 7], k: usize) -> u8 {
+        let mut bits = 0;
+        for (j, m) in lanes.iter().enumerate() {
+            bits |= (((m >> k) & 1) as u8) << j;
+        }
+        bits
+    }
+
+    /// Every mask's lane bits.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn lanes(&self) -> [u64; 7] {
+        let mut out = [0; 7];
+        for (o, m) in out.iter_mut().zip(self.masks) {
+            *o = m.lanes();
+        }
+        out
+    }
+}
+
+impl FlagMasks<bool> {
+    /// The flags of a scalar evaluation.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn scalar(&self) -> Flags {
+        Flags(self.masks.iter().enumerate().fold(0, |b, (j, &m)| b | ((m as u8) << j)))
+    }
+}

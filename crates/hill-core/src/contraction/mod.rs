@@ -3,19 +3,25 @@
 //! quadratic in the CE velocity (Eq. 16–18) whose root (Eq. 19) gives `l̇_CE` on the
 //! concentric (Eq. 3) or eccentric (Eq. 8) hyperbola. This module holds the types of one
 //! evaluation — [`ModelVariant`], [`MtcInput`], [`MtcOutput`], [`Branch`], [`Flags`] —;
-//! `evaluation` is [`Muscle::evaluate`](crate::Muscle::evaluate) itself, `quadratic`
-//! the coefficients and the cancellation-free root, `flags` the corner-case bit set;
-//! `jacobian` the exact derivatives of one evaluation and `residual` the implicit form.
+//! `evaluation` is the evaluation itself, generic over the number type, with
+//! [`Muscle::evaluate`](crate::Muscle::evaluate) on top; `quadratic` the coefficients and the
+//! cancellation-free root; `flags` the corner-case bit set; `outputs` the table of outputs
+//! every output list is generated from; `jacobian` the exact derivatives of one evaluation
+//! (the same equations on dual numbers) and `residual` the implicit form.
 
-mod evaluation;
+pub(crate) mod evaluation;
 mod flags;
 pub mod jacobian;
+mod outputs;
 mod quadratic;
 pub mod residual;
 
+pub(crate) use flags::FlagMasks;
 pub use flags::Flags;
+#[cfg(feature = "alloc")]
 pub(crate) use flags::named_bits;
-pub(crate) use quadratic::C2_RELATIVE_FLOOR;
+pub use outputs::MtcOutput;
+pub(crate) use outputs::real_outputs;
 
 /// Which model to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -80,39 +86,4 @@ pub struct MtcInput {
     pub dot_l_mtc: f64,
     /// Activity `q` (1), in `[q_0, 1]`.
     pub q: f64,
-}
-
-/// Everything one MTC evaluation computes.
-///
-/// With the `serde` feature it serializes with the CLI's column names (`F_MTC`,
-/// `dot_l_CE`, …, `branch`, `flags` as a list of names), in the order of `hill eval`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct MtcOutput {
-    /// CE velocity `l̇_CE` (m/s), Eq. 19.
-    #[cfg_attr(feature = "serde", serde(rename = "dot_l_CE"))]
-    pub dot_l_ce: f64,
-    /// MTC force `F_MTC = F_SEE + F_SDE` (N).
-    #[cfg_attr(feature = "serde", serde(rename = "F_MTC"))]
-    pub f_mtc: f64,
-    /// SEE force (N), Eq. 14.
-    #[cfg_attr(feature = "serde", serde(rename = "F_SEE"))]
-    pub f_see: f64,
-    /// PEE force (N), Eq. 12.
-    #[cfg_attr(feature = "serde", serde(rename = "F_PEE"))]
-    pub f_pee: f64,
-    /// Normalised isometric force (1), Eq. 2.
-    #[cfg_attr(feature = "serde", serde(rename = "F_isom"))]
-    pub f_isom: f64,
-    /// CE force (N), Eq. 3 / 8.
-    #[cfg_attr(feature = "serde", serde(rename = "F_CE"))]
-    pub f_ce: f64,
-    /// SDE force (N), Eq. 13.
-    #[cfg_attr(feature = "serde", serde(rename = "F_SDE"))]
-    pub f_sde: f64,
-    /// The force–velocity branch taken.
-    pub branch: Branch,
-    /// Numerical corner cases met.
-    pub flags: Flags,
 }

@@ -1,79 +1,87 @@
 //! The quadratic of the contraction dynamics: coefficients `C_2`, `C_1`, `C_0` of Eq. 17
 //! with the damping term `D_0` of Eq. 18 ([`Quadratic::new`], from the velocity-independent
-//! [`ForceBalance`]) and its root, Eq. 19, in a cancellation-free form
-//! ([`Quadratic::root`]). Internal to the crate: [`Muscle::evaluate`] is the public API.
+//! [`ForceBalance`]) and its root, Eq. 19, in a cancellation-free form ([`Quadratic::root`]),
+//! for any number type. Internal to the crate: [`crate::Muscle::evaluate`] is the public API.
 
+use crate::constants::Consts;
 use crate::elements::force_velocity::HillParameters;
-use crate::error::HillError;
-use crate::numeric::math;
-use crate::params::Muscle;
-
-use super::{Flags, MtcInput};
-
-/// The coefficients of the quadratic `C_2 l̇² + C_1 l̇ + C_0 = 0`, Eq. 16–18.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Quadratic {
-    /// `C_2` (N·s²/m²).
-    pub(crate) c2: f64,
-    /// `C_1` (N·s/m).
-    pub(crate) c1: f64,
-    /// `C_0` (N).
-    pub(crate) c0: f64,
-    /// The magnitude `C_2` is made of: `d_SE,max (R_SE + (|A_rel| + F_PEE/F_max)(1 − R_SE))`.
-    pub(crate) c2_scale: f64,
-}
+use crate::numeric::real::Real;
 
 /// The velocity-independent terms of Eq. 17–18, shared by the concentric and eccentric passes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct ForceBalance {
-    /// `F_isom` (1), Eq. 2.
-    pub(crate) f_isom: f64,
-    /// `F_PEE` (N), Eq. 12.
-    pub(crate) f_pee: f64,
-    /// `F_SEE` (N), Eq. 14.
-    pub(crate) f_see: f64,
-    /// Activity `q` (1).
-    pub(crate) q: f64,
-    /// `l̇_MTC` (m/s).
-    pub(crate) dot_l_mtc: f64,
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ForceBalance<R> {
     /// `F_PEE / F_max` (1).
-    pub(crate) pee_rel: f64,
+    pub(crate) pee_rel: R,
     /// `d_SE,max (R_SE + (1 − R_SE)(q F_isom + F_PEE/F_max))` (N·s/m): `D_0 = l_CE,opt B ·` this.
-    pub(crate) damping: f64,
+    pub(crate) damping: R,
     /// `F_SEE − F_PEE` (N).
-    pub(crate) see_minus_pee: f64,
+    pub(crate) see_minus_pee: R,
     /// `F_SEE − F_PEE − F_max q F_isom` (N).
-    pub(crate) isometric_excess: f64,
+    pub(crate) isometric_excess: R,
 }
 
-impl ForceBalance {
-    /// Collect the element forces at one state and precompute the shared terms.
-    pub(crate) fn new(
-        m: &Muscle,
-        f_isom: f64,
-        f_pee: f64,
-        f_see: f64,
-        q: f64,
-        dot_l_mtc: f64,
-    ) -> Self {
-        let p = m.params();
-        let pee_rel = f_pee * m.inv_f_max();
+impl<R: Real> ForceBalance<R> {
+    /// The shared terms for the element forces of one state.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn new(c: &Consts<R::Coef>, f_isom: R, f_pee: R, f_see: R, q: R) -> Self {
+        let pee_rel = f_pee * c.inv_f_max;
         let see_minus_pee = f_see - f_pee;
         ForceBalance {
-            f_isom,
-            f_pee,
-            f_see,
-            q,
-            dot_l_mtc,
             pee_rel,
-            damping: m.d_se_max() * (p.r_se + (1.0 - p.r_se) * (q * f_isom + pee_rel)),
+            damping: q.mul_add(f_isom, pee_rel).mul_c_add(c.one_minus_r_se, R::lift(c.r_se))
+                * c.d_se_max,
             see_minus_pee,
-            isometric_excess: see_minus_pee - p.f_max * q * f_isom,
+            // F_SEE − F_PEE − (q F_max) F_isom.
+            isometric_excess: (-(q * c.f_max)).mul_add(f_isom, see_minus_pee),
         }
     }
 }
 
-impl Quadratic {
+/// The coefficients of the quadratic `C_2 l̇² + C_1 l̇ + C_0 = 0`, Eq. 16–18.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Quadratic<R> {
+    /// `C_2` (N·s²/m²).
+    pub(crate) c2: R,
+    /// `C_1` (N·s/m).
+    pub(crate) c1: R,
+    /// `C_0` (N).
+    pub(crate) c0: R,
+    /// The magnitude `C_2` is made of: `d_SE,max (R_SE + (|A_rel| + F_PEE/F_max)(1 − R_SE))`.
+    pub(crate) c2_scale: R,
+}
+
+/// One root of Eq. 16 with its corner cases, per lane.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Root<R: Real> {
+    /// `l̇_CE` (m/s): 0 where the discriminant is negative.
+    pub(crate) value: R,
+    /// The discriminant `C_1² − 4 C_2 C_0` (N²).
+    pub(crate) disc: R,
+    /// The coefficients it came from (for the error message).
+    pub(crate) c2: R,
+    /// `C_1` (N·s/m).
+    pub(crate) c1: R,
+    /// Negative discriminant: `l̇_CE = 0`, the authors' convention.
+    pub(crate) clamped: R::Mask,
+    /// `|C_2|` is round-off relative to its terms (`Flags::C2_NEAR_ZERO`).
+    pub(crate) c2_small: R::Mask,
+}
+
+impl<R: Real> Root<R> {
+    /// A non-finite discriminant (`NonFiniteOutput`, per lane).
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn disc_overflow(&self) -> R::Mask {
+        !self.disc.value().is_finite()
+    }
+
+    /// An unbounded root (`SingularContraction`, per lane).
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn unbounded(&self) -> R::Mask {
+        !(self.clamped | self.value.value().is_finite())
+    }
+}
+
+impl<R: Real> Quadratic<R> {
     /// Build the coefficients of Eq. 17 with `D_0` of Eq. 18 for the hyperbola `hill`.
     ///
     /// ```text
@@ -82,150 +90,51 @@ impl Quadratic {
     /// C_1 = −(C_2 l̇_MTC + D_0 + F_SEE − F_PEE + F_max A)
     /// C_0 = D_0 l̇_MTC + l_CE,opt B (F_SEE − F_PEE − F_max q F_isom)
     /// ```
-    #[inline]
-    pub(crate) fn new(m: &Muscle, hill: HillParameters, fb: &ForceBalance) -> Self {
-        let p = m.params();
-        let (a, d, r) = (hill.a_rel, m.d_se_max(), p.r_se);
-        let lb = p.l_ce_opt * hill.b_rel;
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn new(
+        c: &Consts<R::Coef>,
+        hill: HillParameters<R>,
+        fb: &ForceBalance<R>,
+        dot_l_mtc: R,
+    ) -> Self {
+        let a = hill.a_rel;
+        let lb = hill.b_rel * c.l_ce_opt;
         let d0 = lb * fb.damping;
-        let c2 = d * (r - (a - fb.pee_rel) * (1.0 - r));
+        // R_SE − X = −(X − R_SE), the same double.
+        let c2 = -((a - fb.pee_rel) * c.one_minus_r_se - c.r_se) * c.d_se_max;
         Quadratic {
             c2,
-            c1: -(c2 * fb.dot_l_mtc + d0 + fb.see_minus_pee + p.f_max * a),
-            c0: d0 * fb.dot_l_mtc + lb * fb.isometric_excess,
-            c2_scale: d * (r + (math::abs(a) + fb.pee_rel) * (1.0 - r)),
+            c1: -a.mul_c_add(c.f_max, c2.mul_add(dot_l_mtc, d0) + fb.see_minus_pee),
+            c0: d0.mul_add(dot_l_mtc, lb * fb.isometric_excess),
+            c2_scale: ((a.abs() + fb.pee_rel) * c.one_minus_r_se + c.r_se) * c.d_se_max,
         }
     }
 
     /// Return the root `(−C_1 + sign √(C_1² − 4 C_2 C_0)) / (2 C_2)` (Eq. 19), `sign = ±1`.
     ///
-    /// A negative discriminant yields 0 and `clamp_flag` (the authors' convention).
-    /// The root is evaluated in the cancellation-free form (`2 C_0 / (−C_1 − sign √D)`
-    /// where `−C_1` and `sign √D` have opposite signs), which equals the textbook form
-    /// to round-off and stays finite when `C_2 → 0`.
-    ///
-    /// # Errors
-    /// [`HillError::SingularContraction`] when the root is unbounded (division by a zero `C_2`
-    /// or a zero denominator); [`HillError::NonFiniteOutput`] when the discriminant overflows.
-    pub(crate) fn root(
-        &self,
-        sign: f64,
-        clamp_flag: Flags,
-        flags: &mut Flags,
-        input: &MtcInput,
-    ) -> Result<f64, HillError> {
-        let disc = self.c1 * self.c1 - 4.0 * self.c2 * self.c0;
-        if math::abs(self.c2) <= C2_RELATIVE_FLOOR * self.c2_scale {
-            *flags |= Flags::C2_NEAR_ZERO;
-        }
-        if !disc.is_finite() {
-            return Err(non_finite(input, [("C_1^2 - 4 C_2 C_0", disc); 3]));
-        }
-        if disc < 0.0 {
-            *flags |= clamp_flag;
-            return Ok(0.0);
-        }
-        let s = sign * math::sqrt(disc);
-        let root = if (-self.c1) * s < 0.0 {
-            2.0 * self.c0 / (-self.c1 - s)
-        } else {
-            (-self.c1 + s) / (2.0 * self.c2)
-        };
-        if root.is_finite() {
-            Ok(root)
-        } else {
-            Err(HillError::SingularContraction {
-                l_ce: input.l_ce,
-                l_mtc: input.l_mtc,
-                c2: self.c2,
-                c1: self.c1,
-            })
+    /// A negative discriminant yields 0 and `clamped` (the authors' convention). The root
+    /// is evaluated in the cancellation-free form (`2 C_0 / (−C_1 − sign √D)` where `−C_1`
+    /// and `sign √D` have opposite signs), which equals the textbook form to round-off and
+    /// stays finite when `C_2 → 0`; one division either way.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    pub(crate) fn root(&self, sign: f64) -> Root<R> {
+        let (c2, c1, c0) = (self.c2, self.c1, self.c0);
+        let zero = c2.constant(0.0);
+        let disc = c1.mul_add(c1, -(c2 * 4.0 * c0));
+        let clamped = disc.lt(zero);
+        let s = disc.max(zero).sqrt() * sign;
+        let stable = (-c1 * s).lt(zero);
+        let value = R::select(stable, c0 * 2.0, -c1 + s) / R::select(stable, -c1 - s, c2 * 2.0);
+        Root {
+            value: R::select(clamped, zero, value),
+            disc,
+            c2,
+            c1,
+            clamped,
+            c2_small: c2.abs().le(self.c2_scale * C2_RELATIVE_FLOOR),
         }
     }
-}
-
-/// Name the first non-finite output (the cold path of [`Muscle::evaluate`]).
-#[cold]
-pub(crate) fn non_finite(input: &MtcInput, outputs: [(&'static str, f64); 3]) -> HillError {
-    let name = outputs.iter().find(|(_, v)| !v.is_finite()).map_or("F_MTC", |(n, _)| n);
-    let MtcInput { l_ce, l_mtc, dot_l_mtc, q } = *input;
-    HillError::NonFiniteOutput { name, l_ce, l_mtc, dot_l_mtc, q }
 }
 
 /// `|C_2|` below this fraction of its scale is round-off (≈ 1000 ulps).
 pub(crate) const C2_RELATIVE_FLOOR: f64 = 1e3 * f64::EPSILON;
-
-#[cfg(test)]
-mod tests {
-    extern crate std;
-    use std::string::ToString;
-
-    use super::*;
-
-    const INPUT: MtcInput = MtcInput { l_ce: 0.09, l_mtc: 0.27, dot_l_mtc: 0.0, q: 0.5 };
-
-    fn quad(c2: f64, c1: f64, c0: f64) -> Quadratic {
-        Quadratic { c2, c1, c0, c2_scale: 1.0 }
-    }
-
-    #[test]
-    fn negative_discriminant_gives_zero_and_the_branch_flag() {
-        // x² + x + 1 has no real root.
-        let mut flags = Flags::NONE;
-        let r = quad(1.0, 1.0, 1.0).root(
-            1.0,
-            Flags::ECCENTRIC_DISCRIMINANT_CLAMPED,
-            &mut flags,
-            &INPUT,
-        );
-        assert_eq!(r, Ok(0.0));
-        assert_eq!(flags, Flags::ECCENTRIC_DISCRIMINANT_CLAMPED);
-    }
-
-    #[test]
-    fn roots_match_the_textbook_formula() {
-        // (x − 2)(x + 3) = x² + x − 6: "−" root −3, "+" root 2.
-        let mut flags = Flags::NONE;
-        let q = quad(1.0, 1.0, -6.0);
-        assert_eq!(q.root(-1.0, Flags::NONE, &mut flags, &INPUT), Ok(-3.0));
-        assert_eq!(q.root(1.0, Flags::NONE, &mut flags, &INPUT), Ok(2.0));
-        // −(x − 2)(x + 3): the signs of Eq. 19 pick the roots the other way round.
-        let q = quad(-1.0, -1.0, 6.0);
-        assert_eq!(q.root(-1.0, Flags::NONE, &mut flags, &INPUT), Ok(2.0));
-        assert_eq!(q.root(1.0, Flags::NONE, &mut flags, &INPUT), Ok(-3.0));
-        assert!(flags.is_empty());
-    }
-
-    #[test]
-    fn vanishing_c2_gives_the_linear_root_and_a_flag() {
-        // 0·x² − 2x + 4 = 0 → x = 2 (the finite root of Eq. 19's "−" branch, C_1 < 0).
-        let mut flags = Flags::NONE;
-        let r = quad(0.0, -2.0, 4.0).root(-1.0, Flags::NONE, &mut flags, &INPUT);
-        assert_eq!(r, Ok(2.0));
-        assert_eq!(flags, Flags::C2_NEAR_ZERO);
-    }
-
-    #[test]
-    fn unbounded_root_is_an_error() {
-        // C_2 = 0 with the root that escapes to infinity.
-        let mut flags = Flags::NONE;
-        let r = quad(0.0, -2.0, 4.0).root(1.0, Flags::NONE, &mut flags, &INPUT);
-        let err = HillError::SingularContraction { l_ce: 0.09, l_mtc: 0.27, c2: 0.0, c1: -2.0 };
-        assert_eq!(r, Err(err));
-        // Only C_2 vanished: the message must not claim that C_1 did too.
-        assert_eq!(err.vanished(), Some("C_2"));
-        let text = err.to_string();
-        assert!(text.contains("C_2 = 0 of Eq. 16 vanishes (C_1 = -2)"), "{text}");
-        assert!(!text.contains("both vanish"), "{text}");
-    }
-
-    #[test]
-    fn vanishing_c2_and_c1_leave_the_velocity_undetermined() {
-        // 0·x² + 0·x + 0: every x is a root; Eq. 19 gives 0/0.
-        let mut flags = Flags::NONE;
-        let r = quad(0.0, 0.0, 0.0).root(-1.0, Flags::NONE, &mut flags, &INPUT);
-        let err = r.unwrap_err();
-        assert_eq!(err.vanished(), Some("C_2 and C_1"));
-        assert!(err.to_string().contains("both vanish, so dot_l_CE is not determined"), "{err}");
-    }
-}

@@ -2,8 +2,26 @@
 //! of the contractile element, a bell curve `exp(−|(l_CE/l_CE,opt − 1)/ΔW|^ν)` with
 //! separate width and exponent on the ascending and descending limb.
 
-use crate::numeric::{lanes, math};
+use crate::constants::Consts;
+use crate::numeric::real::{Real, select_lazy};
 use crate::params::Muscle;
+
+/// `F_isom(l_CE)` (1) of Eq. 2 for any number type (see [`f_isom`]).
+#[cfg_attr(not(debug_assertions), inline(always))]
+pub(crate) fn isometric<R: Real>(c: &Consts<R::Coef>, l_ce: R) -> R {
+    // l_CE/l_CE,opt − 1 as (l_CE − l_CE,opt)/l_CE,opt: its sign is exact, so each limb's
+    // |stretch| is the stretch (descending) or its negative (ascending) without an abs, and
+    // the derivative at l_CE = l_CE,opt is that of the limb the value uses.
+    let stretch = (l_ce - c.l_ce_opt) * c.inv_l_ce_opt;
+    let descending = l_ce.ge(R::lift(c.l_ce_opt));
+    let power = select_lazy!(
+        R,
+        descending,
+        (stretch * c.inv_w_des).pow(&c.nu_ce_des),
+        (-stretch * c.inv_w_asc).pow(&c.nu_ce_asc)
+    );
+    (-power).exp()
+}
 
 /// Return the normalised isometric force `F_isom(l_CE)` (1), Eq. 2.
 ///
@@ -11,7 +29,7 @@ use crate::params::Muscle;
 /// F_isom = exp(−|(l_CE/l_CE,opt − 1)/ΔW_limb|^ν_CE,limb)
 /// ```
 /// with the descending-limb constants where `l_CE ≥ l_CE,opt` and the ascending
-/// ones otherwise (model.md step 1). `l_CE` in m.
+/// ones otherwise (docs/reference/model.md, step 1). `l_CE` in m.
 ///
 /// # Examples
 /// ```
@@ -22,36 +40,5 @@ use crate::params::Muscle;
 /// ```
 #[inline]
 pub fn f_isom(m: &Muscle, l_ce: f64) -> f64 {
-    let p = m.params();
-    let stretch = l_ce * m.inv_l_ce_opt() - 1.0;
-    let (inv_des, inv_asc) = m.inv_widths();
-    let power = if l_ce >= p.l_ce_opt {
-        m.pow_ce_des(math::abs(stretch * inv_des))
-    } else {
-        m.pow_ce_asc(math::abs(stretch * inv_asc))
-    };
-    // The crate's exp (≤ 1 ulp), shared with the SIMD kernel so both agree bit for bit.
-    lanes::exp_one(-power)
-}
-
-/// Return the slope `dF_isom/dl_CE` (1/m) of Eq. 2, given `f_isom = F_isom(l_CE)`.
-///
-/// ```text
-/// dF_isom/dl_CE = −F_isom · ν z^(ν−1) · dz/dl_CE,   z = |l_CE/l_CE,opt − 1|/ΔW_limb
-/// dz/dl_CE = +1/(ΔW_des l_CE,opt) on the descending limb (l_CE ≥ l_CE,opt),
-///            −1/(ΔW_asc l_CE,opt) on the ascending limb
-/// ```
-/// At `l_CE = l_CE,opt` the value uses the descending limb, and so does the slope (one-sided;
-/// both sides are 0 for `ν > 1`).
-#[inline]
-pub fn slope(m: &Muscle, l_ce: f64, f_isom: f64) -> f64 {
-    let p = m.params();
-    let stretch = l_ce * m.inv_l_ce_opt() - 1.0;
-    let (inv_des, inv_asc) = m.inv_widths();
-    let dz = if l_ce >= p.l_ce_opt {
-        m.d_pow_ce_des(math::abs(stretch * inv_des)) * inv_des
-    } else {
-        -m.d_pow_ce_asc(math::abs(stretch * inv_asc)) * inv_asc
-    };
-    -f_isom * dz * m.inv_l_ce_opt()
+    isometric(m.consts(), l_ce)
 }

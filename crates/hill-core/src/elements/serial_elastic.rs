@@ -1,7 +1,22 @@
 //! Serial elastic element, SEE: tendon and aponeurosis (paper section 2.4, Eq. 14): slack
 //! below `l_SEE,0`, a non-linear toe zone up to `l_SEE,nll`, then linear.
 
+use crate::constants::Consts;
+use crate::numeric::real::{Real, select_lazy};
 use crate::params::Muscle;
+
+/// `F_SEE(l_SEE)` (N) of Eq. 14 for any number type (see [`force`]).
+#[cfg_attr(not(debug_assertions), inline(always))]
+pub(crate) fn see<R: Real>(c: &Consts<R::Coef>, l_see: R) -> R {
+    let zero = l_see.constant(0.0);
+    let taut = select_lazy!(
+        R,
+        l_see.lt(R::lift(c.l_see_nll)),
+        (l_see - c.l_see0).max(zero).pow(&c.nu_see) * c.k_see_nl,
+        (l_see - c.l_see_nll).mul_c_add(c.k_see_l, R::lift(c.delta_f_see0))
+    );
+    select_lazy!(R, l_see.le(R::lift(c.l_see0)), zero, taut)
+}
 
 /// Return the SEE force `F_SEE(l_SEE)` (N), Eq. 14.
 ///
@@ -14,33 +29,5 @@ use crate::params::Muscle;
 /// of the derived constants.
 #[inline]
 pub fn force(m: &Muscle, l_see: f64) -> f64 {
-    let l_see0 = m.params().l_see0;
-    if l_see <= l_see0 {
-        0.0
-    } else if l_see < m.l_see_nll() {
-        m.k_see_nl() * m.pow_see(l_see - l_see0)
-    } else {
-        m.params().delta_f_see0 + m.k_see_l() * (l_see - m.l_see_nll())
-    }
-}
-
-/// Return the SEE stiffness `dF_SEE/dl_SEE` (N/m) of Eq. 14.
-///
-/// ```text
-/// dF_SEE/dl_SEE = 0                                  for l_SEE ≤ l_SEE,0
-///               = K_SEE,nl ν_SEE (l_SEE − l_SEE,0)^(ν_SEE−1) for l_SEE,0 < l_SEE < l_SEE,nll
-///               = K_SEE,l                           for l_SEE ≥ l_SEE,nll
-/// ```
-/// One-sided at `l_SEE,0` (left: 0) and `l_SEE,nll` (right: `K_SEE,l`), as the value's pieces;
-/// the slope is continuous at `l_SEE,nll` by construction of the constants.
-#[inline]
-pub fn stiffness(m: &Muscle, l_see: f64) -> f64 {
-    let l_see0 = m.params().l_see0;
-    if l_see <= l_see0 {
-        0.0
-    } else if l_see < m.l_see_nll() {
-        m.k_see_nl() * m.d_pow_see(l_see - l_see0)
-    } else {
-        m.k_see_l()
-    }
+    see(m.consts(), l_see)
 }
