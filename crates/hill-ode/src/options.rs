@@ -6,6 +6,15 @@ use nalgebra::SVector;
 
 use crate::error::{Allowed, InvalidTolerance, SolveError};
 
+/// The smallest relative tolerance the integrator accepts: `100 ε ≈ 2.2e-14`, SciPy's
+/// floor for `solve_ivp` (which raises a smaller `rtol` to it; here it is refused).
+///
+/// Below it the error scale `atol + rtol·|y|` of a component with `atol = 0` lies under the
+/// round-off of `y` itself, so no step can meet it: the step size collapses until the
+/// solution leaves the model's domain. A positive `atol` does not rescue a smaller `rtol`
+/// either, since `atol` has the units of `y` and may be as small as it is.
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
+
 /// A scalar relative and absolute tolerance pair, applied to every state component.
 ///
 /// ```
@@ -15,6 +24,8 @@ use crate::error::{Allowed, InvalidTolerance, SolveError};
 /// let options: Options<3> = tol.into();
 /// assert_eq!(options.rtol.get(2), 1e-8);
 /// assert!(Tolerances { rtol: 0.0, atol: 0.0 }.validate().is_err());
+/// let tiny = Tolerances { rtol: 1e-300, atol: 0.0 }.validate().unwrap_err();
+/// assert_eq!(tiny.to_string(), "invalid parameter rtol = 1e-300: must be finite and >= 2.220446049250313e-14");
 /// # Ok::<(), hill_ode::InvalidTolerance>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,7 +43,8 @@ impl Default for Tolerances {
 }
 
 impl Tolerances {
-    /// Check the tolerances as the integrator will (finite, ≥ 0, not both zero).
+    /// Check the tolerances as the integrator will: `rtol` finite and at least
+    /// [`MIN_RTOL`], `atol` finite and ≥ 0.
     ///
     /// # Errors
     /// [`InvalidTolerance`] naming `rtol`, `atol` or `rtol + atol`.
@@ -104,7 +116,7 @@ impl<const N: usize> From<SVector<f64, N>> for Tolerance<N> {
 /// step is accepted, `Options::new(1e10, 1e10).with_max_step(h).with_first_step(h)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options<const N: usize> {
-    /// Relative tolerance (dimensionless, ≥ 0).
+    /// Relative tolerance (dimensionless, ≥ [`MIN_RTOL`]).
     pub rtol: Tolerance<N>,
     /// Absolute tolerance (units of `y`, ≥ 0; `atolᵢ + rtolᵢ > 0`).
     pub atol: Tolerance<N>,
@@ -171,6 +183,7 @@ impl<const N: usize> Options<N> {
             check("rtol", rtol, Allowed::AtLeast(0.0))?;
             check("atol", atol, Allowed::AtLeast(0.0))?;
             check("rtol + atol", rtol + atol, Allowed::Above(0.0))?;
+            check("rtol", rtol, Allowed::AtLeast(MIN_RTOL))?;
         }
         if let Some(h) = self.max_step {
             check("max_step", h, Allowed::Above(0.0))?;
@@ -191,5 +204,50 @@ impl<const N: usize> Options<N> {
     #[inline]
     pub(crate) fn scale(&self, i: usize, y_abs: f64) -> f64 {
         self.atol.get(i) + self.rtol.get(i) * y_abs
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{MIN_RTOL, Options, Tolerances};
+    use crate::error::SolveError;
+    use core::convert::Infallible;
+    use std::format;
+    use std::string::{String, ToString};
+
+    fn message(rtol: f64, atol: f64) -> Option<String> {
+        Options::<2>::new(rtol, atol).validate::<Infallible>().err().map(|e| e.to_string())
+    }
+
+    #[test]
+    fn relative_tolerances_below_round_off_are_refused_whatever_atol() {
+        let floor = "must be finite and >= 2.220446049250313e-14";
+        assert_eq!(
+            message(1e-300, 0.0),
+            Some(format!("invalid integrator option rtol = 1e-300: {floor}"))
+        );
+        assert_eq!(
+            message(1e-15, 1e-9),
+            Some(format!("invalid integrator option rtol = 1e-15: {floor}"))
+        );
+        assert_eq!(
+            message(0.0, 1e-9),
+            Some(format!("invalid integrator option rtol = 0: {floor}"))
+        );
+        // Both zero keeps its own message; the floor itself and anything above it pass.
+        assert!(message(0.0, 0.0).unwrap().contains("rtol + atol = 0"));
+        assert_eq!(message(MIN_RTOL, 0.0), None);
+        assert_eq!(message(1e-13, 0.0), None);
+        assert_eq!(message(1e10, 1e10), None);
+    }
+
+    #[test]
+    fn tolerances_validate_with_the_same_rule() {
+        let err = Tolerances { rtol: 1e-20, atol: 1e-12 }.validate().unwrap_err();
+        assert_eq!((err.name, err.value), ("rtol", 1e-20));
+        assert!(Tolerances { rtol: MIN_RTOL, atol: 0.0 }.validate().is_ok());
+        let solve: Result<(), SolveError<Infallible>> =
+            Options::<1>::new(f64::EPSILON, 0.0).validate();
+        assert!(matches!(solve, Err(SolveError::InvalidOption { name: "rtol", .. })));
     }
 }
