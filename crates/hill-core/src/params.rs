@@ -56,19 +56,21 @@ pub struct MuscleParams {
 
 impl MuscleParams {
     /// Code names (model.md) of every field, in declaration order; `q_0` is the activity floor.
+    ///
+    /// The exponents carry the paper's symbol ν: `nu_CElimb_des`, `nu_CElimb_asc`, `nu_PEE`.
     pub const NAMES: [&'static str; 20] = [
         "F_max",
         "l_CEopt",
         "DeltaW_limb_des",
         "DeltaW_limb_asc",
-        "v_CElimb_des",
-        "v_CElimb_asc",
+        "nu_CElimb_des",
+        "nu_CElimb_asc",
         "A_rel0",
         "B_rel0",
         "S_eccentric",
         "F_eccentric",
         "L_PEE0",
-        "v_PEE",
+        "nu_PEE",
         "F_PEE",
         "l_SEE0",
         "DeltaU_SEEnll",
@@ -78,6 +80,11 @@ impl MuscleParams {
         "R_SE",
         "q_0",
     ];
+
+    /// Deprecated spellings of code names, as `(old, new)`: the exponents were once named
+    /// with a `v` for ν. [`Self::get_mut`] and [`Self::get`] still accept the old names.
+    pub const DEPRECATED_NAMES: [(&'static str, &'static str); 3] =
+        [("v_CElimb_des", "nu_CElimb_des"), ("v_CElimb_asc", "nu_CElimb_asc"), ("v_PEE", "nu_PEE")];
 
     /// Return the elbow flexor set of the 2014 publication.
     pub const fn flexor_2014() -> Self {
@@ -114,21 +121,22 @@ impl MuscleParams {
         }
     }
 
-    /// Return a mutable reference to the field with code name `name`, if there is one.
+    /// Return a mutable reference to the field with code name `name`, if there is one
+    /// (a deprecated name of [`Self::DEPRECATED_NAMES`] names the same field).
     pub fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
         Some(match name {
             "F_max" => &mut self.f_max,
             "l_CEopt" => &mut self.l_ce_opt,
             "DeltaW_limb_des" => &mut self.delta_w_des,
             "DeltaW_limb_asc" => &mut self.delta_w_asc,
-            "v_CElimb_des" => &mut self.nu_ce_des,
-            "v_CElimb_asc" => &mut self.nu_ce_asc,
+            "nu_CElimb_des" | "v_CElimb_des" => &mut self.nu_ce_des,
+            "nu_CElimb_asc" | "v_CElimb_asc" => &mut self.nu_ce_asc,
             "A_rel0" => &mut self.a_rel0,
             "B_rel0" => &mut self.b_rel0,
             "S_eccentric" => &mut self.s_e,
             "F_eccentric" => &mut self.f_e,
             "L_PEE0" => &mut self.l_pee0_rel,
-            "v_PEE" => &mut self.nu_pee,
+            "nu_PEE" | "v_PEE" => &mut self.nu_pee,
             "F_PEE" => &mut self.f_pee,
             "l_SEE0" => &mut self.l_see0,
             "DeltaU_SEEnll" => &mut self.delta_u_see_nll,
@@ -170,15 +178,15 @@ impl MuscleParams {
         check("l_CEopt", self.l_ce_opt, Above(0.0))?;
         check("DeltaW_limb_des", self.delta_w_des, Above(0.0))?;
         check("DeltaW_limb_asc", self.delta_w_asc, Above(0.0))?;
-        check("v_CElimb_des", self.nu_ce_des, Above(0.0))?;
-        check("v_CElimb_asc", self.nu_ce_asc, Above(0.0))?;
+        check("nu_CElimb_des", self.nu_ce_des, Above(0.0))?;
+        check("nu_CElimb_asc", self.nu_ce_asc, Above(0.0))?;
         check("A_rel0", self.a_rel0, Above(0.0))?;
         check("B_rel0", self.b_rel0, Above(0.0))?;
         check("S_eccentric", self.s_e, Above(0.0))?;
         check("F_eccentric", self.f_e, Above(1.0))?;
         check("L_PEE0", self.l_pee0_rel, Above(0.0))?;
         check("L_PEE0", self.l_pee0_rel, Allowed::Below(1.0 + self.delta_w_des))?;
-        check("v_PEE", self.nu_pee, Above(0.0))?;
+        check("nu_PEE", self.nu_pee, Above(0.0))?;
         check("F_PEE", self.f_pee, Allowed::AtLeast(0.0))?;
         check("l_SEE0", self.l_see0, Above(0.0))?;
         check("DeltaU_SEEnll", self.delta_u_see_nll, Above(0.0))?;

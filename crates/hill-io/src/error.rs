@@ -3,7 +3,10 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use hill_core::HillError;
+use hill_core::{ActivationModel, HillError};
+
+use crate::keys::alternatives;
+use crate::printable::printable;
 
 /// Why a parameter file was rejected. Lines are 1-based.
 #[derive(Debug)]
@@ -115,10 +118,11 @@ impl fmt::Display for ParamsFileError {
                 write!(f, "cannot read parameter file {}: {source}", path.display())
             }
             E::Syntax { line, column, message } => {
+                let message = printable(message);
                 write!(f, "TOML syntax error at line {line}, column {column}: {message}")
             }
             E::UnknownSection { section, line, suggestion } => {
-                write!(f, "line {line}: unknown section [{section}]")?;
+                write!(f, "line {line}: unknown section [{}]", printable(section))?;
                 suggest(f, *suggestion, "[", "]")?;
                 if suggestion.is_none() {
                     write!(f, "; the sections are [flexor], [extensor] and [arm]")?;
@@ -127,10 +131,11 @@ impl fmt::Display for ParamsFileError {
             }
             E::KeyOutsideSection { key, line } => write!(
                 f,
-                "line {line}: key `{key}` outside a section; put it under [flexor], [extensor] or [arm]"
+                "line {line}: key `{}` outside a section; put it under [flexor], [extensor] or [arm]",
+                printable(key)
             ),
             E::UnknownKey { section, key, line, suggestion } => {
-                write!(f, "line {line}: unknown key `{key}` in [{section}]")?;
+                write!(f, "line {line}: unknown key `{}` in [{section}]", printable(key))?;
                 suggest(f, *suggestion, "`", "`")?;
                 if suggestion.is_none() {
                     let keys: Vec<_> = crate::keys::keys_of(section).collect();
@@ -141,11 +146,13 @@ impl fmt::Display for ParamsFileError {
             E::WrongType { section, key, line, expected, found } => {
                 let at =
                     if section.is_empty() { String::new() } else { format!(" in [{section}]") };
-                write!(f, "line {line}: `{key}`{at} must be {expected}, found {found}")
+                write!(f, "line {line}: `{}`{at} must be {expected}, found {found}", printable(key))
             }
             E::UnknownActivation { name, line } => write!(
                 f,
-                "line {line}: unknown activation `{name}` in [arm]; expected \"none\", \"first-order\", \"hatze\" or \"umberger\""
+                "line {line}: unknown activation `{}` in [arm]; expected {}",
+                printable(name),
+                alternatives(ActivationModel::ALL.iter().map(|a| a.name()), "\"")
             ),
             E::Invalid { section, line, error } => {
                 if let Some(line) = line {

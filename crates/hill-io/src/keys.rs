@@ -4,19 +4,22 @@
 pub const SECTIONS: [&str; 3] = ["flexor", "extensor", "arm"];
 
 /// Keys of `[flexor]` and `[extensor]` (`MuscleParams::NAMES` order) with their descriptions.
+///
+/// The deprecated spellings `v_CElimb_des`, `v_CElimb_asc` and `v_PEE`
+/// (`MuscleParams::DEPRECATED_NAMES`) are still read, as the `nu_*` keys they name.
 pub const MUSCLE_KEYS: [(&str, &str); 20] = [
     ("F_max", "F_max (N): maximum isometric force"),
     ("l_CEopt", "l_CE,opt (m): optimal CE length"),
     ("DeltaW_limb_des", "ΔW_des (1): width of the descending limb"),
     ("DeltaW_limb_asc", "ΔW_asc (1): width of the ascending limb"),
-    ("v_CElimb_des", "ν_CE,des (1): exponent of the descending limb"),
-    ("v_CElimb_asc", "ν_CE,asc (1): exponent of the ascending limb"),
+    ("nu_CElimb_des", "ν_CE,des (1): exponent of the descending limb"),
+    ("nu_CElimb_asc", "ν_CE,asc (1): exponent of the ascending limb"),
     ("A_rel0", "A_rel,0 (1): Hill parameter A / F_max"),
     ("B_rel0", "B_rel,0 (1/s): Hill parameter B / l_CE,opt"),
     ("S_eccentric", "S_e (1): eccentric/concentric slope ratio at 0"),
     ("F_eccentric", "F_e (1): eccentric force asymptote / q F_isom F_max"),
     ("L_PEE0", "L_PEE,0 (1): PEE rest length / l_CE,opt"),
-    ("v_PEE", "ν_PEE (1): PEE exponent"),
+    ("nu_PEE", "ν_PEE (1): PEE exponent"),
     ("F_PEE", "F_PEE (1): PEE force at (1 + ΔW_des) l_CE,opt / F_max"),
     ("l_SEE0", "l_SEE,0 (m): SEE rest length"),
     ("DeltaU_SEEnll", "ΔU_SEE,nll (1): SEE strain at the non-linear/linear transition"),
@@ -71,6 +74,21 @@ pub const ENERGY_KEYS: [(&str, &str); 12] = [
     ("f_FT", "f_FT (1): fast-twitch weight of the shortening heat (override)"),
     ("mass", "m (kg): muscle mass (override)"),
 ];
+
+/// Return `names` as an English list of alternatives, each between `quote`s:
+/// `"a", "b" or "c"`.
+///
+/// ```
+/// assert_eq!(hill_io::alternatives(["none", "hatze"], "\""), "\"none\" or \"hatze\"");
+/// ```
+pub fn alternatives<'a>(names: impl IntoIterator<Item = &'a str>, quote: &str) -> String {
+    let quoted: Vec<String> = names.into_iter().map(|n| format!("{quote}{n}{quote}")).collect();
+    match quoted.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+    }
+}
 
 /// Return the valid keys of `section` (one of [`SECTIONS`], `muscle` or `energy`).
 pub(crate) fn keys_of(section: &str) -> impl Iterator<Item = &'static str> {

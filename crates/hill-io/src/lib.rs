@@ -35,6 +35,7 @@ mod error;
 mod grid;
 mod keys;
 mod parse;
+mod printable;
 mod render;
 pub mod signals;
 mod states;
@@ -46,8 +47,9 @@ pub use grid::{
     Grid, GridError, GridFileError, MAX_RUNS, MODEL_COLUMN, is_result_column, load_grid,
     parse_grid_csv, parse_grid_toml, unknown_parameter,
 };
-pub use keys::{ARM_KEYS, ENERGY_KEYS, MUSCLE_KEYS, SECTIONS, closest};
+pub use keys::{ARM_KEYS, ENERGY_KEYS, MUSCLE_KEYS, SECTIONS, alternatives, closest};
 pub use parse::{load_params, parse_params};
+pub use printable::{Printable, printable};
 pub use render::{render_muscle, render_params};
 pub use states::{MUSCLE, MUSCLE_NAMES, STATE_COLUMNS, State, StatesReader};
 pub use table::{CsvError, CsvTable, unknown_column};

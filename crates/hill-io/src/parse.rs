@@ -113,6 +113,12 @@ pub(crate) fn wrong_type(
     E::WrongType { section, key: key.to_owned(), line, expected, found: describe(v.get_ref()) }
 }
 
+/// Return the current code name of muscle key `name` (a deprecated `v_*` spelling becomes
+/// the `nu_*` name it stands for; see `MuscleParams::DEPRECATED_NAMES`).
+fn canonical_muscle_key(name: &str) -> &str {
+    MuscleParams::DEPRECATED_NAMES.iter().find(|(old, _)| *old == name).map_or(name, |(_, new)| new)
+}
+
 /// Parsing state: the text (for line numbers) and which keys the file set, where.
 pub(crate) struct Reader<'t> {
     pub(crate) text: &'t str,
@@ -161,7 +167,7 @@ impl Reader<'_> {
             let x = self.number(section, name, value);
             let slot = p.get_mut(name).ok_or_else(|| self.unknown(section, name, line))?;
             *slot = x?;
-            self.set.push((section, name.to_owned(), line));
+            self.set.push((section, canonical_muscle_key(name).to_owned(), line));
         }
         Ok(())
     }

@@ -10,6 +10,8 @@ use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
+use crate::printable::printable;
+
 /// Why a signal table was rejected. Lines are 1-based.
 #[derive(Debug)]
 #[non_exhaustive]
@@ -41,6 +43,19 @@ pub enum SignalsError {
         /// The cell's text.
         text: String,
     },
+    /// A column that must increase strictly (the sample times) does not.
+    NotIncreasing {
+        /// The line of the offending sample.
+        line: usize,
+        /// The column name.
+        column: String,
+        /// The offending value.
+        value: f64,
+        /// The line of the sample before it.
+        previous_line: usize,
+        /// The value of the sample before it.
+        previous: f64,
+    },
     /// A requested column the header does not have.
     MissingColumn {
         /// The requested name.
@@ -60,14 +75,30 @@ impl fmt::Display for SignalsError {
             SignalsError::Ragged { line, found, expected } => {
                 write!(f, "line {line}: {found} cells, but the header has {expected} columns")
             }
-            SignalsError::NotANumber { line, column, text } => {
-                write!(f, "line {line}: column `{column}` = `{text}` is not a finite number")
-            }
-            SignalsError::MissingColumn { name, available } => write!(
+            SignalsError::NotANumber { line, column, text } => write!(
                 f,
-                "no column `{name}` in the signal file; columns: {}",
-                available.join(", ")
+                "line {line}: column `{}` = `{}` is not a finite number",
+                printable(column),
+                printable(text)
             ),
+            SignalsError::NotIncreasing { line, column, value, previous_line, previous } => {
+                write!(
+                    f,
+                    "line {line}: `{}` = {value} must be greater than {previous} (line \
+                     {previous_line}): the samples must be in strictly increasing order",
+                    printable(column)
+                )
+            }
+            SignalsError::MissingColumn { name, available } => {
+                let available: Vec<String> =
+                    available.iter().map(|n| printable(n).to_string()).collect();
+                write!(
+                    f,
+                    "no column `{}` in the signal file; columns: {}",
+                    printable(name),
+                    available.join(", ")
+                )
+            }
         }
     }
 }
@@ -88,6 +119,8 @@ pub struct Signals {
     pub names: Vec<String>,
     /// One vector per column, same order as `names`.
     pub columns: Vec<Vec<f64>>,
+    /// The 1-based file line of each row (for messages about a sample).
+    pub lines: Vec<usize>,
 }
 
 impl Signals {
@@ -136,7 +169,9 @@ impl Signals {
         let (_, header) = lines.next().ok_or(SignalsError::Empty)?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+        let mut rows = Vec::new();
         for (line, row) in lines {
+            rows.push(line);
             let mut found = 0;
             for (j, cell) in row.split(',').enumerate() {
                 found += 1;
@@ -157,7 +192,27 @@ impl Signals {
                 return Err(SignalsError::Ragged { line, found, expected: names.len() });
             }
         }
-        Ok(Signals { names, columns })
+        Ok(Signals { names, columns, lines: rows })
+    }
+
+    /// Return the column `name` after checking that it increases strictly (sample times).
+    ///
+    /// # Errors
+    /// [`SignalsError::MissingColumn`] as [`Self::column`]; [`SignalsError::NotIncreasing`]
+    /// with the lines of the first sample that is not greater than the one before it.
+    pub fn increasing_column(&self, name: &str) -> Result<&[f64], SignalsError> {
+        let values = self.column(name)?;
+        // Every cell is finite (checked when parsing), so `<=` is "not greater".
+        match values.windows(2).position(|w| w[1] <= w[0]) {
+            None => Ok(values),
+            Some(i) => Err(SignalsError::NotIncreasing {
+                line: self.lines[i + 1],
+                column: name.to_string(),
+                value: values[i + 1],
+                previous_line: self.lines[i],
+                previous: values[i],
+            }),
+        }
     }
 
     /// Return the column `name`.
@@ -248,6 +303,30 @@ mod tests {
         assert_eq!(e.to_string(), "line 3: 1 cells, but the header has 2 columns");
         let e = Signals::from_bytes(b"t,x\n0,nan\n").unwrap_err();
         assert_eq!(e.to_string(), "line 2: column `x` = `nan` is not a finite number");
+    }
+
+    #[test]
+    fn non_increasing_times_name_both_lines() {
+        let s = Signals::from_bytes(b"t,x\n0,1\n# note\n0.5,1\n\n0.5,2\n1,3\n").unwrap();
+        assert_eq!(s.lines, [2, 4, 6, 7]);
+        let e = s.increasing_column("t").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "line 6: `t` = 0.5 must be greater than 0.5 (line 4): the samples must be in \
+             strictly increasing order"
+        );
+        assert!(s.increasing_column("x").is_err());
+        let ok = Signals::from_bytes(b"t\n0\n1e-9\n2\n").unwrap();
+        assert_eq!(ok.increasing_column("t").unwrap(), [0.0, 1e-9, 2.0]);
+    }
+
+    #[test]
+    fn binary_bytes_are_escaped_in_messages() {
+        let e = Signals::from_bytes(b"t,x\n0,\x001\n").unwrap_err();
+        assert_eq!(e.to_string(), "line 2: column `x` = `\\01` is not a finite number");
+        let s = Signals::from_bytes(b"t\x1b,x\n0,1\n").unwrap();
+        let e = s.column("t").unwrap_err().to_string();
+        assert_eq!(e, "no column `t` in the signal file; columns: t\\u{1b}, x");
     }
 
     #[test]

@@ -19,6 +19,8 @@ use std::io::{self, Read};
 
 use csv::{ReaderBuilder, StringRecord};
 
+use crate::printable::printable;
+
 /// Why a CSV table could not be read.
 #[derive(Debug)]
 #[non_exhaustive]
@@ -147,7 +149,7 @@ impl fmt::Display for CsvError {
                 write!(f, "empty input: expected a header line {expected}")
             }
             CsvError::UnknownColumn { column, suggestion, allowed, .. } => {
-                write!(f, "unknown column `{column}`")?;
+                write!(f, "unknown column `{}`", printable(column))?;
                 if let Some(s) = suggestion {
                     write!(f, "; did you mean `{s}`?")?;
                 }
@@ -157,7 +159,7 @@ impl fmt::Display for CsvError {
                 write!(f, "empty column name at position {position} of the header")
             }
             CsvError::DuplicateColumn { column, .. } => {
-                write!(f, "column `{column}` appears twice")
+                write!(f, "column `{}` appears twice", printable(column))
             }
             CsvError::MissingColumn { column, required, .. } => {
                 write!(f, "missing column `{column}`: the header needs {required}")
@@ -167,10 +169,10 @@ impl fmt::Display for CsvError {
                 "expected {expected} fields as in the header (line {header_line}), found {found}"
             ),
             CsvError::NotANumber { column, value, .. } => {
-                write!(f, "`{column}` = `{value}` is not a number")
+                write!(f, "`{}` = `{}` is not a number", printable(column), printable(value))
             }
             CsvError::BadValue { column, value, allowed, .. } => {
-                write!(f, "`{column}` = `{value}` must be {allowed}")
+                write!(f, "`{}` = `{}` must be {allowed}", printable(column), printable(value))
             }
         }
     }

@@ -126,3 +126,16 @@ fn a_quoted_field_left_open_at_the_end_keeps_its_line() {
     let t = CsvTable::new("# c\n\"a\nb".as_bytes(), "x").unwrap();
     assert_eq!(t.header_line(), 2);
 }
+
+#[test]
+fn binary_bytes_are_escaped_in_messages() {
+    // The bytes of a binary file read as UTF-8: NUL and escape characters in a name or field.
+    let e = states("l_\0CE,l_MTC,dot_l_MTC,q\n").unwrap_err().to_string();
+    assert!(e.starts_with("line 1: unknown column `l_\\0CE`; did you mean `l_CE`?"), "{e}");
+    let e = states("l_CE,l_MTC,dot_l_MTC,q\n0.09,0.27,0\0\x01,0.5\n").unwrap_err().to_string();
+    assert_eq!(e, "line 2: `dot_l_MTC` = `0\\0\\u{1}` is not a number");
+    let e = states("l_CE,l_MTC,dot_l_MTC,q,muscle\n0.09,0.27,0,0.5,\x1b[2J\n").unwrap_err();
+    let e = e.to_string();
+    assert!(e.starts_with("line 2: `muscle` = `\\u{1b}[2J` must be"), "{e}");
+    assert!(!e.chars().any(char::is_control), "{e:?}");
+}

@@ -196,3 +196,33 @@ fn load_reads_a_file_and_names_it_in_errors() {
     assert!(err.to_string().contains(&missing.display().to_string()), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn exponents_are_written_as_nu_and_the_old_v_keys_still_read() {
+    let text = render_params(&base());
+    for key in ["nu_CElimb_des", "nu_CElimb_asc", "nu_PEE"] {
+        assert!(text.lines().any(|l| l.starts_with(&format!("{key} = "))), "{key}");
+    }
+    assert!(!text.contains("v_CElimb") && !text.lines().any(|l| l.starts_with("v_PEE")));
+    // model.md's exponents are 1.5, 3.0 and 2.5; the deprecated spellings set the same fields.
+    let old = parse("[flexor]\nv_CElimb_des = 1.6\nv_CElimb_asc = 3.1\nv_PEE = 2.6\n").unwrap();
+    let new = parse("[flexor]\nnu_CElimb_des = 1.6\nnu_CElimb_asc = 3.1\nnu_PEE = 2.6\n").unwrap();
+    assert_eq!(old, new);
+    assert_eq!((new.flexor.nu_ce_des, new.flexor.nu_ce_asc, new.flexor.nu_pee), (1.6, 3.1, 2.6));
+    // An invalid value under the old key is reported with its line and the current name.
+    let err = parse("[extensor]\nF_max = 1500\nv_PEE = -1\n").unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "line 3: [extensor] invalid parameter nu_PEE = -1: must be finite and > 0"
+    );
+}
+
+#[test]
+fn control_characters_of_a_file_are_escaped_in_messages() {
+    let err = parse("[flexor]\n\"F\\u0000max\" = 1\n").unwrap_err();
+    let msg = err.to_string();
+    assert!(msg.starts_with("line 2: unknown key `F\\0max` in [flexor]"), "{msg}");
+    assert!(!msg.contains('\0'), "{msg:?}");
+    let err = parse("[\"arm\\u001b[31m\"]\nI = 1\n").unwrap_err().to_string();
+    assert!(err.starts_with("line 1: unknown section [arm\\u{1b}[31m]"), "{err}");
+}

@@ -4,9 +4,16 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use hill_core::{ArmScenario, MuscleParams};
+use hill_core::{ArmScenario, ModelVariant, MuscleParams};
 
 use super::MAX_RUNS;
+use crate::keys::alternatives;
+use crate::printable::printable;
+
+/// The model names a `model` column may hold: "haeufle2014 or previous".
+fn variant_names() -> String {
+    alternatives(ModelVariant::ALL.iter().map(|v| v.name()), "")
+}
 
 /// Why the text of a grid was rejected; [`GridError::line`] says where (1-based).
 #[derive(Debug, Clone, PartialEq)]
@@ -132,7 +139,9 @@ impl fmt::Display for GridError {
     /// The message without the line (see [`GridError::line`]).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            GridError::InvalidToml { message, .. } => write!(f, "invalid TOML: {message}"),
+            GridError::InvalidToml { message, .. } => {
+                write!(f, "invalid TOML: {}", printable(message))
+            }
             GridError::NoParameters => {
                 write!(f, "empty sweep: no parameters (expected e.g. `q_flex = [0.5, 0.66]`)")
             }
@@ -142,31 +151,37 @@ impl fmt::Display for GridError {
             GridError::EmptyName { .. } => write!(f, "empty parameter name in the header"),
             GridError::UnknownParameter { name, .. } => write!(f, "{}", unknown_parameter(name)),
             GridError::Duplicate { name, first_line, .. } => {
-                write!(f, "parameter `{name}` appears twice")?;
+                write!(f, "parameter `{}` appears twice", printable(name))?;
                 match first_line {
                     Some(l) => write!(f, " (first on line {l})"),
                     None => Ok(()),
                 }
             }
-            GridError::EmptyAxis { name, .. } => write!(f, "empty sweep: `{name}` has no values"),
+            GridError::EmptyAxis { name, .. } => {
+                write!(f, "empty sweep: `{}` has no values", printable(name))
+            }
             GridError::WrongType { name, index: Some(i), found, .. } => {
-                write!(f, "`{name}`: value {i} must be a number, not {found}")
+                write!(f, "`{}`: value {i} must be a number, not {found}", printable(name))
             }
             GridError::WrongType { name, index: None, found, .. } => {
-                write!(f, "`{name}` must be a number or a list of numbers, not {found}")
+                write!(
+                    f,
+                    "`{}` must be a number or a list of numbers, not {found}",
+                    printable(name)
+                )
             }
             GridError::FieldCount { expected, header_line, found, .. } => write!(
                 f,
                 "expected {expected} fields as in the header (line {header_line}), found {found}"
             ),
             GridError::NotANumber { name, field, .. } => {
-                write!(f, "`{name}` = `{field}` is not a number")
+                write!(f, "`{}` = `{}` is not a number", printable(name), printable(field))
             }
             GridError::NoRows { .. } => {
                 write!(f, "empty sweep: no rows of values after the header")
             }
             GridError::UnknownModel { value, .. } => {
-                write!(f, "`model` = `{value}` must be haeufle2014 or previous")
+                write!(f, "`model` = `{}` must be {}", printable(value), variant_names())
             }
             GridError::MalformedCsv { line: Some(line), message } => {
                 let m = message.strip_prefix(&format!("line {line}: ")).unwrap_or(message);
@@ -241,7 +256,8 @@ impl std::error::Error for GridFileError {
 pub fn unknown_parameter(name: &str) -> String {
     if name.rsplit('.').next() == Some("activation") {
         return format!(
-            "`{name}` cannot be swept (it is not a number): set it in the --params file"
+            "`{}` cannot be swept (it is not a number): set it in the --params file",
+            printable(name)
         );
     }
     let names: Vec<String> = ArmScenario::names().map(|n| n.to_string()).collect();
@@ -253,12 +269,13 @@ pub fn unknown_parameter(name: &str) -> String {
     };
     let hint = crate::closest(name, candidates()).map(str::to_owned).or_else(muscle_key);
     match hint {
-        Some(n) => format!("unknown parameter `{name}`; did you mean `{n}`?"),
+        Some(n) => format!("unknown parameter `{}`; did you mean `{n}`?", printable(name)),
         None => {
             let arm: Vec<&str> = candidates().filter(|n| !n.contains('.')).collect();
             format!(
-                "unknown parameter `{name}`: expected an arm parameter ({}) or \
+                "unknown parameter `{}`: expected an arm parameter ({}) or \
                  flexor.KEY / extensor.KEY with a muscle key of `hill params`",
+                printable(name),
                 arm.join(", ")
             )
         }
