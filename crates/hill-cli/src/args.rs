@@ -244,7 +244,8 @@ pub struct ToleranceArgs {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct EvalArgs {
-    /// Input CSV file; stdin if absent or `-`.
+    /// Input CSV file; stdin if absent or `-` (at a terminal, a notice on stderr says how
+    /// to end the input).
     #[arg(long, short, value_name = "FILE")]
     pub input: Option<PathBuf>,
     /// Model variant.

@@ -8,9 +8,11 @@
 
 mod common;
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
 
-use common::{Out, fails, json, write};
+use common::{Out, fails, json, run, write};
 use serde_json::Value;
 
 /// Run `hill args` (see [`common::run`]); no output of this program holds a NaN or an inf.
@@ -383,6 +385,86 @@ fn arm_parameter_file_errors_exit_2() {
     let missing = dir.join("missing.toml");
     let e = fails(&["arm", "--params", missing.to_str().unwrap()], None, 2);
     assert!(e.contains("cannot read") && e.contains("missing.toml"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn tolerances_below_round_off_are_refused_before_integrating() {
+    // rtol = 1e-300 once ran into "muscle model failed at t = inf s"; every command that
+    // integrates now refuses it up front, naming the floor 100 ε.
+    let floor = "rtol = 1e-300: must be finite and >= 2.220446049250313e-14";
+    let e = fails(&["arm", "--rtol", "1e-300", "--atol", "0"], None, 2);
+    assert!(e.contains(floor), "{e}");
+    let e = fails(&["arm", "--rtol", "1e-16", "--atol", "1e-9"], None, 2);
+    assert!(e.contains("rtol = 1e-16: must be finite and >= 2.220446049250313e-14"), "{e}");
+    let dir = temp_dir("tiny_rtol");
+    let grid = write(&dir, "grid.toml", "q_flex = [0.5, 0.6]\n");
+    let e = fails(&["sweep", "--grid", &grid, "--rtol", "1e-300", "--atol", "0"], None, 2);
+    assert!(e.contains(floor), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+    // The floor itself works (atol = 0: pure relative control).
+    let o = ok_with(&["arm", "--rtol", "1e-13", "--atol", "0", "--format", "json"], None);
+    assert!(json(&o).is_array() || json(&o).is_object());
+}
+
+#[test]
+fn eval_says_on_a_terminal_that_it_reads_stdin() {
+    let piped = run(&["eval"], Some("l_CE,l_MTC,dot_l_MTC,q\n0.09,0.27,0,0.5\n"));
+    assert_eq!(piped.code, 0, "{}", piped.stderr);
+    assert!(piped.stderr.is_empty(), "no notice for piped input: {}", piped.stderr);
+    // At a terminal (util-linux `script` gives the program a pseudo-terminal and passes our
+    // input through it, ending it with EOF) the notice comes first on stderr.
+    let script = Command::new("script")
+        .args(["-qec", &format!("{} eval", env!("CARGO_BIN_EXE_hill")), "/dev/null"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn();
+    let Ok(mut child) = script else {
+        eprintln!("skipped: util-linux `script` is not installed");
+        return;
+    };
+    let input = "l_CE,l_MTC,dot_l_MTC,q\n0.09,0.27,0,0.5\n";
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let o = child.wait_with_output().unwrap();
+    let terminal = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{terminal}");
+    let notice = terminal.find(hill_cli::commands::eval::TERMINAL_NOTICE);
+    let row = terminal.find("F_MTC");
+    assert!(notice.is_some() && row.is_some() && notice < row, "{terminal}");
+}
+
+#[test]
+fn binary_input_is_escaped_in_error_messages() {
+    let dir = temp_dir("binary");
+    let path = dir.join("states.csv");
+    std::fs::write(&path, b"l_\0CE,l_MTC,dot_l_MTC,q\n0.09,0.27,0,0.5\n").unwrap();
+    let e = fails(&["eval", "--input", path.to_str().unwrap()], None, 2);
+    assert!(e.starts_with("error: line 1: unknown column `l_\\0CE`; did you mean `l_CE`?"), "{e}");
+    assert!(!e.trim_end().chars().any(char::is_control), "{e:?}");
+    std::fs::write(&path, b"t,l_mtc,u\n0,0.3,0.1\n\x1b[2J,0.3,0.1\n").unwrap();
+    let e = fails(&["drive", "--input", path.to_str().unwrap()], None, 2);
+    assert!(e.contains("line 3: column `t` = `\\u{1b}[2J` is not a finite number"), "{e}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn params_name_the_exponents_nu_and_read_the_old_names() {
+    let text = ok_with(&["params", "--preset", "flexor"], None);
+    // model.md: nu_CE,des = 1.5, nu_CE,asc = 3, nu_PEE = 2.5.
+    for line in ["nu_CElimb_des = 1.5", "nu_CElimb_asc = 3.0", "nu_PEE = 2.5"] {
+        assert!(text.lines().any(|l| l.starts_with(line)), "{line}: {text}");
+    }
+    assert!(!text.contains("v_CElimb") && !text.contains("\nv_PEE"), "{text}");
+    let dir = temp_dir("old_names");
+    let old = write(&dir, "old.toml", "[flexor]\nv_PEE = 2.0\n");
+    let new = write(&dir, "new.toml", "[flexor]\nnu_PEE = 2.0\n");
+    let a = ok_with(&["arm", "--params", &old, "--model", "previous", "--format", "csv"], None);
+    let b = ok_with(&["arm", "--params", &new, "--model", "previous", "--format", "csv"], None);
+    assert_eq!(a, b);
+    let grid = write(&dir, "grid.csv", "flexor.v_PEE\n2.0\n");
+    let rows = ok_with(&["sweep", "--grid", &grid, "--model", "previous"], None);
+    assert!(rows.lines().count() == 2, "{rows}");
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -114,6 +114,26 @@ fn drive_reads_a_params_file_and_rejects_bad_input() {
     assert!(err.contains("no static equilibrium"), "{err}");
 }
 
+#[test]
+fn drive_names_the_csv_line_of_a_time_that_does_not_increase() {
+    // Line 1 header, 2 a comment, then samples on lines 3, 4, 6 (5 is blank): the repeated
+    // time is the sample on line 6, after the one on line 4.
+    let text = "t,l_mtc,u\n# ramp\n0,0.3,0.1\n0.1,0.3,0.1\n\n0.1,0.3,0.1\n0.2,0.3,0.1\n";
+    let input = temp("repeated_t.csv", text);
+    let (code, out, err) = hill(&["drive", "--input", input.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert_eq!(
+        err.trim_end(),
+        "error: line 6: `t` = 0.1 must be greater than 0.1 (line 4): the samples must be in \
+         strictly increasing order"
+    );
+    let input = temp("decreasing_t.csv", "t,l_mtc,u\n0,0.3,0.1\n-1,0.3,0.1\n");
+    let (code, _, err) = hill(&["drive", "--input", input.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: line 3: `t` = -1 must be greater than 0 (line 2)"), "{err}");
+}
+
 /// The full 60 s experiment, once (a minute in a debug build): the table, the CSV columns
 /// of the issue and the figure.
 #[test]

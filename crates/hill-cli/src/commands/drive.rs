@@ -23,7 +23,7 @@ use crate::render::{Json, emit, num};
 /// Bad options, files or parameters (exit 2), a failed integration (exit 1), write errors.
 pub fn run(args: &DriveArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let signals = Signals::load(&args.input)?;
-    let t = signals.column(&args.time_column)?.to_vec();
+    let t = signals.increasing_column(&args.time_column)?.to_vec();
     let l_mtc: Vec<f64> = match &args.angle_column {
         Some(name) => {
             let (r, l_ref) =

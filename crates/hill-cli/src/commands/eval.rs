@@ -13,7 +13,7 @@
 //! over when read, an output file reads back through `hill eval` unchanged.
 
 use std::fs::File;
-use std::io::{BufReader, BufWriter, Read, Write};
+use std::io::{BufReader, BufWriter, IsTerminal, Read, Write};
 use std::path::Path;
 
 use hill_core::batch::{self, Column, Selected};
@@ -110,13 +110,26 @@ fn write_error(path: Option<&Path>, source: std::io::Error) -> CliError {
     CliError::Write { path: path.map(Path::to_path_buf), source }
 }
 
+/// What `hill eval` says on stderr before reading states typed at a terminal, so that a
+/// call without `--input` does not look like a hang.
+pub const TERMINAL_NOTICE: &str = "hill eval: reading states from the terminal: a header \
+line l_CE,l_MTC,dot_l_MTC,q[,muscle], then one state per line; end the input with Ctrl-D \
+(Ctrl-Z, Enter on Windows), or give a file with --input FILE";
+
 fn open_input(path: Option<&Path>) -> Result<Box<dyn Read>, CliError> {
     match path {
         Some(p) if p != Path::new("-") => match File::open(p) {
             Ok(f) => Ok(Box::new(BufReader::new(f))),
             Err(source) => Err(CliError::Read { path: Some(p.to_path_buf()), source }),
         },
-        _ => Ok(Box::new(std::io::stdin().lock())),
+        _ => {
+            let stdin = std::io::stdin();
+            if stdin.is_terminal() {
+                // The notice is a courtesy: a closed stderr must not stop the evaluation.
+                let _ = writeln!(std::io::stderr(), "{TERMINAL_NOTICE}");
+            }
+            Ok(Box::new(stdin.lock()))
+        }
     }
 }
 

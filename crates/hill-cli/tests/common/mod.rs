@@ -28,7 +28,12 @@ pub fn run(args: &[&str], stdin: Option<&str>) -> Out {
         .spawn()
         .expect("hill runs");
     if let Some(text) = stdin {
-        child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
+        // A program that rejects its options exits without reading stdin: a broken pipe
+        // here is that, not a failure of the test.
+        match child.stdin.take().unwrap().write_all(text.as_bytes()) {
+            Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => panic!("writing stdin: {e}"),
+            _ => {}
+        }
     }
     let o = child.wait_with_output().unwrap();
     let out = Out {
