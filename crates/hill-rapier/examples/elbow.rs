@@ -45,6 +45,16 @@ fn parse() -> Result<(ElbowConfig, f64, bool), String> {
     Ok((c, t_end, csv))
 }
 
+/// The summary line: final angle, peak angular velocity and when φ first reached 130°
+/// (`never` if it did not), as plain numbers.
+fn summary(phi_end_deg: f64, omega_max_deg_s: f64, t_130: Option<f64>) -> String {
+    let reach = t_130.map_or_else(|| "never".to_owned(), |t| format!("{t} s"));
+    format!(
+        "phi(t_end) = {phi_end_deg:.3} deg, omega_max = {omega_max_deg_s:.2} deg/s, \
+         t(phi >= 130 deg) = {reach}"
+    )
+}
+
 fn main() -> ExitCode {
     let (c, t_end, csv) = match parse() {
         Ok(p) => p,
@@ -104,10 +114,7 @@ fn main() -> ExitCode {
     } else {
         let s = elbow.sample();
         println!("model {}, a_e = {} m, dt = {} s, {n} steps", c.variant.name(), c.a_e, c.dt);
-        println!(
-            "phi(t_end) = {:.3} deg, omega_max = {omega_max:.2} deg/s, t(phi >= 130 deg) = {t_130:?} s",
-            s.phi_deg
-        );
+        println!("{}", summary(s.phi_deg, omega_max, t_130));
         println!(
             "per step: muscles {:.3} us, rapier {:.3} us",
             muscle_s / n as f64 * 1e6,
@@ -115,4 +122,22 @@ fn main() -> ExitCode {
         );
     }
     ExitCode::SUCCESS
+}
+
+/// `cargo test -p hill-rapier --example elbow`.
+#[cfg(test)]
+mod tests {
+    use super::summary;
+
+    #[test]
+    fn the_summary_prints_plain_numbers_or_never() {
+        let reached = summary(134.98, 695.1, Some(0.1684));
+        assert_eq!(
+            reached,
+            "phi(t_end) = 134.980 deg, omega_max = 695.10 deg/s, t(phi >= 130 deg) = 0.1684 s"
+        );
+        let missed = summary(90.0, 10.0, None);
+        assert!(missed.ends_with("t(phi >= 130 deg) = never"), "{missed}");
+        assert!(!reached.contains("Some") && !missed.contains("None"));
+    }
 }
