@@ -1,5 +1,5 @@
 // Branch-free C++ peer of the Haeufle et al. (2014) MTC model: the "hardware limit"
-// reference of the performance issue. Written from /work/shared/reference/model.md
+// reference of the performance issue. Written from model.md (the model description the crate follows)
 // (steps 1-10, flexor set, the authors' conventions) and the paper's Eq. 1-19.
 //
 // Every branch of the model is computed and selected with a ternary on doubles, so that

@@ -1,6 +1,6 @@
 """Validate the C++ peer (branch_free.cpp) against the project's Python package.
 
-    /work/main/.venv/bin/python benches/peer/check.py <binary> [K=20000]
+    .venv/bin/python benches/peer/check.py <binary> [K=20000]    (from the repository root)
 
 Runs `<binary> --dump K`, evaluates the same states with
 `hill.evaluate(hill.Params.flexor_2014(), ..., outputs=("dot_l_ce", "f_mtc"))`
@@ -8,7 +8,7 @@ Runs `<binary> --dump K`, evaluates the same states with
 max(|hill|, FLOOR * scale), scale = 1 m/s for dot_l_ce and F_max = 1420 N for f_mtc.
 
 FLOOR = 1e-3 gives absolute floors of 1e-12 m/s and 1.42e-9 N, the "absolute floor"
-the golden reference (/work/shared/reference/golden/README.md) calls a fair test
+the golden reference (crates/hill-core/tests/data/golden/README.md) calls a fair test
 bound; the run fails (exit 1) if any error exceeds TOL = 1e-9. The worst error with
 the stricter floor 1e-9 * scale is printed too, for information.
 
