@@ -2,55 +2,63 @@
 
 import os
 from collections.abc import Mapping, Sequence
-from typing import Any, SupportsFloat, final
+from typing import Any, SupportsFloat, SupportsIndex, TypeAlias, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from typing_extensions import deprecated
+
+from hill._errors import HillError as HillError
+from hill._errors import IntegrationError as IntegrationError
+from hill._errors import InvalidStateError as InvalidStateError
+from hill._types import Activation, Muscle, ScenarioLike, Variant
 
 __all__ = [
-    "sweep_arm_flat",
-    "read_grid",
-    "HillError",
-    "IntegrationError",
-    "Params",
-    "ArmScenario",
-    "ArmModel",
-    "MtcResult",
-    "evaluate",
-    "CoupledSet",
-    "equilibrium_l_ce_flat",
-    "_bench_batch",
-    "flag_names",
-    "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
-    "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
-    "FLAG_C2_NEAR_ZERO",
-    "FLAG_ECCENTRIC_ROOT_NEGATIVE",
-    "FLAG_NEGATIVE_FORCE",
-    "FLAG_SEE_SLACK",
-    "FLAG_INVALID_INPUT",
-    "FLAGS",
+    "ACTIVATIONS",
     "BRANCH_CONCENTRIC",
     "BRANCH_ECCENTRIC",
-    "MODELS",
-    "PAPER",
-    "SUMMARY_KEYS",
-    "MUSCLE_SERIES",
-    "ACTIVATIONS",
     "ENERGY_MODELS",
-    "simulate_driven_flat",
-    "simulate_plantarflexion_flat",
-    "__version__",
-    "evaluate_jacobian_flat",
-    "residual_flat",
-    "kink_names",
+    "FLAGS",
+    "FLAG_C2_NEAR_ZERO",
+    "FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED",
+    "FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED",
+    "FLAG_ECCENTRIC_ROOT_NEGATIVE",
+    "FLAG_INVALID_INPUT",
+    "FLAG_NEGATIVE_FORCE",
+    "FLAG_SEE_SLACK",
+    "JACOBIAN_WRT",
     "KINK_BRANCH_SWITCH",
     "KINK_LIMB_SWITCH",
     "KINK_PEE_SLACK",
-    "KINK_SEE_SLACK",
     "KINK_SEE_LINEAR",
+    "KINK_SEE_SLACK",
     "KINK_TOLERANCE",
-    "JACOBIAN_WRT",
+    "MODELS",
+    "MUSCLE_SERIES",
+    "PAPER",
     "RESIDUAL_WRT",
+    "SUMMARY_KEYS",
+    "VARIANTS",
+    "ArmModel",
+    "ArmScenario",
+    "CoupledSet",
+    "HillError",
+    "IntegrationError",
+    "InvalidStateError",
+    "MtcResult",
+    "Params",
+    "__version__",
+    "_bench_batch",
+    "equilibrium_l_ce_flat",
+    "evaluate",
+    "evaluate_jacobian_flat",
+    "flag_names",
+    "kink_names",
+    "read_grid",
+    "residual_flat",
+    "simulate_driven_flat",
+    "simulate_plantarflexion_flat",
+    "sweep_arm_flat",
 ]
 
 __version__: str
@@ -66,7 +74,10 @@ FLAGS: dict[str, int]
 """Every flag bit by upper-case name: hill-core's corner cases, then INVALID_INPUT."""
 BRANCH_CONCENTRIC: int
 BRANCH_ECCENTRIC: int
+VARIANTS: tuple[str, ...]
+"""The model variants, from hill-core: ("haeufle2014", "previous")."""
 MODELS: tuple[str, ...]
+"""The old name of VARIANTS (hill.MODELS warns)."""
 MUSCLE_SERIES: tuple[str, ...]
 """Per-muscle series of simulate_arm (prefixed flexor_ / extensor_), in order."""
 SUMMARY_KEYS: tuple[str, ...]
@@ -74,15 +85,12 @@ SUMMARY_KEYS: tuple[str, ...]
 PAPER: dict[str, tuple[float, float]]
 """The paper's section-3 figures per model: (t_reach in s, omega_max in deg/s)."""
 ACTIVATIONS: tuple[str, ...]
+"""The activation dynamics, from hill-core: ("none", "first-order", "hatze", "umberger")."""
 ENERGY_MODELS: tuple[str, ...]
 """The metabolic energy models: ("haeufle2020", "umberger2003")."""
 
-class HillError(ValueError): ...
-class IntegrationError(HillError): ...
-
-_Number = SupportsFloat
-_MuscleValue = Params | Mapping[str, SupportsFloat]
-_ScenarioSource = ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None
+_Number: TypeAlias = SupportsFloat
+_MuscleValue: TypeAlias = Params | Mapping[str, SupportsFloat]
 
 @final
 class Params:
@@ -93,10 +101,10 @@ class Params:
     @staticmethod
     def extensor_2014() -> Params: ...
     @staticmethod
-    def from_toml(text: str | os.PathLike[str], muscle: str = "flexor") -> Params: ...
+    def from_toml(text: str | os.PathLike[str], muscle: Muscle = "flexor") -> Params: ...
     @staticmethod
-    def load(path: str | os.PathLike[str], muscle: str = "flexor") -> Params: ...
-    def to_toml(self, muscle: str = "flexor") -> str: ...
+    def load(path: str | os.PathLike[str], muscle: Muscle = "flexor") -> Params: ...
+    def to_toml(self, muscle: Muscle = "flexor") -> str: ...
     def replace(self, **changes: _Number) -> Params: ...
     def to_dict(self) -> dict[str, float]: ...
     @property
@@ -113,8 +121,14 @@ class Params:
     @property
     def DeltaW_limb_asc(self) -> float: ...
     @property
+    def nu_CElimb_des(self) -> float: ...
+    @property
+    def nu_CElimb_asc(self) -> float: ...
+    @property
+    @deprecated("use nu_CElimb_des")
     def v_CElimb_des(self) -> float: ...
     @property
+    @deprecated("use nu_CElimb_asc")
     def v_CElimb_asc(self) -> float: ...
     @property
     def A_rel0(self) -> float: ...
@@ -127,6 +141,9 @@ class Params:
     @property
     def L_PEE0(self) -> float: ...
     @property
+    def nu_PEE(self) -> float: ...
+    @property
+    @deprecated("use nu_PEE")
     def v_PEE(self) -> float: ...
     @property
     def F_PEE(self) -> float: ...
@@ -144,6 +161,8 @@ class Params:
     def R_SE(self) -> float: ...
     @property
     def q_0(self) -> float: ...
+    @property
+    def nu_SEE(self) -> float: ...
 
 @final
 class ArmScenario:
@@ -170,7 +189,7 @@ class ArmScenario:
     @property
     def extensor(self) -> Params: ...
     @property
-    def I(self) -> float: ...  # noqa: E743
+    def I(self) -> float: ...
     @property
     def q_flex(self) -> float: ...
     @property
@@ -188,7 +207,7 @@ class ArmScenario:
     @property
     def ext_lmtc(self) -> tuple[float, float, float]: ...
     @property
-    def activation(self) -> str: ...
+    def activation(self) -> Activation: ...
     @property
     def tau_act(self) -> float: ...
     @property
@@ -213,12 +232,13 @@ class CoupledSet:
     def __new__(
         cls,
         params: list[Params],
-        model: str = "haeufle2014",
-        activation: str = "none",
+        variant: Variant = "haeufle2014",
+        activation: Activation = "none",
         tau_act: float = 0.01,
         rtol: float = 1e-9,
         atol: float = 1e-12,
         work: bool = False,
+        names: list[str] | None = None,
     ) -> CoupledSet: ...
     def __len__(self) -> int: ...
     def reset(
@@ -243,16 +263,19 @@ class CoupledSet:
 class ArmModel:
     def __new__(
         cls,
-        model: str = "haeufle2014",
+        variant: Variant | None = None,
         *,
-        params: _ScenarioSource = None,
-        activation: str | None = None,
+        scenario: ScenarioLike = None,
+        activation: Activation | None = None,
         **overrides: Any,
     ) -> ArmModel: ...
     @property
     def dim(self) -> int: ...
     @property
-    def model(self) -> str: ...
+    def variant(self) -> Variant: ...
+    @property
+    @deprecated("use variant")
+    def model(self) -> Variant: ...
     @property
     def scenario(self) -> ArmScenario: ...
     @property
@@ -262,7 +285,7 @@ class ArmModel:
     def jac(self, t: float, y: ArrayLike) -> NDArray[np.float64]: ...
     def jac_u(self, t: float, y: ArrayLike) -> NDArray[np.float64]: ...
     def muscle_samples(self, y: ArrayLike) -> dict[str, float]: ...
-    def __getnewargs_ex__(self) -> tuple[tuple[str], dict[str, ArmScenario]]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[Variant], dict[str, ArmScenario]]: ...
     def _run(
         self,
         rtol: float = 1e-6,
@@ -271,12 +294,13 @@ class ArmModel:
         work: bool = False,
     ) -> dict[str, Any]: ...
 
-def flag_names(bits: int) -> list[str]: ...
+def flag_names(bits: SupportsIndex) -> list[str]: ...
+
 @final
 class MtcResult:
     FIELDS: tuple[str, ...]
     JACOBIAN_FIELDS: tuple[str, ...]
-    def __new__(cls, model: str, shape: Sequence[int], **columns: NDArray[Any]) -> MtcResult: ...
+    def __new__(cls, variant: Variant, shape: Sequence[int], **columns: Any) -> MtcResult: ...
     @property
     def dot_l_ce(self) -> NDArray[np.float64]: ...
     @property
@@ -296,7 +320,10 @@ class MtcResult:
     @property
     def flags(self) -> NDArray[np.uint8]: ...
     @property
-    def model(self) -> str: ...
+    def variant(self) -> Variant: ...
+    @property
+    @deprecated("use variant")
+    def model(self) -> Variant: ...
     @property
     def shape(self) -> tuple[int, ...]: ...
     @property
@@ -319,10 +346,11 @@ def evaluate(
     l_mtc: object,
     dot_l_mtc: object,
     q: object,
-    model: str = "haeufle2014",
+    variant: str = "haeufle2014",
     threads: int | None = None,
     outputs: str | Sequence[str] | None = None,
     errors: str = "raise",
+    out: Mapping[str, NDArray[Any]] | None = None,
 ) -> MtcResult | None: ...
 def equilibrium_l_ce_flat(
     params: Params, l_mtc: NDArray[np.float64], q: NDArray[np.float64]
@@ -333,24 +361,21 @@ def _bench_batch(
     l_mtc: NDArray[np.float64],
     dot_l_mtc: NDArray[np.float64],
     q: NDArray[np.float64],
-    model: str = "haeufle2014",
+    variant: Variant = "haeufle2014",
     threads: int | None = None,
     repeat: int = 5,
     outputs: str | Sequence[str] | None = None,
     fresh: bool = False,
 ) -> list[float]: ...
-def read_grid(path: str | os.PathLike[str]) -> tuple[list[str], list[NDArray[np.float64]]]:
-    """Read a sweep grid file (.toml axes or .csv rows): the names and one column per name."""
-    ...
-
+def read_grid(path: str | os.PathLike[str]) -> tuple[list[str], list[NDArray[np.float64]]]: ...
 def sweep_arm_flat(
     names: list[str],
     columns: list[NDArray[np.float64]],
-    model: str,
+    variant: str,
     threads: int | None,
     rtol: float,
     atol: float,
-    params: ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None = None,
+    scenario: ScenarioLike = None,
 ) -> dict[str, Any]: ...
 
 # Exact derivatives (crates/hill-py/src/jacobian.rs).
@@ -366,14 +391,14 @@ JACOBIAN_WRT: tuple[str, ...]
 RESIDUAL_WRT: tuple[str, ...]
 """The inputs of the last axis of residual(..., jacobian=True)'s gradient, in order."""
 
-def kink_names(bits: int) -> list[str]: ...
+def kink_names(bits: SupportsIndex) -> list[str]: ...
 def evaluate_jacobian_flat(
     params: Params,
     l_ce: NDArray[np.float64],
     l_mtc: NDArray[np.float64],
     dot_l_mtc: NDArray[np.float64],
     q: NDArray[np.float64],
-    model: str = "haeufle2014",
+    variant: str = "haeufle2014",
 ) -> tuple[NDArray[Any], ...]: ...
 def residual_flat(
     params: Params,
@@ -382,7 +407,7 @@ def residual_flat(
     l_mtc: NDArray[np.float64],
     dot_l_mtc: NDArray[np.float64],
     q: NDArray[np.float64],
-    model: str = "haeufle2014",
+    variant: str = "haeufle2014",
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.uint8], NDArray[np.uint8]]: ...
 def simulate_driven_flat(
     params: Params,
@@ -390,7 +415,7 @@ def simulate_driven_flat(
     l_mtc: NDArray[np.float64],
     u: NDArray[np.float64],
     *,
-    model: str,
+    variant: str,
     activation: str,
     tau_act: float,
     umberger_c1: float | None,
@@ -402,6 +427,4 @@ def simulate_driven_flat(
     every: int,
     sample_handling: str,
 ) -> dict[str, Any]: ...
-def simulate_plantarflexion_flat(
-    energy: str, *, rtol: float, atol: float, sample_handling: str
-) -> dict[str, Any]: ...
+def simulate_plantarflexion_flat(energy: str, *, rtol: float, atol: float, sample_handling: str) -> dict[str, Any]: ...

@@ -10,7 +10,13 @@ class ResultMapping:
     """Attributes readable as result["name"], listed by keys(), iterated by name."""
 
     def keys(self) -> list[str]:
-        """Return the attribute names, as OdeResult.keys()."""
+        """Return the attribute names, as ``OdeResult.keys()``.
+
+        Returns
+        -------
+        list of str
+            Every result attribute, in the order it was set.
+        """
         return list(vars(self))
 
     def __getitem__(self, key: str) -> Any:

@@ -33,18 +33,20 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
-
-from . import HillError, Params, _hill
+from . import _hill
+from ._errors import HillError
+from ._hill import Params
+from ._types import Activation, Variant
 
 __all__ = ["MuscleSet", "params_from_muscle_actuator", "site_elbow_xml"]
 
 
 def _check_actuator(model: Any, name: str) -> int:
-    """Return the id of actuator `name` if it is a muscle-ready tendon actuator."""
+    """Return the id of actuator ``name`` if it is a muscle-ready tendon actuator."""
     aid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
     if aid < 0:
         names = [model.actuator(i).name for i in range(model.nu)]
@@ -69,14 +71,17 @@ def _check_actuator(model: Any, name: str) -> int:
         problems.append("forcelimited must be false")
     if problems:
         raise HillError(
-            f"actuator {name!r} cannot carry a hill muscle: " + "; ".join(problems)
+            f"actuator {name!r} cannot carry a hill muscle: "
+            + "; ".join(problems)
             + ' (use <general name=... tendon=... gainprm="1" biastype="none" ctrllimited="false"/>)'
         )
     return int(aid)
 
 
-def _per_muscle(name: str, value: ArrayLike | Mapping[str, float] | None, names: Sequence[str], default: float) -> NDArray[np.float64]:
-    """Return `value` as an array in set order (a mapping by actuator name or an array)."""
+def _per_muscle(
+    name: str, value: ArrayLike | Mapping[str, float] | None, names: Sequence[str], default: float
+) -> NDArray[np.float64]:
+    """Return ``value`` as an array in set order (a mapping by actuator name or an array)."""
     if value is None:
         return np.full(len(names), default)
     if isinstance(value, Mapping):
@@ -98,31 +103,67 @@ def _per_muscle(name: str, value: ArrayLike | Mapping[str, float] | None, names:
 class MuscleSet:
     """Haeufle muscles on MuJoCo tendon actuators (see the module docstring for the scheme).
 
-    Args:
-        model: the ``mujoco.MjModel``.
-        muscles: ``{actuator name: hill.Params}``; the set's order is this mapping's order.
-        variant: ``"haeufle2014"`` or ``"previous"``.
-        activation: ``None``/``"none"`` (``q`` is the activity), ``"first-order"`` or
-            ``"hatze"`` (``q`` is the stimulation ``u``).
-        tau_act: first-order activation time constant (s).
-        offset, scale: per muscle (mapping or array), ``l_MTC = offset + scale * length``
-            (m); defaults 0 and 1 (spatial tendons measure absolute lengths; fixed
-            tendons need an offset).
-        rtol, atol: tolerances of the muscle ODE over one step.
-        work: keep each muscle's element work over the steps since ``reset``
-            (``MuscleSet.work``; three extra MTC evaluations per step of the muscle ODE).
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled model.
+    muscles : dict of str to Params
+        ``{actuator name: hill.Params}``; the set's order is this mapping's order.
+    variant : {"haeufle2014", "previous"}, default "haeufle2014"
+        The model variant.
+    activation : {"none", "first-order", "hatze", "umberger"}, optional
+        ``None`` / ``"none"``: ``q`` is the activity; otherwise ``q`` is the stimulation
+        ``u`` of these activation dynamics.
+    tau_act : float, default 0.01
+        First-order activation time constant (s).
+    offset, scale : dict of str to float or array_like, optional
+        Per muscle (by actuator name or in set order): ``l_MTC = offset + scale * length``
+        (m); defaults 0 and 1 (spatial tendons measure absolute lengths; fixed tendons
+        need an offset).
+    rtol, atol : float, default 1e-9, 1e-12
+        Tolerances of the muscle ODE over one step.
+    work : bool, default False
+        Keep each muscle's element work over the steps since ``reset`` (``work``; three
+        extra MTC evaluations per step of the muscle ODE).
 
-    Raises:
-        HillError: an unknown actuator, one that is not a gain-1 bias-free tendon
-            ``general`` actuator (the message names it and says why), bad options.
+    Attributes
+    ----------
+    names : tuple of str
+        The actuator names, in set order.
+    actuator_ids : numpy.ndarray
+        Their MuJoCo actuator ids.
+
+    Raises
+    ------
+    HillError
+        An unknown actuator, one that is not a gain-1 bias-free tendon ``general``
+        actuator (the message names it and says why), bad options.
+    TypeError
+        A muscle that is not a ``hill.Params``.
+
+    Examples
+    --------
+    >>> import math, mujoco, hill, hill.mujoco
+    >>> model = mujoco.MjModel.from_xml_string(hill.mujoco.site_elbow_xml())
+    >>> data = mujoco.MjData(model)
+    >>> muscles = hill.mujoco.MuscleSet(
+    ...     model, {"flexor": hill.Params.flexor_2014(), "extensor": hill.Params.extensor_2014()}
+    ... )
+    >>> data.qpos[0] = math.radians(45)
+    >>> q = {"flexor": 0.66, "extensor": 0.12}
+    >>> muscles.reset(data, q=q)
+    >>> for _ in range(100):
+    ...     muscles.step(data, q=q)
+    >>> len(muscles), bool(data.qpos[0] > math.radians(45))     # the flexor wins
+    (2, True)
     """
 
     def __init__(
         self,
         model: Any,
         muscles: Mapping[str, Params],
-        variant: str = "haeufle2014",
-        activation: str | None = None,
+        variant: Variant = "haeufle2014",
+        activation: Activation | None = None,
         *,
         tau_act: float = 0.01,
         offset: ArrayLike | Mapping[str, float] | None = None,
@@ -153,7 +194,9 @@ class MuscleSet:
             raise HillError(f"scale must be > 0 and finite, got {self.scale.tolist()}")
         self.variant = variant
         self.activation = activation or "none"
-        self._core = _hill.CoupledSet(list(muscles.values()), variant, self.activation, tau_act, rtol, atol, work)
+        self._core = _hill.CoupledSet(
+            list(muscles.values()), variant, self.activation, tau_act, rtol, atol, work, list(self.names)
+        )
         self._identity = bool(np.all(self.offset == 0.0) and np.all(self.scale == 1.0))
         self._dt = float(model.opt.timestep)
         self._f: NDArray[np.float64] = np.zeros(len(ids))
@@ -176,7 +219,13 @@ class MuscleSet:
         return self.offset + self.scale * length, self.scale * velocity
 
     def write_ctrl(self, data: Any) -> None:
-        """Write the current tensions into ``data.ctrl`` as actuator forces ``-scale * F_MTC``."""
+        """Write the current tensions into ``data.ctrl`` as actuator forces ``-scale * F_MTC``.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The data whose controls of the set's actuators are written.
+        """
         if self._identity:
             np.negative(self._f, out=self._ctrl)
         else:
@@ -185,13 +234,24 @@ class MuscleSet:
         data.ctrl[self._sel] = self._ctrl
 
     def reset(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
-        """Start from ``data``'s state: ``mj_forward``, then each ``l_CE`` from the static
-        equilibrium at its ``l_MTC`` (activation at rest), and write the forces to ``data.ctrl``.
+        """Start from ``data``'s state and write the forces to ``data.ctrl``.
 
-        Args:
-            data: the ``mujoco.MjData``.
-            q: activity (or stimulation with activation dynamics) per muscle: a mapping
-                by actuator name or an array in set order.
+        Runs ``mj_forward``, then sets each ``l_CE`` to the static equilibrium at its
+        ``l_MTC`` (activation at rest).
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The data of the set's model.
+        q : dict of str to float or array_like
+            Activity (or stimulation with activation dynamics) per muscle: a mapping by
+            actuator name or an array in set order.
+
+        Raises
+        ------
+        HillError
+            A bad ``q`` or a muscle without a static equilibrium; the message names the
+            actuator.
         """
         mujoco.mj_forward(self.model, data)
         length, velocity = self._measure(data)
@@ -201,9 +261,25 @@ class MuscleSet:
         self.write_ctrl(data)
 
     def advance(self, data: Any, q: ArrayLike | Mapping[str, float]) -> None:
-        """Advance the muscles over the step ``data`` has just taken (``model.opt.timestep``):
-        recompute lengths and velocities at the new state, integrate the muscles, write
-        the new forces to ``data.ctrl``. ``step`` is ``mj_step`` followed by this."""
+        """Advance the muscles over the step ``data`` has just taken (``model.opt.timestep``).
+
+        Recomputes lengths and velocities at the new state, integrates the muscles and
+        writes the new forces to ``data.ctrl``; ``step`` is ``mj_step`` followed by this.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The data, after ``mj_step``.
+        q : dict of str to float or array_like
+            As in ``reset``; held over the step.
+
+        Raises
+        ------
+        HillError
+            ``reset`` was not called, or a bad ``q``.
+        IntegrationError
+            A muscle state the model rejects; the message names the actuator.
+        """
         if not self._reset:
             raise HillError("MuscleSet.reset(data, q) must be called before stepping")
         mujoco.mj_fwdPosition(self.model, data)
@@ -218,12 +294,19 @@ class MuscleSet:
         The set owns its actuators' ``data.ctrl`` entries: ``reset`` and every step
         write them (the tensions for the next step).
 
-        Args:
-            data: the ``mujoco.MjData`` (of the set's model).
-            q: as in ``reset``; held over the step.
+        Parameters
+        ----------
+        data : mujoco.MjData
+            The data of the set's model.
+        q : dict of str to float or array_like
+            As in ``reset``; held over the step.
 
-        Raises:
-            HillError: a bad ``q``; IntegrationError: a muscle state the model rejects.
+        Raises
+        ------
+        HillError
+            ``reset`` was not called, or a bad ``q``.
+        IntegrationError
+            A muscle state the model rejects; the message names the actuator.
         """
         if not self._reset:
             raise HillError("MuscleSet.reset(data, q) must be called before stepping")
@@ -249,21 +332,38 @@ class MuscleSet:
 
     @property
     def work(self) -> dict[str, dict[str, float]]:
-        """Each muscle's element work since ``reset``, by actuator name: a dict of floats (J)
-        w_ce (CE work, integral of -F_CE dl_CE/dt), w_mtc (work the MTC did on the bodies,
-        integral of -F_MTC dl_MTC/dt), d_sde (dissipated in the serial damper, >= 0),
-        de_see, de_pee (change of the stored elastic energies) and residual
-        (w_ce - (w_mtc + de_see + de_pee + d_sde), zero up to the muscle ODE's tolerance).
+        """Each muscle's element work since ``reset``, by actuator name.
 
-        The powers are integrated by 3-point Gauss-Legendre quadrature on the dense output
-        of every step of the muscle ODE (hill-core's ``cosim::work``), along the step's
-        Hermite path of l_MTC. Raises HillError unless the set was built with ``work=True``.
+        A dict of floats (J) per muscle: w_ce (CE work, integral of -F_CE dl_CE/dt),
+        w_mtc (work the MTC did on the bodies, integral of -F_MTC dl_MTC/dt), d_sde
+        (dissipated in the serial damper, >= 0), de_see, de_pee (change of the stored
+        elastic energies) and residual (w_ce - (w_mtc + de_see + de_pee + d_sde), zero up
+        to the muscle ODE's tolerance). The powers are integrated by 3-point
+        Gauss-Legendre quadrature on the dense output of every step of the muscle ODE
+        (hill-core's ``cosim::work``), along the step's Hermite path of l_MTC. Raises
+        HillError unless the set was built with ``work=True``.
         """
-        return dict(zip(self.names, self._core.work()))
+        return dict(zip(self.names, self._core.work(), strict=True))
 
     def column(self, name: str) -> NDArray[np.float64]:
-        """One quantity per muscle: l_ce, q, act, f_mtc, f_see, f_pee, f_ce, f_sde, dot_l_ce,
-        t, branch, flags, rhs_evals."""
+        """Return one quantity per muscle, in set order.
+
+        Parameters
+        ----------
+        name : str
+            One of l_ce (m), q, act (1), f_mtc, f_see, f_pee, f_ce, f_sde (N), dot_l_ce
+            (m/s), t (s), branch, flags, rhs_evals (as float64 codes).
+
+        Returns
+        -------
+        numpy.ndarray
+            The values as float64, shape ``(len(self),)``.
+
+        Raises
+        ------
+        HillError
+            An unknown name.
+        """
         return self._core.column(name)
 
 
@@ -279,7 +379,36 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
         F_max = F0,   l_CEopt = L0,   l_SEE0 = LT,   DeltaF_SEE0 = 0.4 F0
 
     (``DeltaF_SEE0/F_max = 0.4`` as in both 2014 presets); every dimensionless parameter
-    keeps ``base``'s value (default ``Params.flexor_2014()``).
+    keeps ``base``'s value.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled model (with ``lengthrange`` computed).
+    actuator : str or int
+        The ``<muscle>`` actuator's name or id.
+    base : Params, optional
+        Where the dimensionless parameters come from (default ``Params.flexor_2014()``).
+
+    Returns
+    -------
+    Params
+        ``base`` with the actuator's force and lengths.
+
+    Raises
+    ------
+    HillError
+        An unknown actuator, one that is not a ``<muscle>``, or an empty length range.
+
+    Examples
+    --------
+    >>> import mujoco, hill, hill.mujoco
+    >>> xml = hill.mujoco.site_elbow_xml().replace(
+    ...     '<general name="flexor" tendon="flexor" gainprm="1" biastype="none" ctrllimited="false"/>',
+    ...     '<muscle name="flexor" tendon="flexor" force="1000" lengthrange="0.22 0.28"/>')
+    >>> p = hill.mujoco.params_from_muscle_actuator(mujoco.MjModel.from_xml_string(xml), "flexor")
+    >>> p.F_max, p.DeltaF_SEE0                         # F0 and 0.4 F0
+    (1000.0, 400.0)
     """
     aid = actuator if isinstance(actuator, int) else mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator)
     if aid < 0 or aid >= model.nu:
@@ -306,6 +435,27 @@ def site_elbow_xml(a_e: float = 0.2655, *, timestep: float = 1e-4, integrator: s
     ((-0.25, 0, 0) to the forearm's (0.03, 0, 0)) and ``extensor`` ((-a_e, 0, 0) to
     (-0.025, 0, 0)), each with a gain-1 bias-free ``general`` actuator of the same name.
     ``qpos[0]`` is the elbow angle phi (rad).
+
+    Parameters
+    ----------
+    a_e : float, default 0.2655
+        The extensor origin's distance behind the hinge (m).
+    timestep : float, default 1e-4
+        MuJoCo's time step (s).
+    integrator : str, default "RK4"
+        MuJoCo's integrator name.
+
+    Returns
+    -------
+    str
+        The MJCF text, for ``mujoco.MjModel.from_xml_string``.
+
+    Examples
+    --------
+    >>> import mujoco, hill.mujoco
+    >>> model = mujoco.MjModel.from_xml_string(hill.mujoco.site_elbow_xml(timestep=1e-3))
+    >>> model.nu, model.opt.timestep
+    (2, 0.001)
     """
     return f"""<mujoco model="hill site elbow">
   <option timestep="{timestep!r}" integrator="{integrator}" gravity="0 0 0"/>

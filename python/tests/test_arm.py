@@ -22,7 +22,7 @@ REFERENCE = REPO / "crates" / "hill-core" / "tests" / "data" / "scipy_reference"
 DEG = 180.0 / np.pi
 
 
-@pytest.fixture(scope="module", params=hill.MODELS)
+@pytest.fixture(scope="module", params=hill.VARIANTS)
 def run(request: pytest.FixtureRequest) -> hill.ArmResult:
     return hill.simulate_arm(request.param)
 
@@ -33,7 +33,7 @@ def test_result_layout(run: hill.ArmResult) -> None:
     assert np.all(np.diff(run.t) > 0)
     assert run.y.shape == (4, n)
     assert set(run.summary) == SUMMARY_KEYS
-    assert run.summary["model"] == run.model
+    assert run.summary["model"] == run.variant
     assert run.status == 0 and run.success and isinstance(run.message, str)
     assert run.nfev > 0
     np.testing.assert_allclose(run.phi_deg, np.degrees(run.phi), rtol=1e-15)
@@ -63,7 +63,7 @@ def scipy_reference() -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
     return {m: (np.array(r)[:, 0], np.array(r)[:, 1:].T, summaries[m]) for m, r in out.items()}
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_states_and_summary_agree_with_the_scipy_reference(model: str) -> None:
     t, y, summary = scipy_reference()[model]
     run = hill.simulate_arm(model, t_eval=t, rtol=1e-10, atol=1e-12)
@@ -74,7 +74,7 @@ def test_states_and_summary_agree_with_the_scipy_reference(model: str) -> None:
     for name, row in (("phi", 0), ("omega", 1), ("flexor_l_ce", 2), ("extensor_l_ce", 3)):
         assert np.all(np.abs(getattr(run, name) - y[row]) <= 1e-7 * np.maximum(np.abs(y[row]), scale[row]))
     keys = ("t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg")
-    for key, want in zip(keys, summary):
+    for key, want in zip(keys, summary, strict=True):
         assert run.summary[key] == pytest.approx(want, rel=1e-7), key
     # Dormand-Prince with FSAL: 6 new stages per attempted step, plus the 2 calls of the
     # initial step-size probe (Hairer et al. II.4); no stage of these runs is retried.
@@ -107,7 +107,7 @@ def test_series_are_the_muscle_model_at_the_states(run: hill.ArmResult) -> None:
         np.testing.assert_allclose(getattr(run, f"{prefix}_l_mtc"), l_mtc, rtol=1e-14)
         np.testing.assert_allclose(getattr(run, f"{prefix}_lever_arm"), -dl, rtol=1e-14)
         q = s.q_flex if prefix == "flexor" else s.q_ext
-        out = hill.evaluate(params, getattr(run, f"{prefix}_l_ce"), l_mtc, dl * run.omega, q, model=run.model)
+        out = hill.evaluate(params, getattr(run, f"{prefix}_l_ce"), l_mtc, dl * run.omega, q, variant=run.variant)
         for name in ("f_mtc", "f_ce", "f_see", "f_pee", "f_sde", "dot_l_ce"):
             np.testing.assert_allclose(getattr(run, f"{prefix}_{name}"), getattr(out, name), rtol=1e-12, atol=1e-9)
         np.testing.assert_array_equal(getattr(run, f"{prefix}_branch"), out.branch)
@@ -142,7 +142,7 @@ def test_initial_state_and_rhs_from_the_equations() -> None:
     assert samples["flexor_l_ce"] == y[2] and samples["extensor_dot_l_ce"] == dy[3]
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_solve_ivp_reproduces_simulate_arm(model: str) -> None:
     arm = hill.ArmModel(model)
     s = arm.scenario
@@ -202,9 +202,9 @@ def test_the_2014_model_is_faster_than_the_previous_one() -> None:
 
 def test_overrides_params_and_dicts_agree() -> None:
     a = hill.simulate_arm(q_flex=0.5, t_end=0.5)
-    b = hill.simulate_arm(params=hill.ArmScenario(q_flex=0.5, t_end=0.5))
-    c = hill.simulate_arm(params={"q_flex": 0.5}, t_end=0.5)
-    d = hill.simulate_arm(params=types.MappingProxyType({"q_flex": 0.5, "t_end": 0.5}))
+    b = hill.simulate_arm(scenario=hill.ArmScenario(q_flex=0.5, t_end=0.5))
+    c = hill.simulate_arm(scenario={"q_flex": 0.5}, t_end=0.5)
+    d = hill.simulate_arm(scenario=types.MappingProxyType({"q_flex": 0.5, "t_end": 0.5}))
     for other in (b, c, d):
         np.testing.assert_array_equal(a.t, other.t)
         np.testing.assert_array_equal(a.y, other.y)
@@ -232,9 +232,9 @@ def test_arm_model_repr_and_pickle() -> None:
     import pickle
 
     arm = hill.ArmModel("previous", q_flex=0.5)
-    assert repr(arm) == "ArmModel('previous', params=ArmScenario(q_flex=0.5))"
+    assert repr(arm) == "ArmModel('previous', scenario=ArmScenario(q_flex=0.5))"
     back = pickle.loads(pickle.dumps(arm))
-    assert back.model == "previous" and back.scenario == arm.scenario
+    assert back.variant == "previous" and back.scenario == arm.scenario
     np.testing.assert_array_equal(back.rhs(0.0, arm.y0), arm.rhs(0.0, arm.y0))
 
 
@@ -244,7 +244,7 @@ WORK_KEYS = {"w_ce", "w_mtc", "d_sde", "de_see", "de_pee", "residual"}
 INERTIA = 0.05  # kg m^2, arm-scenario.md
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_arm_work_obeys_the_energy_balance(model: str) -> None:
     # Until 0.15 s, while the arm still moves; a tight tolerance so the balance is sharp.
     run = hill.simulate_arm(model, t_end=0.15, rtol=1e-10, atol=1e-13, work=True)

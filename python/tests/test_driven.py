@@ -26,7 +26,11 @@ B_REL0 = 12.0 * A_REL0
 L_SEE0 = 0.315 - L_OPT
 MASS = 1059.7 * 379.89e-6 * math.cos(math.radians(27.0))
 GM = dict(
-    F_max=F_MAX, l_CEopt=L_OPT, A_rel0=A_REL0, B_rel0=B_REL0, l_SEE0=L_SEE0,
+    F_max=F_MAX,
+    l_CEopt=L_OPT,
+    A_rel0=A_REL0,
+    B_rel0=B_REL0,
+    l_SEE0=L_SEE0,
     DeltaF_SEE0=0.4 * F_MAX,
 )
 
@@ -56,7 +60,7 @@ class Reference:
 
     def f_isom(self, l_ce: float) -> float:
         dw, nu = (self.dw, self.nu_des) if l_ce >= L_OPT else (self.dw, self.nu_asc)
-        return math.exp(-abs((l_ce / L_OPT - 1.0) / dw) ** nu)
+        return math.exp(-(abs((l_ce / L_OPT - 1.0) / dw) ** nu))
 
     def f_see(self, l_see: float) -> float:
         if l_see <= L_SEE0:
@@ -104,9 +108,11 @@ def equilibrium(ref: Reference, l_mtc: float, q: float) -> float:
     from scipy.optimize import brentq
 
     return brentq(
-        lambda l: q * ref.f_isom(l) * F_MAX
-        + (ref.k_pee * (l - ref.l_pee0) ** 2.5 if l > ref.l_pee0 else 0.0)
-        - ref.f_see(l_mtc - l),
+        lambda l_ce: (
+            q * ref.f_isom(l_ce) * F_MAX
+            + (ref.k_pee * (l_ce - ref.l_pee0) ** 2.5 if l_ce > ref.l_pee0 else 0.0)
+            - ref.f_see(l_mtc - l_ce)
+        ),
         1e-6,
         l_mtc - 1e-9,
         xtol=1e-15,

@@ -21,17 +21,17 @@ def random_states(n: int, seed: int = 1) -> tuple[np.ndarray, ...]:
     return l_ce, l_mtc, dot, q
 
 
-def scalar_fields(i: int, *cols: np.ndarray, model: str = "haeufle2014") -> dict[str, object]:
-    out = hill.evaluate(FLEXOR, *(float(c[i]) for c in cols), model=model)
+def scalar_fields(i: int, *cols: np.ndarray, variant: str = "haeufle2014") -> dict[str, object]:
+    out = hill.evaluate(FLEXOR, *(float(c[i]) for c in cols), variant=variant)
     return {name: getattr(out, name)[()] for name in FIELDS}
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_array_equals_elementwise_scalar_calls_exactly(model: str) -> None:
     cols = random_states(300)
-    out = hill.evaluate(FLEXOR, *cols, model=model)
+    out = hill.evaluate(FLEXOR, *cols, variant=model)
     for i in range(cols[0].size):
-        expected = scalar_fields(i, *cols, model=model)
+        expected = scalar_fields(i, *cols, variant=model)
         for name in FIELDS:
             assert getattr(out, name)[i] == expected[name], (i, name)
 
@@ -43,19 +43,32 @@ def test_dtypes_and_attributes() -> None:
     assert out.branch.dtype == np.uint8
     assert out.flags.dtype == np.uint8
     assert set(np.unique(out.branch)) <= {hill.BRANCH_CONCENTRIC, hill.BRANCH_ECCENTRIC}
-    assert out.model == "haeufle2014"
+    assert out.variant == "haeufle2014"
     assert out.shape == (10,)
     assert set(out.to_dict()) == set(FIELDS)
 
 
-def test_scalars_give_0d_arrays() -> None:
+def test_scalars_give_numpy_scalars_as_ufuncs_do() -> None:
     out = hill.evaluate(FLEXOR, 0.09, 0.27, 0.1, 0.5)
     for name in FIELDS:
-        assert isinstance(getattr(out, name), np.ndarray)
-        assert getattr(out, name).shape == ()
-    assert "f_mtc=" in repr(out)
+        value = getattr(out, name)
+        assert isinstance(value, np.generic) and not isinstance(value, np.ndarray), name
+        assert value.dtype == (np.uint8 if name in ("branch", "flags") else np.float64), name
+    assert isinstance(out.f_mtc, np.float64) and isinstance(out.flags, np.uint8)
+    assert out.shape == () and "f_mtc=" in repr(out)
+    # 0-d arrays (the general path) and numpy scalars of other dtypes give scalars too.
+    general = hill.evaluate(FLEXOR, np.array(0.09), np.float32(0.27), np.int64(0), np.array(0.5))
+    assert isinstance(general.f_mtc, np.float64) and isinstance(general.branch, np.uint8)
     l_ce = hill.equilibrium_l_ce(FLEXOR, 0.264, 0.5)
-    assert isinstance(l_ce, np.ndarray) and l_ce.shape == ()
+    assert isinstance(l_ce, np.float64)
+    r = hill.residual(FLEXOR, 0.09, 0.0, 0.27, 0.1, 0.5)
+    assert isinstance(r, np.float64)
+    d = hill.evaluate(FLEXOR, 0.09, 0.27, 0.1, 0.5, jacobian=True)
+    assert isinstance(d.f_mtc, np.float64) and d.d_f_mtc is not None and d.d_f_mtc.shape == (4,)
+    # Arrays stay arrays, also of one element.
+    one = hill.evaluate(FLEXOR, [0.09], 0.27, 0.1, 0.5)
+    assert isinstance(one.f_mtc, np.ndarray) and one.f_mtc.shape == (1,)
+    assert one.f_mtc[0] == out.f_mtc
 
 
 def test_broadcasting_3x1_with_4() -> None:
@@ -79,7 +92,7 @@ def test_equilibrium_broadcasts() -> None:
     assert l_ce.shape == (2, 3)
     for i in range(2):
         for j in range(3):
-            assert l_ce[i, j] == hill.equilibrium_l_ce(FLEXOR, l_mtc[i, 0], q[j])[()]
+            assert l_ce[i, j] == hill.equilibrium_l_ce(FLEXOR, l_mtc[i, 0], q[j])
 
 
 def test_empty_input() -> None:
@@ -121,16 +134,16 @@ def test_inputs_are_not_modified() -> None:
     cols = random_states(50)
     copies = [c.copy() for c in cols]
     hill.evaluate(FLEXOR, *cols)
-    for c, k in zip(cols, copies):
+    for c, k in zip(cols, copies, strict=True):
         np.testing.assert_array_equal(c, k)
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_threads_identical_to_serial(model: str) -> None:
     cols = random_states(100_003, seed=7)
-    serial = hill.evaluate(FLEXOR, *cols, model=model)
+    serial = hill.evaluate(FLEXOR, *cols, variant=model)
     for threads in (1, 2, 3):
-        par = hill.evaluate(FLEXOR, *cols, model=model, threads=threads)
+        par = hill.evaluate(FLEXOR, *cols, variant=model, threads=threads)
         for name in FIELDS:
             np.testing.assert_array_equal(getattr(par, name), getattr(serial, name))
 
@@ -149,7 +162,7 @@ def test_flag_constants() -> None:
 
 
 def test_previous_model_is_always_concentric() -> None:
-    out = hill.evaluate(FLEXOR, *random_states(2000), model="previous")
+    out = hill.evaluate(FLEXOR, *random_states(2000), variant="previous")
     assert np.all(out.branch == hill.BRANCH_CONCENTRIC)
     assert np.all((out.flags & (hill.FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED | hill.FLAG_ECCENTRIC_ROOT_NEGATIVE)) == 0)
 
@@ -159,7 +172,7 @@ def test_continuity_at_zero_velocity() -> None:
     # equilibrium with dl_MTC/dt = 0 the state is isometric for both models.
     q = np.array([0.05, 0.3, 0.66, 1.0])
     l_ce = hill.equilibrium_l_ce(FLEXOR, 0.27, q)
-    for model in hill.MODELS:
-        out = hill.evaluate(FLEXOR, l_ce, 0.27, 0.0, q, model=model)
+    for model in hill.VARIANTS:
+        out = hill.evaluate(FLEXOR, l_ce, 0.27, 0.0, q, variant=model)
         np.testing.assert_allclose(out.dot_l_ce, 0.0, atol=1e-12)
         np.testing.assert_allclose(out.f_ce, q * out.f_isom * FLEXOR.F_max, rtol=1e-9)

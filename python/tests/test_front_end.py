@@ -107,7 +107,7 @@ BAD = {1: ("l_ce", np.nan), 4: ("q", 2.0), 5: ("l_ce", 0.5), 9: ("dot_l_mtc", np
 @pytest.mark.parametrize("threads", [1, 2])
 def test_errors_nan_marks_invalid_states_and_evaluates_the_rest(threads: int) -> None:
     n = 50_000  # several blocks on two threads
-    cols = dict(zip(("l_ce", "l_mtc", "dot_l_mtc", "q"), mixed_states(n)))
+    cols = dict(zip(("l_ce", "l_mtc", "dot_l_mtc", "q"), mixed_states(n), strict=True))
     bad = dict(BAD) | {n - 1: ("q", 0.0)} | {i: ("l_ce", -1.0) for i in range(20_000, 20_050)}
     for i, (name, value) in bad.items():
         cols[name][i] = value
@@ -121,7 +121,7 @@ def test_errors_nan_marks_invalid_states_and_evaluates_the_rest(threads: int) ->
     ref = hill.evaluate(FLEXOR, **good)  # type: ignore[arg-type]
     for name in hill.MtcResult.FIELDS:
         np.testing.assert_array_equal(getattr(out, name)[~invalid], getattr(ref, name))
-    with pytest.raises(hill.HillError, match="^state 1: invalid input l_CE = NaN"):
+    with pytest.raises(hill.HillError, match=r"^state 1: invalid input l_CE = NaN"):
         hill.evaluate(FLEXOR, **cols, threads=threads)  # type: ignore[arg-type]
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import MUSCLES
 
 import hill
-from conftest import MUSCLES
 
 # golden/README.md: 1e-9 relative, absolute floors 1e-9 N and 1e-12 m/s.
 OUTPUTS = {

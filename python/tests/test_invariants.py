@@ -32,8 +32,8 @@ def batches(draw: st.DrawFn) -> tuple[hill.Params, np.ndarray, np.ndarray, np.nd
 @given(batches())
 def test_force_balance_and_sums(batch: tuple) -> None:  # type: ignore[type-arg]
     p, l_ce, l_mtc, dot, q = batch
-    for model in hill.MODELS:
-        out = hill.evaluate(p, l_ce, l_mtc, dot, q, model=model)
+    for model in hill.VARIANTS:
+        out = hill.evaluate(p, l_ce, l_mtc, dot, q, variant=model)
         for name in hill.MtcResult.FIELDS:
             assert np.all(np.isfinite(getattr(out, name)))
         # Eq. 1 (the force balance the root solves), to round-off of the terms' size,
@@ -41,7 +41,9 @@ def test_force_balance_and_sums(batch: tuple) -> None:  # type: ignore[type-arg]
         ok = (out.flags & CLAMPED) == 0
         lhs = out.f_ce + out.f_pee
         rhs = out.f_see + out.f_sde
-        scale = np.maximum.reduce([abs(out.f_ce), abs(out.f_pee), abs(out.f_see), abs(out.f_sde), np.full(q.shape, p.F_max)])
+        scale = np.maximum.reduce(
+            [abs(out.f_ce), abs(out.f_pee), abs(out.f_see), abs(out.f_sde), np.full(q.shape, p.F_max)]
+        )
         assert np.all(np.abs(lhs - rhs)[ok] <= 1e-9 * scale[ok])
         assert np.all(out.f_pee >= 0) and np.all(out.f_see >= 0)
         assert np.all((out.f_isom >= 0) & (out.f_isom <= 1))
@@ -51,8 +53,8 @@ def test_force_balance_and_sums(batch: tuple) -> None:  # type: ignore[type-arg]
 @given(batches())
 def test_previous_equals_2014_wherever_the_previous_velocity_is_not_positive(batch: tuple) -> None:  # type: ignore[type-arg]
     p, l_ce, l_mtc, dot, q = batch
-    new = hill.evaluate(p, l_ce, l_mtc, dot, q, model="haeufle2014")
-    old = hill.evaluate(p, l_ce, l_mtc, dot, q, model="previous")
+    new = hill.evaluate(p, l_ce, l_mtc, dot, q, variant="haeufle2014")
+    old = hill.evaluate(p, l_ce, l_mtc, dot, q, variant="previous")
     same = old.dot_l_ce <= 0
     for name in hill.MtcResult.FIELDS:
         np.testing.assert_array_equal(getattr(new, name)[same], getattr(old, name)[same])
@@ -78,16 +80,16 @@ any_float = st.floats(allow_nan=True, allow_infinity=True)
 
 
 @settings(max_examples=500, deadline=None)
-@given(st.integers(0, 1), any_float, any_float, any_float, any_float, st.sampled_from(hill.MODELS))
+@given(st.integers(0, 1), any_float, any_float, any_float, any_float, st.sampled_from(hill.VARIANTS))
 def test_any_input_gives_a_result_or_a_hill_error(
     muscle: int, l_ce: float, l_mtc: float, dot: float, q: float, model: str
 ) -> None:
     # Nothing else may escape the bindings (a Rust panic would surface as PanicException).
     p = MUSCLES[muscle]
     try:
-        out = hill.evaluate(p, [l_ce, 0.09], [l_mtc, 0.27], [dot, 0.0], [q, 0.5], model=model)
-    except hill.HillError as e:
-        assert e.index == 0  # type: ignore[attr-defined]
+        out = hill.evaluate(p, [l_ce, 0.09], [l_mtc, 0.27], [dot, 0.0], [q, 0.5], variant=model)
+    except hill.InvalidStateError as e:
+        assert e.index == 0
     else:
         assert out.shape == (2,)
     try:

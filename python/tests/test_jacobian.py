@@ -35,11 +35,11 @@ def random_states(n: int) -> tuple[np.ndarray, ...]:
 SCALES = np.array([FLEXOR.l_CEopt, FLEXOR.l_SEE0, 0.2, 1.0])
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_evaluate_jacobian_matches_central_differences(model: str) -> None:
     x = random_states(400)
-    out = hill.evaluate(FLEXOR, *x, model=model, jacobian=True)
-    plain = hill.evaluate(FLEXOR, *x, model=model)
+    out = hill.evaluate(FLEXOR, *x, variant=model, jacobian=True)
+    plain = hill.evaluate(FLEXOR, *x, variant=model)
     np.testing.assert_array_equal(out.f_mtc, plain.f_mtc)
     assert out.d_dot_l_ce is not None and out.d_f_mtc is not None and out.kinks is not None
     assert out.d_dot_l_ce.shape == (400, 4) and out.d_f_mtc.shape == (400, 4)
@@ -50,7 +50,7 @@ def test_evaluate_jacobian_matches_central_differences(model: str) -> None:
         h = 1e-6 * SCALES[j]
         up, down = list(x), list(x)
         up[j], down[j] = x[j] + h, x[j] - h
-        hi, lo = hill.evaluate(FLEXOR, *up, model=model), hill.evaluate(FLEXOR, *down, model=model)
+        hi, lo = hill.evaluate(FLEXOR, *up, variant=model), hill.evaluate(FLEXOR, *down, variant=model)
         for name in ("dot_l_ce", "f_mtc", "f_see", "f_ce"):
             fd = (getattr(hi, name) - getattr(lo, name)) / (2 * h)
             row = getattr(out, "d_" + name)
@@ -78,16 +78,16 @@ def test_branch_switch_is_flagged_at_rest() -> None:
 
 
 def test_jacobian_errors_carry_the_index() -> None:
-    with pytest.raises(hill.HillError, match="q") as info:
+    with pytest.raises(hill.InvalidStateError, match="q") as info:
         hill.evaluate(FLEXOR, [0.09, 0.09], 0.27, 0.0, [0.5, 2.0], jacobian=True)
-    assert info.value.index == 1  # type: ignore[attr-defined]
+    assert info.value.index == 1
 
 
-@pytest.mark.parametrize("model", hill.MODELS)
+@pytest.mark.parametrize("model", hill.VARIANTS)
 def test_residual_vanishes_at_evaluate_and_its_gradient_matches_differences(model: str) -> None:
     l_ce, l_mtc, dot_l_mtc, q = random_states(300)
-    v = hill.evaluate(FLEXOR, l_ce, l_mtc, dot_l_mtc, q, model=model).dot_l_ce
-    r, grad = hill.residual(FLEXOR, l_ce, v, l_mtc, dot_l_mtc, q, model=model, jacobian=True)
+    v = hill.evaluate(FLEXOR, l_ce, l_mtc, dot_l_mtc, q, variant=model).dot_l_ce
+    r, grad = hill.residual(FLEXOR, l_ce, v, l_mtc, dot_l_mtc, q, variant=model, jacobian=True)
     assert grad.shape == (300, 5)
     assert np.max(np.abs(r)) <= 1e-9 * FLEXOR.F_max
     x = [l_ce, v, l_mtc, dot_l_mtc, q]
@@ -97,9 +97,7 @@ def test_residual_vanishes_at_evaluate_and_its_gradient_matches_differences(mode
         h = 1e-6 * scales[j]
         up, down = list(x), list(x)
         up[j], down[j] = x[j] + h, x[j] - h
-        fd = (hill.residual(FLEXOR, *up, model=model) - hill.residual(FLEXOR, *down, model=model)) / (
-            2 * h
-        )
+        fd = (hill.residual(FLEXOR, *up, variant=model) - hill.residual(FLEXOR, *down, variant=model)) / (2 * h)
         scale = np.max(np.abs(grad * scales), axis=1)
         err = np.abs(grad[:, j] - fd) * scales[j]
         assert np.all(err[ok] <= 1e-6 * scale[ok]), (j, np.max(err[ok]))

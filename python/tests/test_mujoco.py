@@ -39,7 +39,12 @@ def _run_mujoco(variant: str, t_end: float = 1.0) -> tuple[np.ndarray, np.ndarra
 @pytest.mark.parametrize("variant", ["haeufle2014", "previous"])
 def test_site_elbow_matches_simulate_arm(variant: str) -> None:
     ref = hill.simulate_arm(
-        variant, geometry="sites", rtol=1e-9, atol=1e-12, phi_des_deg=130.0, reach_tol_deg=0.0,
+        variant,
+        geometry="sites",
+        rtol=1e-9,
+        atol=1e-12,
+        phi_des_deg=130.0,
+        reach_tol_deg=0.0,
         t_eval=[0.5],
     )
     t, phi, omega = _run_mujoco(variant)
@@ -78,7 +83,7 @@ def test_independent_sets_and_datas_agree() -> None:
     model = mujoco.MjModel.from_xml_string(hm.site_elbow_xml())
     datas = [mujoco.MjData(model) for _ in range(2)]
     sets = [_set(model, "haeufle2014") for _ in range(2)]
-    for d, s in zip(datas, sets):
+    for d, s in zip(datas, sets, strict=True):
         d.qpos[0] = math.radians(45)
         s.reset(d, q=Q)
     for _ in range(200):  # interleaved: no shared state
@@ -114,8 +119,10 @@ def test_bad_activity_is_rejected() -> None:
     data = mujoco.MjData(model)
     muscles = _set(model, "haeufle2014")
     data.qpos[0] = math.radians(45)
-    with pytest.raises(hill.HillError, match="q = 1.5"):
+    with pytest.raises(hill.HillError, match=r"^muscle 'flexor': invalid input q = 1\.5"):
         muscles.reset(data, q={"flexor": 1.5, "extensor": 0.12})
+    with pytest.raises(hill.HillError, match=r"^muscle 'extensor': invalid input q = 0:"):
+        muscles.reset(data, q=np.array([0.5, 0.0]))
     with pytest.raises(hill.HillError, match="missing"):
         muscles.reset(data, q={"flexor": 0.5})
     with pytest.raises(hill.HillError, match="reset"):
@@ -138,7 +145,10 @@ def test_mujoco_examples_write_their_figures(tmp_path: object, script: str, png:
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
         [sys.executable, str(root / "examples" / script), str(out)],
-        capture_output=True, text=True, env=env, check=False,
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
     assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -211,12 +221,12 @@ def test_offset_and_scale_map_the_actuator_length_to_l_mtc() -> None:
     data = mujoco.MjData(model)
     params = [hill.Params.flexor_2014(), hill.Params.extensor_2014()]
     offset, scale = np.array([0.004, -0.003]), np.array([1.02, 0.99])
-    s = hm.MuscleSet(
-        model, {"flexor": params[0], "extensor": params[1]}, offset=offset, scale=scale
-    )
+    s = hm.MuscleSet(model, {"flexor": params[0], "extensor": params[1]}, offset=offset, scale=scale)
     data.qpos[0] = math.radians(45)
     s.reset(data, q=Q)
     l_mtc = offset + scale * data.actuator_length[:2]
-    expected = [float(hill.equilibrium_l_ce(p, l, q)) for p, l, q in zip(params, l_mtc, Q.values())]
+    expected = [
+        float(hill.equilibrium_l_ce(p, length, q)) for p, length, q in zip(params, l_mtc, Q.values(), strict=True)
+    ]
     assert s.l_ce == pytest.approx(expected, rel=1e-12)
     assert -data.ctrl[:2] == pytest.approx(scale * s.f_mtc, rel=1e-12)

@@ -14,8 +14,8 @@ from hill import ArmScenario, Params
 # model.md, "Parameter set of the 2014 publication".
 FLEXOR = {
     "F_max": 1420.0, "l_CEopt": 0.092, "DeltaW_limb_des": 0.35, "DeltaW_limb_asc": 0.35,
-    "v_CElimb_des": 1.5, "v_CElimb_asc": 3.0, "A_rel0": 0.25, "B_rel0": 2.25,
-    "S_eccentric": 2.0, "F_eccentric": 1.5, "L_PEE0": 0.9, "v_PEE": 2.5, "F_PEE": 2.0,
+    "nu_CElimb_des": 1.5, "nu_CElimb_asc": 3.0, "A_rel0": 0.25, "B_rel0": 2.25,
+    "S_eccentric": 2.0, "F_eccentric": 1.5, "L_PEE0": 0.9, "nu_PEE": 2.5, "F_PEE": 2.0,
     "l_SEE0": 0.172, "DeltaU_SEEnll": 0.0425, "DeltaU_SEEl": 0.017, "DeltaF_SEE0": 568.0,
     "D_SE": 0.3, "R_SE": 0.01, "q_0": 0.001,
 }  # fmt: skip
@@ -57,9 +57,9 @@ def test_derived_constants() -> None:
     d = Params.flexor_2014().derived
     p = FLEXOR
     assert d["l_PEE0"] == pytest.approx(p["L_PEE0"] * p["l_CEopt"], rel=1e-15)
-    k_pee = p["F_PEE"] * p["F_max"] / (p["l_CEopt"] * (p["DeltaW_limb_des"] + 1 - p["L_PEE0"])) ** p["v_PEE"]
+    k_pee = p["F_PEE"] * p["F_max"] / (p["l_CEopt"] * (p["DeltaW_limb_des"] + 1 - p["L_PEE0"])) ** p["nu_PEE"]
     assert d["K_PEE"] == pytest.approx(k_pee, rel=1e-14)
-    assert d["v_SEE"] == pytest.approx(p["DeltaU_SEEnll"] / p["DeltaU_SEEl"], rel=1e-15)
+    assert d["nu_SEE"] == pytest.approx(p["DeltaU_SEEnll"] / p["DeltaU_SEEl"], rel=1e-15)
     assert d["KSEEl"] == pytest.approx(p["DeltaF_SEE0"] / (p["DeltaU_SEEl"] * p["l_SEE0"]), rel=1e-15)
 
 
@@ -108,7 +108,7 @@ def test_toml_round_trip(tmp_path: Path) -> None:
     assert Params.from_toml(path, muscle="extensor") == s.extensor
     assert Params.from_toml(path) == Params.flexor_2014()
     # simulate_arm / ArmModel take the path too
-    assert hill.ArmModel(params=path).scenario == s
+    assert hill.ArmModel(scenario=path).scenario == s
 
 
 def test_params_to_toml_is_one_section(tmp_path: Path) -> None:
@@ -132,8 +132,8 @@ def test_toml_errors(tmp_path: Path) -> None:
         ArmScenario.from_toml(path)
     path.write_text("[arm]\nI = -2.0\n")
     with pytest.raises(hill.HillError, match="I = -2"):
-        hill.simulate_arm(params=path)
-    with pytest.raises(FileNotFoundError, match="missing.toml"):
+        hill.simulate_arm(scenario=path)
+    with pytest.raises(FileNotFoundError, match=r"missing\.toml"):
         Params.from_toml(tmp_path / "missing.toml")
 
 

@@ -9,8 +9,19 @@ import pytest
 
 import hill
 
-SUMMARY = ["t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg",
-           "rhs_evals", "steps_accepted", "steps_rejected", "stage_retries", "flexor_flags", "extensor_flags"]
+SUMMARY = [
+    "t_reach_s",
+    "omega_max_deg_s",
+    "t_omega_max_s",
+    "phi_max_deg",
+    "phi_end_deg",
+    "rhs_evals",
+    "steps_accepted",
+    "steps_rejected",
+    "stage_retries",
+    "flexor_flags",
+    "extensor_flags",
+]
 
 
 def grid() -> dict[str, np.ndarray]:
@@ -38,6 +49,8 @@ def assert_rows_equal(rows: dict[str, np.ndarray], singles: list[dict[str, objec
             got = rows[key][i]
             if want is None:
                 assert np.isnan(got), (i, key)
+            elif key.endswith("_flags"):
+                assert hill.flag_names(got) == want, (i, key, got, want)
             else:
                 assert got == want, (i, key, got, want)
 
@@ -46,7 +59,7 @@ def assert_rows_equal(rows: dict[str, np.ndarray], singles: list[dict[str, objec
 @pytest.mark.parametrize("model", ["haeufle2014", "previous"])
 def test_sweep_equals_single_runs_exactly(threads: int, model: str) -> None:
     runs = grid()
-    rows = hill.sweep_arm(runs, model=model, threads=threads)
+    rows = hill.sweep_arm(runs, variant=model, threads=threads)
     assert list(rows)[:3] == ["q_flex", "I", "flexor.F_max"]
     np.testing.assert_array_equal(rows["q_flex"], runs["q_flex"])
     assert_rows_equal(rows, one_by_one(runs, model))
@@ -66,6 +79,25 @@ def test_an_invalid_value_fails_only_its_row() -> None:
     assert np.isnan(rows["omega_max_deg_s"][1]) and rows["rhs_evals"][1] == -1
     assert rows["error"][0] == rows["error"][2] == ""
     assert rows["omega_max_deg_s"][0] > 0
+    assert rows["flexor_flags"][1] == 0 and rows["extensor_flags"][1] == 0
+
+
+def test_columns_are_typed_arrays() -> None:
+    # A relaxed extensor makes the flexor's tendon go slack (the summary's flags say so).
+    rows = hill.sweep_arm({"q_ext": [0.12, 0.001, 3.0]}, threads=2)
+    for key in ("rhs_evals", "steps_accepted", "steps_rejected", "stage_retries"):
+        assert rows[key].dtype == np.int64, key
+    for key in ("t_reach_s", "omega_max_deg_s", "t_omega_max_s", "phi_max_deg", "phi_end_deg", "q_ext"):
+        assert rows[key].dtype == np.float64, key
+    for key in ("flexor_flags", "extensor_flags"):
+        assert rows[key].dtype == np.uint8 and rows[key].shape == (3,), key
+    for key in ("error", "model"):
+        assert rows[key].dtype.kind == "U" and rows[key].shape == (3,), key
+    # The bits are the summary's flags, as MtcResult.flags encodes them.
+    slack = hill.simulate_arm(q_ext=0.001).summary["flexor_flags"]
+    assert hill.flag_names(rows["flexor_flags"][1]) == slack
+    assert rows["flexor_flags"][1] & hill.Flag.SEE_SLACK and rows["flexor_flags"][0] == 0
+    assert rows["error"][2].startswith("invalid parameter q_ext = 3") and rows["rhs_evals"][2] == -1
 
 
 def test_bad_grids_are_rejected_with_a_message() -> None:
@@ -79,8 +111,8 @@ def test_bad_grids_are_rejected_with_a_message() -> None:
         hill.sweep_arm({"q_flex": []})
     with pytest.raises(hill.HillError, match="empty sweep"):
         hill.sweep_arm([])
-    with pytest.raises(hill.HillError, match="unknown model"):
-        hill.sweep_arm({"q_flex": [0.5]}, model="hill")
+    with pytest.raises(hill.HillError, match="unknown variant 'hill'"):
+        hill.sweep_arm({"q_flex": [0.5]}, variant="hill")  # type: ignore[arg-type]
     with pytest.raises(hill.HillError, match="threads"):
         hill.sweep_arm({"q_flex": [0.5]}, threads=0)
 
@@ -107,7 +139,7 @@ def test_a_grid_file_is_the_runs_hill_sweep_reads(tmp_path: pathlib.Path) -> Non
 
 def test_bad_grid_files_name_the_file_and_line(tmp_path: pathlib.Path) -> None:
     bad = tmp_path / "bad.toml"
-    bad.write_text("q_flex = [0.5]\nI = [1, \"x\"]\n")
+    bad.write_text('q_flex = [0.5]\nI = [1, "x"]\n')
     with pytest.raises(hill.HillError, match=r"bad.toml: line 2: `I`: value 2 must be a number, not a string"):
         hill.sweep_arm(bad)
     with pytest.raises(hill.HillError, match=r"must end in .toml \(axes\) or .csv \(rows\)"):
@@ -122,9 +154,7 @@ def test_dask_local_cluster_returns_exactly_the_local_result() -> None:
 
     runs = grid()
     local = hill.sweep_arm(runs, threads=1)
-    cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    )
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     try:
         with distributed.Client(cluster) as client:
             for partitions in (1, 3, 9, 20):

@@ -11,20 +11,53 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::batch::variant;
-use crate::errors::{arm_error, hill_error};
+use crate::errors::{arm_error, deprecated, hill_error};
+use crate::names::variant;
 use crate::scenario::{ArmScenario, apply_changes, resolve};
 
-/// The elbow arm's equations of motion for one model (arm-scenario.md, paper Eq. 20).
+/// The elbow arm's equations of motion for one model variant (arm-scenario.md, Eq. 20).
 ///
-/// ArmModel(model="haeufle2014", *, params=None, activation=None, **overrides): model
-/// is "haeufle2014" or "previous"; params None (defaults), a hill.ArmScenario, a dict of
-/// scenario keywords or the path of a TOML parameter file; activation and the other
-/// keywords (the ArmScenario keywords: I, q_flex, q_ext, phi0_deg, ..., flexor,
-/// extensor) override it. The state is y = [phi (rad), dphi/dt (rad/s), l_CE_flex (m),
-/// l_CE_ext (m)], plus both activation states with activation dynamics on.
+/// The state is ``y = [phi (rad), dphi/dt (rad/s), l_CE_flex (m), l_CE_ext (m)]``, plus
+/// both activation states with activation dynamics on. ``rhs(t, y)`` is usable as
+/// ``scipy.integrate.solve_ivp``'s ``fun``, ``jac(t, y)`` as its ``jac``; ``y0`` is the
+/// initial state (section 2.6: each CE at its static equilibrium).
 ///
-/// rhs(t, y) is usable as scipy.integrate.solve_ivp's fun; y0 is the initial state.
+/// Parameters
+/// ----------
+/// variant : {"haeufle2014", "previous"}, default "haeufle2014"
+///     The model variant: concentric and eccentric hyperbolas (2014), or the concentric
+///     one for every velocity (Guenther et al. 2007).
+/// scenario : ArmScenario, dict, str or os.PathLike, optional
+///     The scenario: ``None`` (arm-scenario.md defaults), an ``ArmScenario``, a dict of
+///     ``ArmScenario`` keywords or the path of a TOML parameter file.
+/// activation : {"none", "first-order", "hatze", "umberger"}, optional
+///     Activation dynamics; ``None`` keeps the scenario's.
+/// **overrides
+///     ``ArmScenario`` keywords applied on top (``I``, ``q_flex``, ..., ``flexor``).
+///     ``model=`` and ``params=`` are the deprecated names of ``variant`` and
+///     ``scenario`` (``DeprecationWarning``).
+///
+/// Raises
+/// ------
+/// HillError
+///     An invalid scenario or an unknown variant or activation name.
+/// TypeError
+///     An unknown keyword.
+///
+/// See Also
+/// --------
+/// simulate_arm : Integrate the arm with hill-core's Dormand-Prince 5(4).
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, hill
+/// >>> arm = hill.ArmModel("previous", q_flex=0.5)
+/// >>> y0 = arm.y0
+/// >>> y0.shape, bool(y0[0] == np.radians(45.0)), float(y0[1])   # phi0 = 45 deg, at rest
+/// ((4,), True, 0.0)
+/// >>> dy = arm.rhs(0.0, y0)
+/// >>> bool(dy[0] == y0[1])                                 # dphi/dt is the state's omega
+/// True
 #[pyclass(module = "hill", frozen)]
 #[derive(Debug, Clone, Copy)]
 pub struct ArmModel {
@@ -35,15 +68,15 @@ pub struct ArmModel {
 impl ArmModel {
     fn build(
         py: Python<'_>,
-        model: &str,
-        params: Option<&Bound<'_, PyAny>>,
+        variant_name: &str,
+        scenario: Option<&Bound<'_, PyAny>>,
         activation: Option<&Bound<'_, PyAny>>,
         overrides: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let v = variant(model)?;
-        let mut s = resolve(py, params)?;
+        let v = variant(variant_name)?;
+        let mut s = resolve(py, scenario)?;
         if let Some(a) = activation.filter(|a| !a.is_none()) {
-            s.arm.activation = crate::scenario::activation(a)?;
+            s.arm.activation = crate::names::activation(a)?;
         }
         apply_changes(py, "ArmModel()", &mut s, overrides)?;
         let model = s.model(v).map_err(hill_error)?;
@@ -104,15 +137,37 @@ fn state(y: &PyArrayLike1<'_, f64, AllowTypeChange>) -> Vec<f64> {
 #[pymethods]
 impl ArmModel {
     #[new]
-    #[pyo3(signature = (model = "haeufle2014", *, params = None, activation = None, **overrides))]
-    fn py_new(
-        py: Python<'_>,
-        model: &str,
-        params: Option<&Bound<'_, PyAny>>,
-        activation: Option<&Bound<'_, PyAny>>,
-        overrides: Option<&Bound<'_, PyDict>>,
+    #[pyo3(signature = (variant = None, *, scenario = None, activation = None, **overrides))]
+    fn py_new<'py>(
+        py: Python<'py>,
+        variant: Option<Bound<'py, PyAny>>,
+        scenario: Option<Bound<'py, PyAny>>,
+        activation: Option<&Bound<'py, PyAny>>,
+        overrides: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Self> {
-        ArmModel::build(py, model, params, activation, overrides)
+        let mut variant = variant;
+        let mut scenario = scenario;
+        if let Some(o) = overrides {
+            for (old, new, slot) in
+                [("model", "variant", &mut variant), ("params", "scenario", &mut scenario)]
+            {
+                let Some(value) = o.get_item(old)? else { continue };
+                if slot.is_some() {
+                    let msg = format!("ArmModel() got both '{old}' (deprecated) and '{new}'");
+                    return Err(pyo3::exceptions::PyTypeError::new_err(msg));
+                }
+                deprecated(py, "ArmModel()", old, new)?;
+                o.del_item(old)?;
+                *slot = Some(value);
+            }
+        }
+        let name: String = match &variant {
+            Some(v) => v
+                .extract()
+                .map_err(|_| pyo3::exceptions::PyTypeError::new_err("variant must be a str"))?,
+            None => hill_core::ModelVariant::default().name().to_owned(),
+        };
+        ArmModel::build(py, &name, scenario.as_ref(), activation, overrides)
     }
 
     /// The number of state components: 4, or 6 with activation dynamics.
@@ -121,10 +176,17 @@ impl ArmModel {
         self.model.dim()
     }
 
-    /// The model name ("haeufle2014" or "previous").
+    /// The model variant ("haeufle2014" or "previous").
     #[getter]
-    fn model(&self) -> &'static str {
+    fn variant(&self) -> &'static str {
         self.model.variant().name()
+    }
+
+    /// Deprecated name of ``variant`` (emits a DeprecationWarning).
+    #[getter]
+    fn model(&self, py: Python<'_>) -> PyResult<&'static str> {
+        deprecated(py, "ArmModel", "model", "variant")?;
+        Ok(self.variant())
     }
 
     /// The scenario this model was built from.
@@ -139,17 +201,60 @@ impl ArmModel {
         Ok(PyArray1::from_vec(py, self.y0_vec()?))
     }
 
-    /// Return the initial state, as y0.
+    /// Return the initial state, as ``y0``.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     float64, shape ``(dim,)``: ``phi0`` (rad), 0 and each CE at its static
+    ///     equilibrium (m), plus the resting activation states with activation dynamics.
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     A muscle without a static equilibrium at the initial angle (slack tendon).
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np, hill
+    /// >>> arm = hill.ArmModel()
+    /// >>> bool(np.array_equal(arm.initial_state(), arm.y0))
+    /// True
     fn initial_state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.y0(py)
     }
 
-    /// Return dy/dt at (t, y) as a new float64 array of length dim.
+    /// Return dy/dt at (t, y): the arm's equation of motion (Eq. 20) and both muscles' CE
+    /// velocities (Eq. 19).
     ///
-    /// Raises HillError naming the quantity: a non-finite t, a y of the wrong length or
-    /// a non-finite component (named: phi, dphi_dt, l_CE_flex, l_CE_ext, act_flex,
-    /// act_ext), or a state a muscle rejects, e.g. l_CE >= l_MTC (the message lists
-    /// the state by name).
+    /// Parameters
+    /// ----------
+    /// t : float
+    ///     Time (s).
+    /// y : array_like
+    ///     State of length ``dim`` (see the class docstring); a 1-D C-contiguous float64
+    ///     array (what ``solve_ivp`` passes) is read in place.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     float64, shape ``(dim,)``.
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     A non-finite ``t``; a ``y`` of the wrong length or with a non-finite component
+    ///     (named: phi, dphi_dt, l_CE_flex, l_CE_ext, act_flex, act_ext); a state a muscle
+    ///     rejects, e.g. ``l_CE >= l_MTC`` (the message lists the state by name).
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> from scipy.integrate import solve_ivp
+    /// >>> arm = hill.ArmModel()
+    /// >>> sol = solve_ivp(arm.rhs, (0.0, 0.1), arm.y0, rtol=1e-6, atol=1e-9)
+    /// >>> bool(sol.success), bool(sol.y[0, -1] > sol.y[0, 0])   # the elbow flexes
+    /// (True, True)
     fn rhs<'py>(
         &self,
         py: Python<'py>,
@@ -173,9 +278,35 @@ impl ArmModel {
         Ok(PyArray1::from_slice(py, dy))
     }
 
-    /// Return the exact Jacobian d(rhs)/dy at (t, y) as a new (dim, dim) float64 array.
+    /// Return the exact Jacobian d(rhs)/dy at (t, y).
     ///
-    /// Usable as scipy.integrate.solve_ivp's jac (Radau, BDF, LSODA). Raises HillError as rhs.
+    /// Through both muscles (implicit differentiation of Eq. 16), the path geometry and
+    /// the activation dynamics; usable as ``solve_ivp``'s ``jac`` (Radau, BDF, LSODA).
+    ///
+    /// Parameters
+    /// ----------
+    /// t : float
+    ///     Time (s).
+    /// y : array_like
+    ///     State of length ``dim``.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     float64, shape ``(dim, dim)``: ``jac[i, j] = d rhs_i / d y_j``.
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     As ``rhs``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> arm = hill.ArmModel()
+    /// >>> J = arm.jac(0.0, arm.y0)
+    /// >>> J.shape, float(J[0, 1])           # d(dphi/dt)/d(omega) = 1
+    /// ((4, 4), 1.0)
     fn jac<'py>(
         &self,
         py: Python<'py>,
@@ -185,8 +316,34 @@ impl ArmModel {
         crate::jacobian::arm_jacobian(py, &self.model, t, &state(&y))
     }
 
-    /// Return d(rhs)/du at (t, y), shape (dim, 2): the sensitivities to the flexor and
-    /// extensor stimulations (q_flex, q_ext), for gradients of a run by forward sensitivities.
+    /// Return d(rhs)/du at (t, y): the sensitivities to the stimulations.
+    ///
+    /// For gradients of a run by forward sensitivities (``S' = jac S + jac_u``).
+    ///
+    /// Parameters
+    /// ----------
+    /// t : float
+    ///     Time (s).
+    /// y : array_like
+    ///     State of length ``dim``.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     float64, shape ``(dim, 2)``: columns for ``q_flex`` and ``q_ext``.
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     As ``rhs``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> arm = hill.ArmModel()
+    /// >>> S = arm.jac_u(0.0, arm.y0)
+    /// >>> S.shape, float(S[0, 0]), float(S[0, 1])   # q does not enter dphi/dt directly
+    /// ((4, 2), 0.0, 0.0)
     fn jac_u<'py>(
         &self,
         py: Python<'py>,
@@ -196,10 +353,32 @@ impl ArmModel {
         crate::jacobian::arm_stimulation_jacobian(py, &self.model, t, &state(&y))
     }
 
-    /// Return both muscles' state at y as a dict of floats.
+    /// Return both muscles' quantities at the state y.
     ///
-    /// Keys flexor_<name> and extensor_<name> for the names q, l_mtc, lever_arm, l_ce,
-    /// dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags.
+    /// Parameters
+    /// ----------
+    /// y : array_like
+    ///     State of length ``dim``.
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to float
+    ///     ``flexor_<name>`` and ``extensor_<name>`` for the names q, l_mtc (m), lever_arm
+    ///     (m), l_ce (m), dot_l_ce (m/s), f_mtc, f_see, f_pee, f_isom (1), f_ce, f_sde (N),
+    ///     branch (0 concentric, 1 eccentric) and flags (``hill.Flag`` bits).
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     A state a muscle rejects.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> arm = hill.ArmModel()
+    /// >>> m = arm.muscle_samples(arm.y0)
+    /// >>> bool(m["flexor_l_ce"] == arm.y0[2]), m["flexor_f_mtc"] == m["flexor_f_see"] + m["flexor_f_sde"]
+    /// (True, True)
     fn muscle_samples<'py>(
         &self,
         py: Python<'py>,
@@ -220,7 +399,7 @@ impl ArmModel {
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let scenario = self.scenario()?.into_pyobject(py)?.repr()?.to_string();
-        Ok(format!("ArmModel('{}', params={scenario})", self.model()))
+        Ok(format!("ArmModel('{}', scenario={scenario})", self.variant()))
     }
 
     fn __getnewargs_ex__<'py>(
@@ -228,8 +407,8 @@ impl ArmModel {
         py: Python<'py>,
     ) -> PyResult<((&'static str,), Bound<'py, PyDict>)> {
         let kwargs = PyDict::new(py);
-        kwargs.set_item("params", self.scenario()?)?;
-        Ok(((self.model(),), kwargs))
+        kwargs.set_item("scenario", self.scenario()?)?;
+        Ok(((self.variant(),), kwargs))
     }
 
     /// Integrate with hill-core's Dormand-Prince 5(4) (use hill.simulate_arm instead).
@@ -252,13 +431,11 @@ impl ArmModel {
         let tol = Tolerances { rtol, atol };
         let model = self.model;
         if !work {
-            let run =
-                py.detach(|| model.run(tol, times.as_deref())).map_err(|e| arm_error(py, &e))?;
+            let run = py.detach(|| model.run(tol, times.as_deref())).map_err(|e| arm_error(&e))?;
             return run_dict(py, &run, model.dim());
         }
-        let (run, work) = py
-            .detach(|| model.run_with_work(tol, times.as_deref()))
-            .map_err(|e| arm_error(py, &e))?;
+        let (run, work) =
+            py.detach(|| model.run_with_work(tol, times.as_deref())).map_err(|e| arm_error(&e))?;
         let d = run_dict(py, &run, model.dim())?;
         let per_muscle = PyDict::new(py);
         for (name, w) in ["flexor", "extensor"].into_iter().zip(&work) {

@@ -1,12 +1,12 @@
-//! Equilibrium solve, the model-name parser and the bench hook of the batch.
+//! Equilibrium solve, flat-column helpers and the bench hook of the batch.
 //!
 //! `hill.evaluate` itself lives in `evaluate.rs`; these functions take 1-D contiguous
 //! float64 arrays of equal length and release the GIL while computing.
 
 use std::time::Instant;
 
+use hill_core::Muscle;
 use hill_core::batch::BatchError;
-use hill_core::{ModelVariant, Muscle};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
@@ -14,13 +14,6 @@ use crate::errors::{each_state, hill_error, state_error};
 use crate::evaluate::{Dest, Selection, Src, fill};
 use crate::params::Params;
 use crate::threads::thread_count;
-
-/// Parse a model name (`haeufle2014`, `previous`).
-pub fn variant(name: &str) -> PyResult<ModelVariant> {
-    ModelVariant::from_name(name).ok_or_else(|| {
-        hill_error(format!("unknown model '{name}': expected 'haeufle2014' or 'previous'"))
-    })
-}
 
 /// Borrow a 1-D array as a contiguous slice; `name` labels it in the error.
 pub(crate) fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
@@ -71,7 +64,7 @@ pub fn equilibrium_l_ce_flat<'py>(
 ///
 /// For benches/python_bench.py: the work hill.evaluate does, without its conversions.
 #[pyfunction]
-#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014", threads = None, repeat = 5, outputs = None, fresh = false))]
+#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, variant = "haeufle2014", threads = None, repeat = 5, outputs = None, fresh = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn _bench_batch<'py>(
     py: Python<'py>,
@@ -80,14 +73,14 @@ pub fn _bench_batch<'py>(
     l_mtc: PyReadonlyArray1<'py, f64>,
     dot_l_mtc: PyReadonlyArray1<'py, f64>,
     q: PyReadonlyArray1<'py, f64>,
-    model: &str,
+    variant: &str,
     threads: Option<&Bound<'py, PyAny>>,
     repeat: usize,
     outputs: Option<&Bound<'py, PyAny>>,
     fresh: bool,
 ) -> PyResult<Vec<f64>> {
     let (variant, threads, sel) =
-        (variant(model)?, thread_count(threads)?, Selection::parse(outputs)?);
+        (crate::names::variant(variant)?, thread_count(threads)?, Selection::parse(outputs)?);
     let src = [
         Src::Slice(slice("l_ce", &l_ce)?),
         Src::Slice(slice("l_mtc", &l_mtc)?),
@@ -111,7 +104,7 @@ pub fn _bench_batch<'py>(
             .collect::<Result<Vec<f64>, BatchError>>()
     })
     .map_err(|e| match e {
-        BatchError::State { index, error } => state_error(py, index, error, false),
+        BatchError::State { index, error } => state_error(index, error, false),
         other => hill_error(other),
     })
 }

@@ -4,69 +4,94 @@
 //! One call advances every muscle of the set over one engine step (hill-core's
 //! `cosim::advance_all`), so a Python coupling does no per-muscle work.
 
+use hill_core::ActivationDynamics;
 use hill_core::cosim::{BatchCosimError, CosimError, CoupledMuscle, advance_all, reset_all};
-use hill_core::{ActivationDynamics, ActivationModel};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::batch::{columns, variant};
-use crate::errors::{arm_error, hill_error};
+use crate::batch::columns;
+use crate::errors::{arm_error_with, hill_error};
+use crate::names::activation_model;
 use crate::params::Params;
 
-/// CoupledSet(params, model="haeufle2014", activation="none", tau_act=0.01, rtol=1e-9,
-/// atol=1e-12, work=False): muscles whose CE lengths (and activation states) an engine
-/// advances step by step; see hill-core's `cosim` module for the scheme. With work=True
-/// each muscle keeps a ledger of its element work (`work()`).
+/// Muscles whose CE lengths (and activation states) an engine advances step by step.
+///
+/// The building block of ``hill.mujoco.MuscleSet`` (use that); see hill-core's ``cosim``
+/// module for the scheme.
+///
+/// Parameters
+/// ----------
+/// params : list of Params
+///     One entry per muscle.
+/// variant : {"haeufle2014", "previous"}, default "haeufle2014"
+///     The model variant.
+/// activation : {"none", "first-order", "hatze", "umberger"}, default "none"
+///     Activation dynamics (with them, ``u`` is the stimulation).
+/// tau_act : float, default 0.01
+///     First-order activation time constant (s).
+/// rtol, atol : float, default 1e-9, 1e-12
+///     Tolerances of the muscle ODE over one engine step.
+/// work : bool, default False
+///     Keep each muscle's element work (``work()``).
+/// names : list of str, optional
+///     A name per muscle for error messages (e.g. the MuJoCo actuator's); by default
+///     ``muscle 0``, ``muscle 1``, ...
+///
+/// Raises
+/// ------
+/// HillError
+///     Bad options or an unknown variant or activation name.
 #[pyclass(module = "hill._hill")]
 #[derive(Debug)]
 pub struct CoupledSet {
     muscles: Vec<CoupledMuscle>,
+    names: Vec<String>,
 }
 
 /// The engine's per-muscle inputs of `reset` and `advance`.
 const NAMES: [&str; 3] = ["l_mtc", "dot_l_mtc", "u"];
 
-/// Translate a batch failure: bad inputs are `HillError`s, failures during a step
-/// `IntegrationError`s with the time; the message starts with the muscle index.
-fn batch_error(py: Python<'_>, e: &BatchCosimError) -> PyErr {
-    let err = match &e.error {
-        CosimError::Step(s) => arm_error(py, s),
-        other => hill_error(other),
-    };
-    let msg = format!("muscle {}: {}", e.index, err.value(py));
-    let new = if matches!(e.error, CosimError::Step(_)) {
-        let n = crate::errors::IntegrationError::new_err(msg);
-        if let Ok(t) = err.value(py).getattr("t") {
-            let _ = n.value(py).setattr("t", t);
+impl CoupledSet {
+    /// Translate a batch failure: bad inputs are `HillError`s, failures during a step
+    /// `IntegrationError`s with the time; the message starts with the muscle's name.
+    fn error(&self, e: &BatchCosimError) -> PyErr {
+        let who = match self.names.get(e.index) {
+            Some(name) => format!("muscle '{name}'"),
+            None => format!("muscle {}", e.index),
+        };
+        match &e.error {
+            CosimError::Step(s) => arm_error_with(s, format!("{who}: {s}")),
+            other => hill_error(format!("{who}: {other}")),
         }
-        n
-    } else {
-        hill_error(msg)
-    };
-    let _ = new.value(py).setattr("index", e.index);
-    new
+    }
 }
 
 #[pymethods]
 impl CoupledSet {
     #[new]
-    #[pyo3(signature = (params, model = "haeufle2014", activation = "none", tau_act = 0.01, rtol = 1e-9, atol = 1e-12, work = false))]
+    #[pyo3(signature = (params, variant = "haeufle2014", activation = "none", tau_act = 0.01, rtol = 1e-9, atol = 1e-12, work = false, names = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         params: Vec<PyRef<'_, Params>>,
-        model: &str,
+        variant: &str,
         activation: &str,
         tau_act: f64,
         rtol: f64,
         atol: f64,
         work: bool,
+        names: Option<Vec<String>>,
     ) -> PyResult<Self> {
-        let variant = variant(model)?;
-        let model = ActivationModel::from_name(activation).ok_or_else(|| {
-            hill_error(format!(
-                "unknown activation '{activation}': expected 'none', 'first-order' or 'hatze'"
-            ))
-        })?;
+        let variant = crate::names::variant(variant)?;
+        let model = activation_model(activation)?;
+        let names = names.unwrap_or_default();
+        if !names.is_empty() && names.len() != params.len() {
+            return Err(hill_error(format!(
+                "names has {} entries, expected one per muscle ({})",
+                names.len(),
+                params.len()
+            )));
+        }
         let mut dynamics = ActivationDynamics::new(model);
         dynamics.first_order.tau = tau_act;
         dynamics.validate().map_err(hill_error)?;
@@ -78,32 +103,31 @@ impl CoupledSet {
                 m.with_tolerances(rtol, atol).map_err(hill_error)
             })
             .collect::<PyResult<_>>()?;
-        Ok(CoupledSet { muscles })
+        Ok(CoupledSet { muscles, names })
     }
 
     fn __len__(&self) -> usize {
         self.muscles.len()
     }
 
-    /// Start every muscle at time `t` (s): activation at rest, l_CE from the static
-    /// equilibrium at l_mtc (m) under u.
+    /// Start every muscle at time ``t`` (s): activation at rest, l_CE from the static
+    /// equilibrium at ``l_mtc`` (m) under ``u``.
     fn reset(
         &mut self,
-        py: Python<'_>,
         t: f64,
         l_mtc: PyReadonlyArray1<'_, f64>,
         dot_l_mtc: PyReadonlyArray1<'_, f64>,
         u: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<()> {
         let ([l, v, u], _) = columns(NAMES, [&l_mtc, &dot_l_mtc, &u])?;
-        reset_all(&mut self.muscles, t, l, v, u).map_err(|e| batch_error(py, &e))
+        reset_all(&mut self.muscles, t, l, v, u).map_err(|e| self.error(&e))
     }
 
-    /// Advance every muscle over an engine step of dt (s) that ended at l_mtc (m),
-    /// dot_l_mtc (m/s), under u held over the step; write each new F_MTC (N) to f_mtc.
+    /// Advance every muscle over an engine step of ``dt`` (s) that ended at ``l_mtc``
+    /// (m), ``dot_l_mtc`` (m/s), under ``u`` held over the step; write each new F_MTC (N)
+    /// to ``f_mtc``.
     fn advance(
         &mut self,
-        py: Python<'_>,
         dt: f64,
         l_mtc: PyReadonlyArray1<'_, f64>,
         dot_l_mtc: PyReadonlyArray1<'_, f64>,
@@ -114,7 +138,7 @@ impl CoupledSet {
         let f = f_mtc
             .as_slice_mut()
             .map_err(|_| hill_error("f_mtc must be a writable C-contiguous 1-D float64 array"))?;
-        advance_all(&mut self.muscles, dt, l, v, u, f).map_err(|e| batch_error(py, &e))
+        advance_all(&mut self.muscles, dt, l, v, u, f).map_err(|e| self.error(&e))
     }
 
     /// Return each muscle's element work since the last reset, one dict of floats (J)

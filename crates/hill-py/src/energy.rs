@@ -1,5 +1,4 @@
-//! Driven simulations and the plantarflexion experiment (issue 13) for Python: the
-//! functions behind `hill.simulate_driven` and `hill.simulate_plantarflexion`
+//! Driven simulations and the plantarflexion experiment for Python: the functions behind `hill.simulate_driven` and `hill.simulate_plantarflexion`
 //! (`python/hill/energy.py`). Everything is computed by hill-core; this file only
 //! translates arguments and turns the samples into NumPy arrays.
 
@@ -13,8 +12,8 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::batch::variant;
 use crate::errors::{arm_error, hill_error};
+use crate::names::energy_model;
 use crate::params::{Params, extract_number, unknown_keyword};
 
 /// Return one muscle's element work as a dict of floats (J) keyed by `MechanicalWork::TERMS`:
@@ -26,15 +25,6 @@ pub(crate) fn work_dict<'py>(py: Python<'py>, w: &MechanicalWork) -> PyResult<Bo
         d.set_item(key, x)?;
     }
     Ok(d)
-}
-
-/// Return the energy model named `name`.
-fn energy_model(name: &str) -> PyResult<EnergyModel> {
-    EnergyModel::from_name(name).ok_or_else(|| {
-        hill_error(format!(
-            "unknown energy model '{name}': expected 'haeufle2020' or 'umberger2003'"
-        ))
-    })
 }
 
 /// Return the sample handling named `name`.
@@ -116,7 +106,7 @@ fn run_dict<'py>(
 
 /// Simulate one muscle driven by sampled l_MTC and u (use hill.simulate_driven instead).
 #[pyfunction]
-#[pyo3(signature = (params, t, l_mtc, u, *, model, activation, tau_act, umberger_c1, umberger_c2,
+#[pyo3(signature = (params, t, l_mtc, u, *, variant, activation, tau_act, umberger_c1, umberger_c2,
                     energy, energy_params = None, rtol, atol, every, sample_handling))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_driven_flat<'py>(
@@ -125,7 +115,7 @@ pub fn simulate_driven_flat<'py>(
     t: PyReadonlyArray1<'py, f64>,
     l_mtc: PyReadonlyArray1<'py, f64>,
     u: PyReadonlyArray1<'py, f64>,
-    model: &str,
+    variant: &str,
     activation: &str,
     tau_act: f64,
     umberger_c1: Option<f64>,
@@ -139,7 +129,7 @@ pub fn simulate_driven_flat<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let muscle = *params.muscle();
     let p = muscle.params();
-    let variant: ModelVariant = variant(model)?;
+    let variant: ModelVariant = crate::names::variant(variant)?;
     let em = energy.map(energy_model).transpose()?.unwrap_or_default();
     let (ep, ft) = build_energy(py, em, p.f_max, p.l_ce_opt, energy_params)?;
     let mut umberger = Umberger::from_fast_twitch(ft);
@@ -158,7 +148,7 @@ pub fn simulate_driven_flat<'py>(
     let tol = Tolerances { rtol, atol };
     let run = py
         .detach(|| driven.run(&Inputs { t: &t, l_mtc: &l, u: &u }, tol, handling, every))
-        .map_err(|e| arm_error(py, &e))?;
+        .map_err(|e| arm_error(&e))?;
     run_dict(py, &run, &driven)
 }
 
@@ -189,7 +179,7 @@ pub fn simulate_plantarflexion_flat<'py>(
             Ok((run, measured))
         })
         .map_err(hill_error)?;
-    let run = run.map_err(|e| arm_error(py, &e))?;
+    let run = run.map_err(|e| arm_error(&e))?;
     let d = run_dict(py, &run, &model)?;
     let rows = plantarflexion::compare(&run.samples, &measured);
     let cmp = PyDict::new(py);

@@ -1,29 +1,30 @@
-//! The exception tree and the translation of core errors into it.
+//! The exception tree (`python/hill/_errors.py`, imported here) and the translation of
+//! core errors into it; deprecation warnings of renamed keywords and attributes.
+//!
+//! The classes are defined in Python so that their attributes (`InvalidStateError.index`,
+//! `.multi_index`, `.reason`; `IntegrationError.t`) are set by their constructors and
+//! survive pickling; this file only builds instances of them.
 
 use core::fmt::Display;
+use std::ffi::CString;
 
 use hill_core::arm::ArmError;
 use hill_io::{GridFileError, ParamsFileError};
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
+use pyo3::exceptions::{PyDeprecationWarning, PyFileNotFoundError, PyOSError};
 use pyo3::prelude::*;
 
-pyo3::create_exception!(
-    hill,
-    HillError,
-    PyValueError,
-    "An invalid parameter, input or scenario; the message names the quantity, its value and the allowed range."
-);
-
-pyo3::create_exception!(
-    hill,
-    IntegrationError,
-    HillError,
-    "An arm simulation failed during the integration; the attribute `t` holds the time (s)."
-);
+pyo3::import_exception!(hill._errors, HillError);
+pyo3::import_exception!(hill._errors, InvalidStateError);
+pyo3::import_exception!(hill._errors, IntegrationError);
 
 /// Return a `HillError` carrying `message`.
 pub fn hill_error(message: impl Display) -> PyErr {
     HillError::new_err(message.to_string())
+}
+
+/// Return an `IntegrationError(message, t)`: a simulation that failed at time `t` (s).
+pub fn integration_error(message: impl Display, t: f64) -> PyErr {
+    IntegrationError::new_err((message.to_string(), t))
 }
 
 /// Run `state(i)` for every `i` in `0..n` with the GIL released; the first failure ends
@@ -34,41 +35,37 @@ pub fn each_state(
     mut state: impl FnMut(usize) -> Result<(), hill_core::HillError> + Send,
 ) -> PyResult<()> {
     py.detach(|| (0..n).try_for_each(|i| state(i).map_err(|e| (i, e))))
-        .map_err(|(i, e)| state_error(py, i, e, false))
+        .map_err(|(i, e)| state_error(i, e, false))
 }
 
-/// Return the `HillError` of a batch that failed at state `index`.
+/// Return the `InvalidStateError` of a batch that failed at flat state `index`.
 ///
-/// The exception has the attributes `index` (flat index), `multi_index` (`(index,)`, or
-/// `()` for a scalar call) and `reason` (the core's message). A scalar call's message is
-/// the reason alone.
-pub fn state_error(py: Python<'_>, index: usize, reason: impl Display, scalar: bool) -> PyErr {
+/// Its `multi_index` is `(index,)`, or `()` for a scalar call, whose message is then the
+/// reason alone; `python/hill/__init__.py` re-raises it with the N-d index of its shape.
+pub fn state_error(index: usize, reason: impl Display, scalar: bool) -> PyErr {
     let reason = reason.to_string();
-    let err = HillError::new_err(if scalar {
-        reason.clone()
+    let (message, multi) = if scalar {
+        (reason.clone(), Vec::new())
     } else {
-        format!("state {index}: {reason}")
-    });
-    let value = err.value(py);
-    // Setting attributes on a fresh exception instance cannot fail in practice; if it
-    // did, the message still carries the index.
-    let _ = value.setattr("index", index);
-    let multi: Vec<usize> = if scalar { Vec::new() } else { vec![index] };
-    let _ = pyo3::types::PyTuple::new(py, multi).map(|t| value.setattr("multi_index", t));
-    let _ = value.setattr("reason", reason);
-    err
+        (format!("state {index}: {reason}"), vec![index])
+    };
+    InvalidStateError::new_err((message, index, multi, reason))
 }
 
 /// Translate an arm-simulation error: set-up problems are `HillError`s, everything that
 /// happened while integrating is an `IntegrationError` with the time as attribute `t`.
-pub fn arm_error(py: Python<'_>, e: &ArmError) -> PyErr {
-    let t = match *e {
-        ArmError::Model { t, .. } | ArmError::Integration { t, .. } => t,
-        _ => return hill_error(e),
-    };
-    let err = IntegrationError::new_err(e.to_string());
-    let _ = err.value(py).setattr("t", t);
-    err
+pub fn arm_error(e: &ArmError) -> PyErr {
+    arm_error_with(e, e)
+}
+
+/// As [`arm_error`], with `message` instead of the error's own text.
+pub fn arm_error_with(e: &ArmError, message: impl Display) -> PyErr {
+    match *e {
+        ArmError::Model { t, .. } | ArmError::Integration { t, .. } => {
+            integration_error(message, t)
+        }
+        _ => hill_error(message),
+    }
 }
 
 /// Translate a parameter-file error: unreadable files are `OSError`s, the rest `HillError`s.
@@ -91,4 +88,17 @@ pub fn grid_error(e: &GridFileError) -> PyErr {
         GridFileError::Read { .. } => PyOSError::new_err(e.to_string()),
         _ => hill_error(e),
     }
+}
+
+/// Warn that `old` is deprecated in favour of `new` (a `DeprecationWarning` pointing at the
+/// Python caller); `what` names where, e.g. `"ArmModel()"` or `"Params.v_PEE"`.
+///
+/// # Errors
+/// When warnings are turned into errors (`-W error`), the warning itself.
+pub fn deprecated(py: Python<'_>, what: &str, old: &str, new: &str) -> PyResult<()> {
+    let message = format!(
+        "{what}: '{old}' is deprecated and will be removed in the next release; use '{new}'"
+    );
+    let message = CString::new(message).map_err(hill_error)?;
+    PyErr::warn(py, &py.get_type::<PyDeprecationWarning>(), &message, 1)
 }

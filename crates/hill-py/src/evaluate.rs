@@ -1,4 +1,5 @@
-//! `hill.evaluate`'s Rust side: inputs, requested outputs, error mode and the result.
+//! `hill.evaluate`'s Rust side: inputs, requested outputs, output buffers, error mode
+//! and the result.
 //!
 //! The fast path takes the common call of a simulator — 1-D C-contiguous float64 arrays
 //! of one length, or Python floats broadcast against them — straight to hill-core's
@@ -8,20 +9,27 @@
 //! as 1-D float64 pieces, so no broadcast input is ever materialised in full.
 //!
 //! Only the outputs asked for are computed into columns and returned: [`run_block`] hands
-//! hill-core's selected batch the requested columns alone. With `errors="nan"` an invalid
-//! state gets NaN outputs and the [`INVALID_INPUT`] flag; the rest of its block is then
-//! evaluated state by state with the scalar `Muscle::evaluate` (no model maths here).
+//! hill-core's selected batch the requested columns alone. They are new arrays, or the
+//! caller's `out=` arrays, which the batch writes into directly (borrowed mutably for the
+//! call: an `out` array that overlaps an input or another output is refused by NumPy's
+//! borrow checker, and `hill/__init__.py` checks that first with a clearer message). With
+//! `errors="nan"` an invalid state gets NaN outputs and the [`INVALID_INPUT`] flag; the
+//! rest of its block is then evaluated state by state with the scalar `Muscle::evaluate`
+//! (no model maths here).
 
 use hill_core::batch::{self, BatchError, Inputs, Selected};
 use hill_core::contraction::{Branch, MtcInput, MtcOutput};
 use hill_core::{HillError as CoreError, ModelVariant, Muscle};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArrayMethods, PyReadonlyArray1, PyReadwriteArray1, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyAttributeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyString, PyTuple};
 
-use crate::batch::variant;
-use crate::errors::{hill_error, state_error};
+use crate::errors::{deprecated, hill_error, state_error};
+
 use crate::params::Params;
 use crate::threads::thread_count;
 
@@ -133,18 +141,19 @@ impl<'a> Dest<'a> {
     ) -> Self {
         let mut it =
             real.iter_mut().enumerate().map(|(k, v)| sel.has(k).then_some(v.as_mut_slice()));
-        let mut next = || it.next().flatten();
-        Dest(Selected {
-            dot_l_ce: next(),
-            f_mtc: next(),
-            f_see: next(),
-            f_pee: next(),
-            f_isom: next(),
-            f_ce: next(),
-            f_sde: next(),
-            branch: sel.has(7).then_some(branch),
-            flags: sel.has(8).then_some(flags),
-        })
+        let real = core::array::from_fn(|_| it.next().flatten());
+        Dest::from_slices(real, sel.has(7).then_some(branch), sel.has(8).then_some(flags))
+    }
+
+    /// Borrow output columns: the seven real ones in [`NAMES`] order, branch and flags;
+    /// `None` for an output that is not computed.
+    pub fn from_slices(
+        real: [Option<&'a mut [f64]>; 7],
+        branch: Option<&'a mut [u8]>,
+        flags: Option<&'a mut [u8]>,
+    ) -> Self {
+        let [dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde] = real;
+        Dest(Selected { dot_l_ce, f_mtc, f_see, f_pee, f_isom, f_ce, f_sde, branch, flags })
     }
 
     /// Write state `i` (a scalar result, or NaN + [`INVALID_INPUT`] for an error).
@@ -266,18 +275,60 @@ fn fast_src<'py>(obj: &Bound<'py, PyAny>) -> Option<Result<PyReadonlyArray1<'py,
     None
 }
 
-/// The result of `hill.evaluate`: the requested outputs as arrays of the inputs' shape.
+/// The result of ``hill.evaluate``: the requested outputs with the inputs' broadcast shape.
 ///
-/// Attributes (SI units): dot_l_ce (m/s, Eq. 19), f_mtc = f_see + f_sde (N), f_see (N,
-/// Eq. 14), f_pee (N, Eq. 12), f_isom (1, Eq. 2), f_ce (N, Eq. 3/8), f_sde (N, Eq. 13)
-/// as float64; branch (uint8, hill.Branch) and flags (uint8, hill.Flag bits). An output
-/// that was not requested (evaluate(..., outputs=...)) raises AttributeError.
+/// Each output is a NumPy array of the broadcast shape, or, when every input was a
+/// scalar, a NumPy scalar (``np.float64``, ``np.uint8``), as a ufunc returns. An output
+/// that was not requested (``evaluate(..., outputs=...)``) raises ``AttributeError``.
+/// Built by ``hill.evaluate``; the constructor is for that function.
+///
+/// Parameters
+/// ----------
+/// variant : {"haeufle2014", "previous"}
+///     The model variant the outputs come from.
+/// shape : tuple of int
+///     The broadcast shape of the inputs.
+/// **columns : numpy.ndarray or numpy scalar
+///     Outputs by name (``MtcResult.FIELDS``, ``MtcResult.JACOBIAN_FIELDS``).
+///
+/// Attributes
+/// ----------
+/// dot_l_ce : numpy.ndarray
+///     dl_CE/dt (m/s), Eq. 19.
+/// f_mtc : numpy.ndarray
+///     F_MTC = F_SEE + F_SDE (N), Eq. 1.
+/// f_see, f_pee, f_sde : numpy.ndarray
+///     Serial elastic (Eq. 14), parallel elastic (Eq. 12) and serial damping (Eq. 13)
+///     element forces (N).
+/// f_isom : numpy.ndarray
+///     Force-length relation F_isom (1), Eq. 2.
+/// f_ce : numpy.ndarray
+///     Contractile element force (N), Eq. 3 or 8.
+/// branch : numpy.ndarray
+///     uint8, ``hill.Branch``: 0 concentric, 1 eccentric.
+/// flags : numpy.ndarray
+///     uint8 bit set of ``hill.Flag`` (``hill.flag_names`` decodes one value).
+/// variant : str
+///     The model variant.
+/// shape : tuple of int
+///     The broadcast shape (``()`` for scalar inputs).
+/// outputs : tuple of str
+///     The names of the outputs this result holds, in ``FIELDS`` order.
+///
+/// Examples
+/// --------
+/// >>> import hill
+/// >>> out = hill.evaluate(hill.Params.flexor_2014(), [0.09, 0.095], 0.27, 0.1, 0.5)
+/// >>> out.shape, out.f_mtc.dtype, out.branch.dtype
+/// ((2,), dtype('float64'), dtype('uint8'))
+/// >>> bool(((out.f_see + out.f_sde) == out.f_mtc).all())    # Eq. 1
+/// True
 #[pyclass(module = "hill", frozen)]
 pub struct MtcResult {
     cols: [Option<Py<PyAny>>; 9],
     /// With `jacobian=True`: `JACOBIAN_NAMES` (rows of 4 partials, then the kink bits).
     jac: [Option<Py<PyAny>>; 5],
-    model: &'static str,
+    variant: &'static str,
     shape: Vec<usize>,
 }
 
@@ -300,11 +351,10 @@ impl MtcResult {
 
 #[pymethods]
 impl MtcResult {
-    /// Build from arrays of one shape (for hill/__init__.py's general path).
     #[new]
-    #[pyo3(signature = (model, shape, **columns))]
+    #[pyo3(signature = (variant, shape, **columns))]
     fn py_new(
-        model: &str,
+        variant: &str,
         shape: Vec<usize>,
         columns: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
@@ -324,7 +374,7 @@ impl MtcResult {
             };
             *slot = Some(value.unbind());
         }
-        Ok(MtcResult { cols, jac, model: variant(model)?.name(), shape })
+        Ok(MtcResult { cols, jac, variant: crate::names::variant(variant)?.name(), shape })
     }
 
     /// The output names, in order (the attributes a full result has).
@@ -413,10 +463,17 @@ impl MtcResult {
         self.col(py, 8)
     }
 
-    /// The model name ("haeufle2014" or "previous").
+    /// The model variant ("haeufle2014" or "previous").
     #[getter]
-    fn model(&self) -> &'static str {
-        self.model
+    fn variant(&self) -> &'static str {
+        self.variant
+    }
+
+    /// Deprecated name of ``variant`` (emits a DeprecationWarning).
+    #[getter]
+    fn model(&self, py: Python<'_>) -> PyResult<&'static str> {
+        deprecated(py, "MtcResult", "model", "variant")?;
+        Ok(self.variant)
     }
 
     /// The broadcast shape of the inputs (() for scalars).
@@ -431,7 +488,20 @@ impl MtcResult {
         PyTuple::new(py, self.computed().collect::<Vec<_>>())
     }
 
-    /// Return {name: array} for every output this result holds.
+    /// Return every output this result holds, by name.
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to numpy.ndarray
+    ///     ``{name: array}`` for the outputs in ``outputs`` (and the derivatives with
+    ///     ``jacobian=True``); the arrays are the result's own, not copies.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> out = hill.evaluate(hill.Params.flexor_2014(), 0.09, 0.27, 0.0, 0.5, outputs=("f_mtc", "flags"))
+    /// >>> sorted(out.to_dict())
+    /// ['f_mtc', 'flags']
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let all =
@@ -452,17 +522,17 @@ impl MtcResult {
                     parts.push(format!("{name}={}", a.bind(py).call_method0("item")?.repr()?));
                 }
             }
-            return Ok(format!("MtcResult(model='{}', {})", self.model, parts.join(", ")));
+            return Ok(format!("MtcResult(variant='{}', {})", self.variant, parts.join(", ")));
         }
         let outputs = self.computed().collect::<Vec<_>>();
         let shape = self.shape(py)?.repr()?;
         if outputs.len() == NAMES.len() {
-            Ok(format!("MtcResult(model='{}', shape={shape})", self.model))
+            Ok(format!("MtcResult(variant='{}', shape={shape})", self.variant))
         } else {
             let names: Vec<String> = outputs.iter().map(|n| format!("'{n}'")).collect();
             Ok(format!(
-                "MtcResult(model='{}', shape={shape}, outputs=({},))",
-                self.model,
+                "MtcResult(variant='{}', shape={shape}, outputs=({},))",
+                self.variant,
                 names.join(", ")
             ))
         }
@@ -473,22 +543,80 @@ impl MtcResult {
 /// below it, copying is cheaper than the wrapper object `from_vec` creates.
 const COPY_MAX: usize = 1024;
 
-/// Return a NumPy array owning `v`'s values (0-d when `zero_d`).
-fn array<T: numpy::Element>(py: Python<'_>, v: Vec<T>, zero_d: bool) -> PyResult<Py<PyAny>> {
+/// Return a NumPy array owning `v`'s values, or its one value as a NumPy scalar when
+/// `scalar` (the result of scalar inputs, as a ufunc gives).
+fn array<T: numpy::Element>(py: Python<'_>, v: Vec<T>, scalar: bool) -> PyResult<Py<PyAny>> {
     let a = if v.len() > COPY_MAX {
         PyArray1::from_vec(py, v).into_any()
     } else {
         PyArray1::from_slice(py, &v).into_any()
     };
-    Ok(if zero_d { a.call_method1("reshape", (PyTuple::empty(py),))?.unbind() } else { a.unbind() })
+    Ok(if scalar { a.get_item(0)?.unbind() } else { a.unbind() })
 }
 
-/// Evaluate the MTC (fast path of hill.evaluate; use hill.evaluate instead).
+/// The caller's output arrays (`out=`), borrowed mutably for one call.
+struct OutArrays<'py> {
+    real: [Option<PyReadwriteArray1<'py, f64>>; 7],
+    ints: [Option<PyReadwriteArray1<'py, u8>>; 2],
+    objects: [Option<Py<PyAny>>; 9],
+}
+
+impl<'py> OutArrays<'py> {
+    /// Borrow `out[name]` for every selected output: a writeable 1-D C-contiguous array of
+    /// `n` entries of the output's dtype (float64, uint8 for branch and flags).
+    fn borrow(out: &Bound<'py, PyDict>, sel: Selection, n: usize) -> PyResult<Self> {
+        let mut arrays = OutArrays {
+            real: Default::default(),
+            ints: Default::default(),
+            objects: Default::default(),
+        };
+        for (k, name) in NAMES.iter().enumerate().filter(|&(k, _)| sel.has(k)) {
+            let obj = out.get_item(name)?.ok_or_else(|| {
+                hill_error(format!("out has no array for the requested output '{name}'"))
+            })?;
+            let bad = |what: &str| hill_error(format!("out['{name}'] {what}"));
+            let len = if k < 7 {
+                let a = obj.cast::<PyArray1<f64>>().map_err(|_| bad("must be 1-D float64"))?;
+                let rw = a.try_readwrite().map_err(|e| bad(&format!("cannot be written: {e}")))?;
+                let len = rw.len();
+                arrays.real[k] = Some(rw);
+                len
+            } else {
+                let a = obj.cast::<PyArray1<u8>>().map_err(|_| bad("must be 1-D uint8"))?;
+                let rw = a.try_readwrite().map_err(|e| bad(&format!("cannot be written: {e}")))?;
+                let len = rw.len();
+                arrays.ints[k - 7] = Some(rw);
+                len
+            };
+            if len != n {
+                return Err(bad(&format!("has {len} entries, expected {n}")));
+            }
+            arrays.objects[k] = Some(obj.unbind());
+        }
+        Ok(arrays)
+    }
+
+    /// The borrowed columns as batch destinations.
+    fn dest(&mut self) -> PyResult<Dest<'_>> {
+        let contiguous = |_| hill_error("out arrays must be C-contiguous");
+        let mut real: [Option<&mut [f64]>; 7] = Default::default();
+        for (slot, a) in real.iter_mut().zip(self.real.iter_mut()) {
+            *slot = a.as_mut().map(|a| a.as_slice_mut().map_err(contiguous)).transpose()?;
+        }
+        let [branch, flags] = &mut self.ints;
+        let branch = branch.as_mut().map(|a| a.as_slice_mut().map_err(contiguous)).transpose()?;
+        let flags = flags.as_mut().map(|a| a.as_slice_mut().map_err(contiguous)).transpose()?;
+        Ok(Dest::from_slices(real, branch, flags))
+    }
+}
+
+/// Evaluate the MTC (fast path of ``hill.evaluate``; use ``hill.evaluate`` instead).
 ///
-/// Returns an MtcResult when every input is a 1-D C-contiguous float64 ndarray (all of
-/// one length) or a Python float/int, and None when hill.evaluate must prepare them.
+/// Returns an ``MtcResult`` when every input is a 1-D C-contiguous float64 ndarray (all of
+/// one length) or a Python float/int, and ``None`` when ``hill.evaluate`` must prepare
+/// them. ``out`` is a dict of 1-D arrays, one per requested output, written in place.
 #[pyfunction]
-#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014", threads = None, outputs = None, errors = "raise"))]
+#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, variant = "haeufle2014", threads = None, outputs = None, errors = "raise", out = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate<'py>(
     py: Python<'py>,
@@ -497,10 +625,11 @@ pub fn evaluate<'py>(
     l_mtc: &Bound<'py, PyAny>,
     dot_l_mtc: &Bound<'py, PyAny>,
     q: &Bound<'py, PyAny>,
-    model: &str,
+    variant: &str,
     threads: Option<&Bound<'py, PyAny>>,
     outputs: Option<&Bound<'py, PyAny>>,
     errors: &str,
+    out: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Option<MtcResult>> {
     let params = params.cast::<Params>().map_err(|_| {
         PyTypeError::new_err(format!(
@@ -508,8 +637,12 @@ pub fn evaluate<'py>(
             params.get_type().name().map_or_else(|_| "?".to_string(), |n| n.to_string())
         ))
     })?;
-    let (v, threads, sel, nan) =
-        (variant(model)?, thread_count(threads)?, Selection::parse(outputs)?, nan_mode(errors)?);
+    let (v, threads, sel, nan) = (
+        crate::names::variant(variant)?,
+        thread_count(threads)?,
+        Selection::parse(outputs)?,
+        nan_mode(errors)?,
+    );
     let mut held = Vec::with_capacity(4);
     for obj in [l_ce, l_mtc, dot_l_mtc, q] {
         match fast_src(obj) {
@@ -536,23 +669,27 @@ pub fn evaluate<'py>(
         .collect::<Result<_, _>>()
         .map_err(|_| hill_error("input is not contiguous"))?;
     let src: [Src<'_>; 4] = [src[0], src[1], src[2], src[3]];
-    let (mut real, [mut branch, mut flags]) = sel.columns(n);
     let m = *params.get().muscle();
-    let result = {
-        let mut dest = Dest::select(sel, &mut real, &mut branch, &mut flags);
-        if n >= DETACH_MIN {
-            py.detach(|| fill(&m, v, &src, n, &mut dest, threads, nan))
+    let run = |dest: &mut Dest<'_>| -> PyResult<()> {
+        let result = if n >= DETACH_MIN {
+            py.detach(|| fill(&m, v, &src, n, dest, threads, nan))
         } else {
-            fill(&m, v, &src, n, &mut dest, threads, nan)
-        }
+            fill(&m, v, &src, n, dest, threads, nan)
+        };
+        result.map_err(|e| match e {
+            BatchError::State { index, error } => state_error(index, error, zero_d),
+            other => hill_error(other),
+        })
     };
-    match result {
-        Ok(()) => {}
-        Err(BatchError::State { index, error }) => {
-            return Err(state_error(py, index, error, zero_d));
-        }
-        Err(other) => return Err(hill_error(other)),
+    let shape = if zero_d { Vec::new() } else { vec![n] };
+    if let Some(out) = out {
+        let mut arrays = OutArrays::borrow(out, sel, n)?;
+        run(&mut arrays.dest()?)?;
+        let cols = arrays.objects;
+        return Ok(Some(MtcResult { cols, jac: Default::default(), variant: v.name(), shape }));
     }
+    let (mut real, [mut branch, mut flags]) = sel.columns(n);
+    run(&mut Dest::select(sel, &mut real, &mut branch, &mut flags))?;
     let mut cols: [Option<Py<PyAny>>; 9] = Default::default();
     for (k, v) in real.into_iter().enumerate().filter(|&(k, _)| sel.has(k)) {
         cols[k] = Some(array(py, v, zero_d)?);
@@ -560,6 +697,5 @@ pub fn evaluate<'py>(
     for (k, v) in [(7, branch), (8, flags)].into_iter().filter(|&(k, _)| sel.has(k)) {
         cols[k] = Some(array(py, v, zero_d)?);
     }
-    let shape = if zero_d { Vec::new() } else { vec![n] };
-    Ok(Some(MtcResult { cols, jac: Default::default(), model: v.name(), shape }))
+    Ok(Some(MtcResult { cols, jac: Default::default(), variant: v.name(), shape }))
 }

@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::batch::{columns, variant};
+use crate::batch::columns;
 use crate::errors::{each_state, hill_error};
 use crate::params::Params;
 
@@ -62,7 +62,7 @@ fn matrix(py: Python<'_>, data: Vec<f64>, width: usize) -> PyResult<Bound<'_, Py
 /// d_f_mtc, d_f_see, d_f_ce, kinks): the values as evaluate_flat, then four (n, 4) float64
 /// arrays of partials with respect to (l_ce, l_mtc, dot_l_mtc, q) and the uint8 KINK_* bits.
 #[pyfunction]
-#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014"))]
+#[pyo3(signature = (params, l_ce, l_mtc, dot_l_mtc, q, variant = "haeufle2014"))]
 pub fn evaluate_jacobian_flat<'py>(
     py: Python<'py>,
     params: PyRef<'py, Params>,
@@ -70,9 +70,9 @@ pub fn evaluate_jacobian_flat<'py>(
     l_mtc: PyReadonlyArray1<'py, f64>,
     dot_l_mtc: PyReadonlyArray1<'py, f64>,
     q: PyReadonlyArray1<'py, f64>,
-    model: &str,
+    variant: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let variant = variant(model)?;
+    let variant = crate::names::variant(variant)?;
     let names = ["l_ce", "l_mtc", "dot_l_mtc", "q"];
     let ([l_ce, l_mtc, dot_l_mtc, q], n) = columns(names, [&l_ce, &l_mtc, &dot_l_mtc, &q])?;
     let m: Muscle = *params.muscle();
@@ -101,7 +101,7 @@ pub fn evaluate_jacobian_flat<'py>(
 /// Returns (value (n,), gradient (n, 5) with respect to (l_ce, dot_l_ce, l_mtc,
 /// dot_l_mtc, q), branch (uint8), kinks (uint8)).
 #[pyfunction]
-#[pyo3(signature = (params, l_ce, dot_l_ce, l_mtc, dot_l_mtc, q, model = "haeufle2014"))]
+#[pyo3(signature = (params, l_ce, dot_l_ce, l_mtc, dot_l_mtc, q, variant = "haeufle2014"))]
 #[allow(clippy::too_many_arguments)]
 pub fn residual_flat<'py>(
     py: Python<'py>,
@@ -111,9 +111,9 @@ pub fn residual_flat<'py>(
     l_mtc: PyReadonlyArray1<'py, f64>,
     dot_l_mtc: PyReadonlyArray1<'py, f64>,
     q: PyReadonlyArray1<'py, f64>,
-    model: &str,
+    variant: &str,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let variant = variant(model)?;
+    let variant = crate::names::variant(variant)?;
     let names = ["l_ce", "dot_l_ce", "l_mtc", "dot_l_mtc", "q"];
     let ([l_ce, v, l_mtc, dot_l_mtc, q], n) =
         columns(names, [&l_ce, &dot_l_ce, &l_mtc, &dot_l_mtc, &q])?;
@@ -172,10 +172,36 @@ pub fn arm_stimulation_jacobian<'py>(
     Ok(Array2::from_shape_vec((dim, 2), out).map_err(hill_error)?.into_pyarray(py))
 }
 
-/// Return the names of the kinks set in `bits` (see the KINK_* constants).
+/// Return the names of the kinks set in a ``kinks`` value.
+///
+/// Parameters
+/// ----------
+/// bits : int
+///     A value of ``MtcResult.kinks`` (``KINK_*`` bits), in 0..255.
+///
+/// Returns
+/// -------
+/// list of str
+///     The lower-case names of the set bits, lowest bit first.
+///
+/// Raises
+/// ------
+/// HillError
+///     ``bits`` outside 0..255.
+/// TypeError
+///     ``bits`` is not an integer.
+///
+/// Examples
+/// --------
+/// >>> import hill
+/// >>> hill.kink_names(0)
+/// []
+/// >>> hill.kink_names(hill.KINK_PEE_SLACK | hill.KINK_SEE_SLACK)
+/// ['pee_slack', 'see_slack']
 #[pyfunction]
-pub fn kink_names(bits: u8) -> Vec<&'static str> {
-    Kinks::from_bits_truncate(bits).names().collect()
+pub fn kink_names(bits: &Bound<'_, PyAny>) -> PyResult<Vec<&'static str>> {
+    let bits = crate::flag_bits(bits)?;
+    Ok(Kinks::from_bits_truncate(bits).names().collect())
 }
 
 /// Add this file's functions and the `KINK_*` constants (and `KINK_TOLERANCE`) to the module.

@@ -14,19 +14,77 @@ mod energy;
 mod errors;
 mod evaluate;
 mod jacobian;
+mod names;
 mod params;
 mod scenario;
 mod sweep;
 mod threads;
 
-/// Return the names of the flags set in `bits` (see hill.Flag and the FLAG_* constants).
+/// Return the names of the flags set in a ``flags`` value.
+///
+/// Parameters
+/// ----------
+/// bits : int
+///     A value of ``MtcResult.flags`` or a ``*_flags`` series (``hill.Flag`` bits), in
+///     0..255.
+///
+/// Returns
+/// -------
+/// list of str
+///     The lower-case names of the set bits, lowest bit first (``hill.Flag`` member
+///     names in lower case).
+///
+/// Raises
+/// ------
+/// HillError
+///     ``bits`` outside 0..255 (flags are uint8).
+/// TypeError
+///     ``bits`` is not an integer.
+///
+/// See Also
+/// --------
+/// Flag : The same bits as an ``enum.IntFlag``.
+///
+/// Examples
+/// --------
+/// >>> import hill
+/// >>> hill.flag_names(0)
+/// []
+/// >>> hill.flag_names(hill.FLAG_NEGATIVE_FORCE | hill.FLAG_SEE_SLACK)
+/// ['negative_force', 'see_slack']
+/// >>> hill.flag_names(-1)
+/// Traceback (most recent call last):
+///     ...
+/// hill.HillError: invalid bits = -1: must be an integer in 0..=255
 #[pyfunction]
-fn flag_names(bits: u8) -> Vec<&'static str> {
+fn flag_names(bits: &Bound<'_, PyAny>) -> PyResult<Vec<&'static str>> {
+    let bits = flag_bits(bits)?;
     let mut names: Vec<&'static str> = Flags::from_bits_truncate(bits).names().collect();
     if bits & evaluate::INVALID_INPUT != 0 {
         names.push("invalid_input");
     }
-    names
+    Ok(names)
+}
+
+/// Check a Python bit-set argument: an integer in `0..=255` (a NumPy integer too).
+///
+/// # Errors
+/// `TypeError` for a non-integer (a bool included), `HillError` naming the value outside
+/// the range (instead of Python's `OverflowError`).
+pub(crate) fn flag_bits(bits: &Bound<'_, PyAny>) -> PyResult<u8> {
+    let is_int = !bits.is_instance_of::<pyo3::types::PyBool>()
+        && (bits.is_instance_of::<pyo3::types::PyInt>() || bits.hasattr("__index__")?);
+    if !is_int {
+        let ty = bits.get_type().name()?;
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "bits must be an integer, got {ty}"
+        )));
+    }
+    let value = bits.call_method0("__index__")?;
+    value.extract::<u8>().map_err(|_| {
+        let shown = value.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string());
+        errors::hill_error(format!("invalid bits = {shown}: must be an integer in 0..=255"))
+    })
 }
 
 /// Every flag as (name, bit): hill-core's `Flags`, then `INVALID_INPUT` (errors="nan").
@@ -43,6 +101,7 @@ fn flags() -> Vec<(&'static str, u8)> {
 fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("HillError", py.get_type::<errors::HillError>())?;
+    m.add("InvalidStateError", py.get_type::<errors::InvalidStateError>())?;
     m.add("IntegrationError", py.get_type::<errors::IntegrationError>())?;
     m.add_class::<params::Params>()?;
     m.add_class::<scenario::ArmScenario>()?;
@@ -66,8 +125,9 @@ fn _hill(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FLAGS", all)?;
     m.add("BRANCH_CONCENTRIC", 0u8)?;
     m.add("BRANCH_ECCENTRIC", 1u8)?;
-    let models: Vec<&str> = ModelVariant::ALL.iter().map(|v| v.name()).collect();
-    m.add("MODELS", pyo3::types::PyTuple::new(py, models)?)?;
+    let variants: Vec<&str> = ModelVariant::ALL.iter().map(|v| v.name()).collect();
+    m.add("VARIANTS", pyo3::types::PyTuple::new(py, &variants)?)?;
+    m.add("MODELS", pyo3::types::PyTuple::new(py, variants)?)?;
     let acts: Vec<&str> = ActivationModel::ALL.iter().map(|a| a.name()).collect();
     m.add("ACTIVATIONS", pyo3::types::PyTuple::new(py, acts)?)?;
     let paper = pyo3::types::PyDict::new(py);

@@ -7,16 +7,49 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::errors::{file_error, hill_error};
+use crate::errors::{deprecated, file_error, hill_error};
 
 /// Muscle parameters of the Haeufle et al. (2014) model, validated on construction.
 ///
-/// Params(**kwargs) takes model.md's code names (F_max, l_CEopt, DeltaW_limb_des, ...,
-/// R_SE, q_0; see Params.NAMES). Every name left out keeps the 2014 flexor value, so
-/// Params() == Params.flexor_2014(); start from the extensor with
-/// Params.extensor_2014().replace(...). An unknown name raises TypeError, an invalid
-/// value HillError with the core's message. Instances are immutable, hashable,
-/// picklable and compare equal when every parameter is equal.
+/// One muscle-tendon complex by model.md's code names (``F_max``, ``l_CEopt``, ...,
+/// ``R_SE``, ``q_0``; see ``Params.NAMES``). Every name left out keeps the 2014 flexor
+/// value, so ``Params() == Params.flexor_2014()``; start from the extensor with
+/// ``Params.extensor_2014().replace(...)``. Instances are immutable, hashable, picklable
+/// and compare equal when every parameter is equal.
+///
+/// Parameters
+/// ----------
+/// **kwargs : float
+///     Parameter values by code name (SI units, see the attributes). The exponents are
+///     ``nu_CElimb_des``, ``nu_CElimb_asc`` and ``nu_PEE`` (the paper's ν); the old
+///     spellings ``v_CElimb_des``, ``v_CElimb_asc``, ``v_PEE`` still work for one release
+///     and emit a ``DeprecationWarning``.
+///
+/// Raises
+/// ------
+/// HillError
+///     A value the model rejects (non-finite, or outside its physical range); the
+///     message names the parameter, its value and the allowed range.
+/// TypeError
+///     An unknown name (with the closest valid one) or a value that is not a real number.
+///
+/// See Also
+/// --------
+/// ArmScenario : Both muscles and the arm of the paper's scenario.
+///
+/// Examples
+/// --------
+/// >>> import hill
+/// >>> p = hill.Params.flexor_2014()
+/// >>> p.F_max, p.l_CEopt, p.nu_PEE        # model.md, the 2014 flexor
+/// (1420.0, 0.092, 2.5)
+/// >>> stronger = p.replace(F_max=1600.0)
+/// >>> stronger == hill.Params(F_max=1600.0), stronger.l_SEE0 == p.l_SEE0
+/// (True, True)
+/// >>> hill.Params(F_max=-1.0)
+/// Traceback (most recent call last):
+///     ...
+/// hill.HillError: invalid parameter F_max = -1: must be finite and > 0
 #[pyclass(module = "hill", frozen)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
@@ -58,7 +91,8 @@ impl Params {
     }
 }
 
-/// Apply keyword `changes` (code names → numbers) to `p`.
+/// Apply keyword `changes` (code names → numbers) to `p`; a deprecated name
+/// (`MuscleParams::DEPRECATED_NAMES`) sets its field and emits a `DeprecationWarning`.
 ///
 /// # Errors
 /// `TypeError` for an unknown name or a value that is not a real number.
@@ -77,6 +111,9 @@ pub fn apply_muscle_changes(
             return Err(unknown_keyword(py, what, &name, &MuscleParams::NAMES));
         };
         *slot = extract_number(&name, &value)?;
+        if let Some((old, new)) = MuscleParams::DEPRECATED_NAMES.iter().find(|(o, _)| *o == name) {
+            deprecated(py, what, old, new)?;
+        }
     }
     Ok(())
 }
@@ -123,24 +160,74 @@ impl Params {
     }
 
     /// Return the elbow flexor set of the 2014 publication (model.md).
+    ///
+    /// Returns
+    /// -------
+    /// Params
+    ///     ``F_max = 1420 N``, ``l_CEopt = 0.092 m``, ``l_SEE0 = 0.172 m``,
+    ///     ``DeltaF_SEE0 = 568 N`` and the shared dimensionless values.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> hill.Params.flexor_2014() == hill.Params()
+    /// True
     #[staticmethod]
     fn flexor_2014() -> PyResult<Self> {
         Params::new_checked(MuscleParams::flexor_2014())
     }
 
     /// Return the Kistemaker et al. (2006) elbow extensor set (model.md).
+    ///
+    /// Returns
+    /// -------
+    /// Params
+    ///     The flexor's set with ``F_max = 1550 N``, ``l_CEopt = 0.093 m``,
+    ///     ``l_SEE0 = 0.187 m`` and ``DeltaF_SEE0 = 620 N``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> e = hill.Params.extensor_2014()
+    /// >>> e.F_max, e.l_SEE0, e.nu_CElimb_asc
+    /// (1550.0, 0.187, 3.0)
     #[staticmethod]
     fn extensor_2014() -> PyResult<Self> {
         Params::new_checked(MuscleParams::extensor_2014())
     }
 
-    /// Parse one muscle's section of parameter-file TEXT (the CLI's TOML format).
+    /// Parse one muscle's section of parameter-file text (the CLI's TOML format).
     ///
-    /// muscle is "flexor" or "extensor": the [flexor] or [extensor] section is read onto
-    /// that muscle's 2014 defaults (keys left out keep them). The whole text is checked,
-    /// so an error in any section raises HillError with its line. A str is always TOML
-    /// text; a pathlib.Path (os.PathLike) is still read as a file, as before — prefer
-    /// Params.load(path).
+    /// The ``[flexor]`` or ``[extensor]`` section is read onto that muscle's 2014
+    /// defaults (keys left out keep them). The whole text is checked, so an error in any
+    /// section raises. The deprecated keys ``v_CElimb_des``, ``v_CElimb_asc`` and
+    /// ``v_PEE`` are read as the ``nu_*`` parameters they name.
+    ///
+    /// Parameters
+    /// ----------
+    /// text : str
+    ///     TOML text; a str is always text. An ``os.PathLike`` is still read as a file,
+    ///     as before; prefer ``Params.load(path)`` for files.
+    /// muscle : {"flexor", "extensor"}, default "flexor"
+    ///     The section to read.
+    ///
+    /// Returns
+    /// -------
+    /// Params
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     Invalid TOML, an unknown section or key (with the closest valid one), a wrong
+    ///     type or a rejected value; the message has the line.
+    /// TypeError
+    ///     ``text`` is neither a str nor a path.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> hill.Params.from_toml("[extensor]\nF_max = 1600\n", muscle="extensor").F_max
+    /// 1600.0
     #[staticmethod]
     #[pyo3(signature = (text, muscle = "flexor"))]
     fn from_toml(text: &Bound<'_, PyAny>, muscle: &str) -> PyResult<Self> {
@@ -149,10 +236,33 @@ impl Params {
         Params::new_checked(if which { s.flexor } else { s.extensor })
     }
 
-    /// Read one muscle's section of a parameter file at PATH (str or os.PathLike).
+    /// Read one muscle's section of the parameter file at ``path``.
     ///
-    /// As from_toml on the file's text; an unreadable file raises OSError
-    /// (FileNotFoundError if it does not exist).
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The TOML parameter file (as ``hill params`` writes it).
+    /// muscle : {"flexor", "extensor"}, default "flexor"
+    ///     The section to read.
+    ///
+    /// Returns
+    /// -------
+    /// Params
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     The file cannot be read (``FileNotFoundError`` if it does not exist).
+    /// HillError
+    ///     As ``from_toml``, with the file name and line.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import pathlib, tempfile, hill
+    /// >>> path = pathlib.Path(tempfile.mkdtemp()) / "muscle.toml"
+    /// >>> _ = path.write_text(hill.Params(F_max=1500.0).to_toml())
+    /// >>> hill.Params.load(path).F_max
+    /// 1500.0
     #[staticmethod]
     #[pyo3(signature = (path, muscle = "flexor"))]
     fn load(path: PathBuf, muscle: &str) -> PyResult<Self> {
@@ -161,14 +271,56 @@ impl Params {
         Params::new_checked(if which { s.flexor } else { s.extensor })
     }
 
-    /// Return these parameters as one section of a parameter file ([flexor] or [extensor]).
+    /// Return these parameters as one section of a parameter file.
+    ///
+    /// Parameters
+    /// ----------
+    /// muscle : {"flexor", "extensor"}, default "flexor"
+    ///     The section header, ``[flexor]`` or ``[extensor]``.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///     Every parameter with a comment (symbol, unit), numbers that read back exactly.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> p = hill.Params.extensor_2014().replace(D_SE=0.4)
+    /// >>> text = p.to_toml("extensor")
+    /// >>> text.splitlines()[0], hill.Params.from_toml(text, "extensor") == p
+    /// ('[extensor]', True)
     #[pyo3(signature = (muscle = "flexor"))]
     fn to_toml(&self, muscle: &str) -> PyResult<String> {
         muscle_section(muscle)?;
         Ok(hill_io::render_muscle(muscle, self.params()))
     }
 
-    /// Return a copy with the given parameters changed (code names as keywords).
+    /// Return a copy with the given parameters changed.
+    ///
+    /// Parameters
+    /// ----------
+    /// **changes : float
+    ///     New values by code name, as for the constructor.
+    ///
+    /// Returns
+    /// -------
+    /// Params
+    ///     A new, validated instance; this one is unchanged.
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     A value the model rejects.
+    /// TypeError
+    ///     An unknown name or a value that is not a real number.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> base = hill.Params.extensor_2014()
+    /// >>> base.replace(q_0=0.01).q_0, base.q_0
+    /// (0.01, 0.001)
     #[pyo3(signature = (**changes))]
     fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut p = *self.params();
@@ -176,7 +328,19 @@ impl Params {
         Params::new_checked(p)
     }
 
-    /// Return {code name: value} for every parameter, in Params.NAMES order.
+    /// Return every parameter by code name.
+    ///
+    /// Returns
+    /// -------
+    /// dict of str to float
+    ///     ``{code name: value}`` in ``Params.NAMES`` order; ``Params(**p.to_dict()) == p``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> d = hill.Params.flexor_2014().to_dict()
+    /// >>> list(d)[:3], hill.Params(**d) == hill.Params.flexor_2014()
+    /// (['F_max', 'l_CEopt', 'DeltaW_limb_des'], True)
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         for name in MuscleParams::NAMES {
@@ -185,10 +349,19 @@ impl Params {
         Ok(d)
     }
 
-    /// Return the derived constants of model.md (SI units) as a dict.
+    /// The derived constants of model.md (SI units), as a dict.
     ///
-    /// Keys: l_PEE0 (m), K_PEE (N/m^v_PEE), d_SEmax (N s/m), l_SEEnll (m), v_SEE (1),
-    /// KSEEnl (N/m^v_SEE), KSEEl (N/m).
+    /// Keys: ``l_PEE0`` (m), ``K_PEE`` (N/m^nu_PEE), ``d_SEmax`` (N s/m), ``l_SEEnll``
+    /// (m), ``nu_SEE`` (1), ``KSEEnl`` (N/m^nu_SEE), ``KSEEl`` (N/m); ``v_SEE`` is the old
+    /// name of ``nu_SEE``, kept for one release.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> p = hill.Params.flexor_2014()
+    /// >>> d = p.derived
+    /// >>> d["l_PEE0"] == p.L_PEE0 * p.l_CEopt, d["nu_SEE"] == p.nu_SEE
+    /// (True, True)
     #[getter]
     fn derived<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = &self.muscle;
@@ -197,10 +370,18 @@ impl Params {
         d.set_item("K_PEE", m.k_pee())?;
         d.set_item("d_SEmax", m.d_se_max())?;
         d.set_item("l_SEEnll", m.l_see_nll())?;
-        d.set_item("v_SEE", m.nu_see())?;
+        d.set_item("nu_SEE", m.nu_see())?;
         d.set_item("KSEEnl", m.k_see_nl())?;
         d.set_item("KSEEl", m.k_see_l())?;
+        d.set_item("v_SEE", m.nu_see())?;
         Ok(d)
+    }
+
+    /// nu_SEE (1): exponent of the SEE's non-linear part, DeltaU_SEEnll / DeltaU_SEEl
+    /// (Eq. 14; derived, read-only).
+    #[getter(nu_SEE)]
+    fn nu_see(&self) -> f64 {
+        self.muscle.nu_see()
     }
 
     /// The code names of every parameter (model.md), in declaration order.
@@ -261,15 +442,27 @@ impl Params {
     fn delta_w_asc(&self) -> f64 {
         self.params().delta_w_asc
     }
-    /// v_CElimb_des (1): exponent of the descending limb (Eq. 2).
-    #[getter(v_CElimb_des)]
+    /// nu_CElimb_des (1): exponent ν_CE,des of the descending limb (Eq. 2).
+    #[getter(nu_CElimb_des)]
     fn nu_ce_des(&self) -> f64 {
         self.params().nu_ce_des
     }
-    /// v_CElimb_asc (1): exponent of the ascending limb (Eq. 2).
-    #[getter(v_CElimb_asc)]
+    /// nu_CElimb_asc (1): exponent ν_CE,asc of the ascending limb (Eq. 2).
+    #[getter(nu_CElimb_asc)]
     fn nu_ce_asc(&self) -> f64 {
         self.params().nu_ce_asc
+    }
+    /// Deprecated name of nu_CElimb_des (emits a DeprecationWarning).
+    #[getter(v_CElimb_des)]
+    fn v_ce_des(&self, py: Python<'_>) -> PyResult<f64> {
+        deprecated(py, "Params", "v_CElimb_des", "nu_CElimb_des")?;
+        Ok(self.params().nu_ce_des)
+    }
+    /// Deprecated name of nu_CElimb_asc (emits a DeprecationWarning).
+    #[getter(v_CElimb_asc)]
+    fn v_ce_asc(&self, py: Python<'_>) -> PyResult<f64> {
+        deprecated(py, "Params", "v_CElimb_asc", "nu_CElimb_asc")?;
+        Ok(self.params().nu_ce_asc)
     }
     /// A_rel0 (1): normalised Hill parameter A (Eq. 4-6).
     #[getter(A_rel0)]
@@ -296,10 +489,16 @@ impl Params {
     fn l_pee0_rel(&self) -> f64 {
         self.params().l_pee0_rel
     }
-    /// v_PEE (1): PEE exponent (Eq. 12).
-    #[getter(v_PEE)]
+    /// nu_PEE (1): PEE exponent ν_PEE (Eq. 12).
+    #[getter(nu_PEE)]
     fn nu_pee(&self) -> f64 {
         self.params().nu_pee
+    }
+    /// Deprecated name of nu_PEE (emits a DeprecationWarning).
+    #[getter(v_PEE)]
+    fn v_pee(&self, py: Python<'_>) -> PyResult<f64> {
+        deprecated(py, "Params", "v_PEE", "nu_PEE")?;
+        Ok(self.params().nu_pee)
     }
     /// F_PEE (1): PEE force at l_CE = (1 + DeltaW_limb_des) l_CEopt relative to F_max (Eq. 12).
     #[getter(F_PEE)]

@@ -2,13 +2,13 @@
 
 use std::path::PathBuf;
 
-use hill_core::arm::Geometry;
-use hill_core::{ActivationModel, ArmParams, ArmScenario as CoreScenario, ModelVariant};
+use hill_core::{ArmParams, ArmScenario as CoreScenario, ModelVariant};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyMapping, PyString, PyTuple};
 
 use crate::errors::{file_error, hill_error};
+use crate::names::{activation, geometry};
 use crate::params::{Params, apply_muscle_changes, extract_number, py_float, unknown_keyword};
 
 /// Keyword names accepted by `ArmScenario(...)`, `replace`, `ArmModel` and `simulate_arm`:
@@ -17,18 +17,47 @@ fn keys() -> Vec<&'static str> {
     ["flexor", "extensor"].into_iter().chain(ArmParams::KEYS).collect()
 }
 
-/// The elbow-arm scenario: flexor and extensor parameters plus the arm's (arm-scenario.md).
+/// The elbow-arm scenario of the paper (section 3): both muscles and the arm.
 ///
-/// ArmScenario(*, flexor=None, extensor=None, **arm) starts from the defaults of
-/// arm-scenario.md (2014 flexor and extensor sets, I = 0.05 kg m^2, q_flex = 0.66,
-/// q_ext = 0.12, phi0_deg = 45, ...) and applies the keywords: flexor / extensor a
-/// Params or a dict of code-name changes to that muscle, and the arm-scenario.md field
-/// names I, q_flex, q_ext, phi0_deg, phi_des_deg, reach_tol_deg, t_end, flex_lmtc and
-/// ext_lmtc (1 to 3 polynomial coefficients in powers of phi in rad, missing ones 0),
-/// activation ("none", "first-order", "hatze"), tau_act and hatze_m, hatze_c, hatze_eta,
-/// hatze_k, hatze_q0, hatze_nu, geometry ("polynomials" or "sites", elbow-sites.md)
-/// and a_e (m, the site elbow's extensor origin). Everything is validated: an invalid value raises
-/// HillError, an unknown keyword TypeError. Instances are immutable and picklable.
+/// Starts from the defaults of arm-scenario.md (2014 flexor and extensor sets,
+/// ``I = 0.05 kg m^2``, ``q_flex = 0.66``, ``q_ext = 0.12``, ``phi0_deg = 45``, ...) and
+/// applies the keywords. Everything is validated. Instances are immutable, hashable and
+/// picklable; ``ArmScenario.KEYS`` lists the keywords.
+///
+/// Parameters
+/// ----------
+/// flexor, extensor : Params or dict of str to float, optional
+///     A muscle's parameters, or changes (by code name) to its 2014 set.
+/// **arm
+///     The arm-scenario.md fields: ``I`` (kg m^2), ``q_flex``, ``q_ext`` (1),
+///     ``phi0_deg``, ``phi_des_deg``, ``reach_tol_deg`` (deg), ``t_end`` (s),
+///     ``flex_lmtc``, ``ext_lmtc`` (1 to 3 polynomial coefficients of l_MTC(phi) in m,
+///     phi in rad, missing ones 0), ``activation`` ({"none", "first-order", "hatze",
+///     "umberger"}), ``tau_act`` (s), ``hatze_m``, ``hatze_c``, ``hatze_eta``,
+///     ``hatze_k``, ``hatze_q0``, ``hatze_nu``, ``umberger_c1``, ``umberger_c2``,
+///     ``geometry`` ({"polynomials", "sites"}, elbow-sites.md) and ``a_e`` (m, the site
+///     elbow's extensor origin).
+///
+/// Raises
+/// ------
+/// HillError
+///     A value the model rejects, an unknown activation or geometry name.
+/// TypeError
+///     An unknown keyword (with the closest valid one) or a value of the wrong type.
+///
+/// See Also
+/// --------
+/// simulate_arm : Simulate a scenario.
+/// ArmModel : Its equations of motion for ``scipy.integrate.solve_ivp``.
+///
+/// Examples
+/// --------
+/// >>> import hill
+/// >>> s = hill.ArmScenario(q_flex=0.8, extensor={"F_max": 1600.0})
+/// >>> s.q_flex, s.extensor.F_max, s.I          # I from arm-scenario.md
+/// (0.8, 1600.0, 0.05)
+/// >>> s == hill.ArmScenario.from_toml(s.to_toml())
+/// True
 #[pyclass(module = "hill", frozen)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArmScenario {
@@ -138,26 +167,6 @@ fn coefficients(name: &str, value: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
     Ok(c)
 }
 
-/// Parse a geometry name (`polynomials`, `sites`).
-pub fn geometry(value: &Bound<'_, PyAny>) -> PyResult<Geometry> {
-    let name: String =
-        value.extract().map_err(|_| PyTypeError::new_err("geometry must be a str"))?;
-    Geometry::from_name(&name).ok_or_else(|| {
-        hill_error(format!("unknown geometry '{name}': expected 'polynomials' or 'sites'"))
-    })
-}
-
-/// Parse an activation name.
-pub fn activation(value: &Bound<'_, PyAny>) -> PyResult<ActivationModel> {
-    let name: String =
-        value.extract().map_err(|_| PyTypeError::new_err("activation must be a str"))?;
-    ActivationModel::from_name(&name).ok_or_else(|| {
-        hill_error(format!(
-            "unknown activation '{name}': expected 'none', 'first-order' or 'hatze'"
-        ))
-    })
-}
-
 /// Parse `from_toml`'s argument: a str is TOML text, an `os.PathLike` a file (old form).
 pub fn scenario_from_toml(text: &Bound<'_, PyAny>) -> PyResult<CoreScenario> {
     if let Ok(text) = text.cast::<pyo3::types::PyString>() {
@@ -174,63 +183,157 @@ pub fn scenario_from_toml(text: &Bound<'_, PyAny>) -> PyResult<CoreScenario> {
     )))
 }
 
-/// Resolve the `params` argument of `ArmModel` / `simulate_arm`: `None` (defaults), an
-/// `ArmScenario`, a dict of scenario keywords, or the path of a parameter file.
-pub fn resolve(py: Python<'_>, params: Option<&Bound<'_, PyAny>>) -> PyResult<CoreScenario> {
-    let Some(params) = params.filter(|p| !p.is_none()) else {
+/// Resolve the `scenario` argument of `ArmModel` / `simulate_arm` / `sweep_arm`: `None`
+/// (defaults), an `ArmScenario`, a dict of scenario keywords, or the path of a parameter file.
+pub fn resolve(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult<CoreScenario> {
+    let Some(scenario) = scenario.filter(|p| !p.is_none()) else {
         return Ok(CoreScenario::default());
     };
-    if let Ok(s) = params.cast::<ArmScenario>() {
+    if let Ok(s) = scenario.cast::<ArmScenario>() {
         return Ok(s.get().s);
     }
-    if let Some(d) = as_dict(params)? {
+    if let Some(d) = as_dict(scenario)? {
         let mut s = CoreScenario::default();
-        apply_changes(py, "params", &mut s, Some(&d))?;
+        apply_changes(py, "scenario", &mut s, Some(&d))?;
         return Ok(s);
     }
-    if let Ok(path) = params.extract::<PathBuf>() {
+    if let Ok(path) = scenario.extract::<PathBuf>() {
         return hill_io::load_params(&path).map_err(|e| file_error(&e));
     }
     Err(PyTypeError::new_err(
-        "params must be None, a hill.ArmScenario, a dict of scenario keywords or a path",
+        "scenario must be None, a hill.ArmScenario, a dict of scenario keywords or a path",
     ))
 }
 
 #[pymethods]
 impl ArmScenario {
     #[new]
-    #[pyo3(signature = (**kwargs))]
-    fn py_new(py: Python<'_>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+    #[pyo3(signature = (*, flexor = None, extensor = None, **arm))]
+    fn py_new(
+        py: Python<'_>,
+        flexor: Option<&Bound<'_, PyAny>>,
+        extensor: Option<&Bound<'_, PyAny>>,
+        arm: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
         let mut s = CoreScenario::default();
-        apply_changes(py, "ArmScenario()", &mut s, kwargs)?;
+        let muscles = PyDict::new(py);
+        for (name, value) in [("flexor", flexor), ("extensor", extensor)] {
+            if let Some(v) = value.filter(|v| !v.is_none()) {
+                muscles.set_item(name, v)?;
+            }
+        }
+        apply_changes(py, "ArmScenario()", &mut s, Some(&muscles))?;
+        apply_changes(py, "ArmScenario()", &mut s, arm)?;
         ArmScenario::new_checked(s)
     }
 
-    /// Parse parameter-file TEXT (the CLI's TOML format: [flexor], [extensor], [arm]).
+    /// Parse parameter-file text (the CLI's TOML format: ``[flexor]``, ``[extensor]``,
+    /// ``[arm]``).
     ///
-    /// Keys left out keep the defaults. Errors raise HillError with the line. A str is
-    /// always TOML text; a pathlib.Path (os.PathLike) is still read as a file, as
-    /// before — prefer ArmScenario.load(path).
+    /// Parameters
+    /// ----------
+    /// text : str
+    ///     TOML text; keys left out keep the defaults. A str is always text; an
+    ///     ``os.PathLike`` is still read as a file, as before; prefer ``load(path)``.
+    ///
+    /// Returns
+    /// -------
+    /// ArmScenario
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     Invalid TOML, an unknown section or key, a wrong type or a rejected value,
+    ///     with the line.
+    /// TypeError
+    ///     ``text`` is neither a str nor a path.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> s = hill.ArmScenario.from_toml("[arm]\nq_flex = 0.7\n[flexor]\nF_max = 1500\n")
+    /// >>> s.q_flex, s.flexor.F_max, s.q_ext
+    /// (0.7, 1500.0, 0.12)
     #[staticmethod]
     fn from_toml(text: &Bound<'_, PyAny>) -> PyResult<Self> {
         ArmScenario::new_checked(scenario_from_toml(text)?)
     }
 
-    /// Read the parameter file at PATH (str or os.PathLike), as from_toml on its text.
+    /// Read the parameter file at ``path``, as ``from_toml`` on its text.
     ///
-    /// An unreadable file raises OSError (FileNotFoundError if it does not exist).
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The TOML parameter file (``hill params`` writes a complete one).
+    ///
+    /// Returns
+    /// -------
+    /// ArmScenario
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     The file cannot be read (``FileNotFoundError`` if it does not exist).
+    /// HillError
+    ///     As ``from_toml``, with the file name and line.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import pathlib, tempfile, hill
+    /// >>> path = pathlib.Path(tempfile.mkdtemp()) / "scenario.toml"
+    /// >>> _ = path.write_text(hill.ArmScenario(I=0.06).to_toml())
+    /// >>> hill.ArmScenario.load(path).I
+    /// 0.06
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
         let s = hill_io::load_params(&path).map_err(|e| file_error(&e))?;
         ArmScenario::new_checked(s)
     }
 
-    /// Return the complete parameter file of this scenario (every key, with comments).
+    /// Return the complete parameter file of this scenario.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///     ``[flexor]``, ``[extensor]`` and ``[arm]`` with every key and a comment per key;
+    ///     numbers read back exactly.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> text = hill.ArmScenario(activation="hatze").to_toml()
+    /// >>> [line for line in text.splitlines() if line.startswith("[")]
+    /// ['[flexor]', '[extensor]', '[arm]']
     fn to_toml(&self) -> String {
         hill_io::render_params(&self.s)
     }
 
-    /// Return a copy with the given keywords changed (the constructor's keywords).
+    /// Return a copy with the given keywords changed.
+    ///
+    /// Parameters
+    /// ----------
+    /// **changes
+    ///     The constructor's keywords; ``flexor`` / ``extensor`` as a ``Params`` or a dict
+    ///     of changes to the current muscle.
+    ///
+    /// Returns
+    /// -------
+    /// ArmScenario
+    ///     A new, validated instance; this one is unchanged.
+    ///
+    /// Raises
+    /// ------
+    /// HillError
+    ///     A value the model rejects.
+    /// TypeError
+    ///     An unknown keyword or a value of the wrong type.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> s = hill.ArmScenario().replace(flex_lmtc=[0.29], flexor={"F_max": 1500.0})
+    /// >>> s.flex_lmtc, s.flexor.F_max, s.flexor.l_CEopt
+    /// ((0.29, 0.0, 0.0), 1500.0, 0.092)
     #[pyo3(signature = (**changes))]
     fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let mut s = self.s;
@@ -238,7 +341,20 @@ impl ArmScenario {
         ArmScenario::new_checked(s)
     }
 
-    /// Return {"flexor": {...}, "extensor": {...}, "arm": {...}}, the parameter file's layout.
+    /// Return the scenario in the parameter file's layout.
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     ``{"flexor": {...}, "extensor": {...}, "arm": {...}}``: each muscle's
+    ///     ``Params.to_dict()`` and the arm fields by name.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import hill
+    /// >>> d = hill.ArmScenario().to_dict()
+    /// >>> sorted(d), d["arm"]["q_flex"]
+    /// (['arm', 'extensor', 'flexor'], 0.66)
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("flexor", self.flexor()?.into_pyobject(py)?.call_method0("to_dict")?)?;
@@ -306,7 +422,7 @@ impl ArmScenario {
         let [a, b, c] = self.s.arm.ext_lmtc;
         (a, b, c)
     }
-    /// activation: activation dynamics, "none", "first-order" or "hatze".
+    /// activation: activation dynamics, "none", "first-order", "hatze" or "umberger".
     #[getter]
     fn activation(&self) -> &'static str {
         self.s.arm.activation.name()
