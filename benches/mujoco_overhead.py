@@ -27,16 +27,31 @@ def many_elbows(n: int) -> str:
     world = re.search(r"<worldbody>(.*)</worldbody>", xml, re.S).group(1)  # type: ignore[union-attr]
     tendon = re.search(r"<tendon>(.*)</tendon>", xml, re.S).group(1)  # type: ignore[union-attr]
     act = re.search(r"<actuator>(.*)</actuator>", xml, re.S).group(1)  # type: ignore[union-attr]
-    names = ("flexor_origin", "extensor_origin", "flexor_insertion", "extensor_insertion",
-             "forearm", "elbow", "flexor", "extensor")
+    names = (
+        "flexor_origin",
+        "extensor_origin",
+        "flexor_insertion",
+        "extensor_insertion",
+        "forearm",
+        "elbow",
+        "flexor",
+        "extensor",
+    )
 
     def suffix(text: str, i: int) -> str:
         return re.sub(r'"(' + "|".join(names) + r')"', lambda m: f'"{m.group(1)}_{i}"', text)
 
     head = xml[: xml.index("<worldbody>")]
-    return (head + "<worldbody>" + "".join(suffix(world, i) for i in range(n)) + "</worldbody><tendon>"
-            + "".join(suffix(tendon, i) for i in range(n)) + "</tendon><actuator>"
-            + "".join(suffix(act, i) for i in range(n)) + "</actuator></mujoco>")
+    return (
+        head
+        + "<worldbody>"
+        + "".join(suffix(world, i) for i in range(n))
+        + "</worldbody><tendon>"
+        + "".join(suffix(tendon, i) for i in range(n))
+        + "</tendon><actuator>"
+        + "".join(suffix(act, i) for i in range(n))
+        + "</actuator></mujoco>"
+    )
 
 
 def per_step(fn, steps: int) -> float:
@@ -68,8 +83,10 @@ def bench(n_elbows: int, steps: int) -> None:
     data.qvel[:] = 0
     muscles.reset(data, q=q)
     coupled = per_step(lambda: muscles.step(data, q_arr), steps)
-    print(f"{len(muscles):3d} muscles: mj_step {bare * 1e6:7.2f} us, MuscleSet.step {coupled * 1e6:7.2f} us, "
-          f"overhead {(coupled - bare) * 1e6:6.2f} us/step (q as array)")
+    print(
+        f"{len(muscles):3d} muscles: mj_step {bare * 1e6:7.2f} us, MuscleSet.step {coupled * 1e6:7.2f} us, "
+        f"overhead {(coupled - bare) * 1e6:6.2f} us/step (q as array)"
+    )
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ Medians of `repeat` runs; ratios are "how many times faster than the baseline".
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import os
 import platform
@@ -45,17 +46,17 @@ class Constants:
     def __init__(self, p: hill.Params) -> None:
         self.F_max, self.l_opt = p.F_max, p.l_CEopt
         self.dW_des, self.dW_asc = p.DeltaW_limb_des, p.DeltaW_limb_asc
-        self.v_des, self.v_asc = p.v_CElimb_des, p.v_CElimb_asc
+        self.nu_des, self.nu_asc = p.nu_CElimb_des, p.nu_CElimb_asc
         self.A0, self.B0, self.S_e, self.F_e = p.A_rel0, p.B_rel0, p.S_eccentric, p.F_eccentric
         self.l_pee0 = p.L_PEE0 * p.l_CEopt
-        self.v_pee = p.v_PEE
-        self.K_pee = p.F_PEE * p.F_max / (p.l_CEopt * (p.DeltaW_limb_des + 1 - p.L_PEE0)) ** p.v_PEE
+        self.nu_pee = p.nu_PEE
+        self.K_pee = p.F_PEE * p.F_max / (p.l_CEopt * (p.DeltaW_limb_des + 1 - p.L_PEE0)) ** p.nu_PEE
         self.d = p.D_SE * p.F_max * p.A_rel0 / (p.l_CEopt * p.B_rel0)
         self.R = p.R_SE
         self.l_see0 = p.l_SEE0
         self.l_seenll = (1 + p.DeltaU_SEEnll) * p.l_SEE0
-        self.v_see = p.DeltaU_SEEnll / p.DeltaU_SEEl
-        self.K_seenl = p.DeltaF_SEE0 / (p.DeltaU_SEEnll * p.l_SEE0) ** self.v_see
+        self.nu_see = p.DeltaU_SEEnll / p.DeltaU_SEEl
+        self.K_seenl = p.DeltaF_SEE0 / (p.DeltaU_SEEnll * p.l_SEE0) ** self.nu_see
         self.K_seel = p.DeltaF_SEE0 / (p.DeltaU_SEEl * p.l_SEE0)
         self.dF_see0 = p.DeltaF_SEE0
 
@@ -64,14 +65,14 @@ def numpy_mtc(c: Constants, l_ce: Any, l_mtc: Any, dot_l_mtc: Any, q: Any, eccen
     """model.md steps 1-10, vectorised."""
     desc = l_ce >= c.l_opt
     dW = np.where(desc, c.dW_des, c.dW_asc)
-    nu = np.where(desc, c.v_des, c.v_asc)
+    nu = np.where(desc, c.nu_des, c.nu_asc)
     f_isom = np.exp(-(np.abs((l_ce / c.l_opt - 1.0) / dW) ** nu))
-    f_pee = np.where(l_ce >= c.l_pee0, c.K_pee * np.maximum(l_ce - c.l_pee0, 0.0) ** c.v_pee, 0.0)
+    f_pee = np.where(l_ce >= c.l_pee0, c.K_pee * np.maximum(l_ce - c.l_pee0, 0.0) ** c.nu_pee, 0.0)
     l_see = np.abs(l_mtc - l_ce)
     f_see = np.where(
         l_see >= c.l_seenll,
         c.dF_see0 + c.K_seel * (l_see - c.l_seenll),
-        np.where(l_see > c.l_see0, c.K_seenl * np.maximum(l_see - c.l_see0, 0.0) ** c.v_see, 0.0),
+        np.where(l_see > c.l_see0, c.K_seenl * np.maximum(l_see - c.l_see0, 0.0) ** c.nu_see, 0.0),
     )
     L_A = np.where(desc, f_isom, 1.0)
     A = c.A0 * L_A * (1 + 3 * q) / 4
@@ -106,20 +107,22 @@ def numpy_mtc(c: Constants, l_ce: Any, l_mtc: Any, dot_l_mtc: Any, q: Any, eccen
             "f_isom": f_isom, "f_ce": f_ce, "f_sde": f_sde}  # fmt: skip
 
 
-def python_mtc(c: Constants, l_ce: float, l_mtc: float, dot_l_mtc: float, q: float, eccentric: bool) -> tuple[float, float]:
+def python_mtc(
+    c: Constants, l_ce: float, l_mtc: float, dot_l_mtc: float, q: float, eccentric: bool
+) -> tuple[float, float]:
     """model.md steps 1-10 for one state in plain Python: (F_MTC, dl_CE/dt)."""
     if l_ce >= c.l_opt:
-        f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_des) ** c.v_des))
+        f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_des) ** c.nu_des))
         L_A = f_isom
     else:
-        f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_asc) ** c.v_asc))
+        f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_asc) ** c.nu_asc))
         L_A = 1.0
-    f_pee = c.K_pee * (l_ce - c.l_pee0) ** c.v_pee if l_ce >= c.l_pee0 else 0.0
+    f_pee = c.K_pee * (l_ce - c.l_pee0) ** c.nu_pee if l_ce >= c.l_pee0 else 0.0
     l_see = abs(l_mtc - l_ce)
     if l_see >= c.l_seenll:
         f_see = c.dF_see0 + c.K_seel * (l_see - c.l_seenll)
     elif l_see > c.l_see0:
-        f_see = c.K_seenl * (l_see - c.l_see0) ** c.v_see
+        f_see = c.K_seenl * (l_see - c.l_see0) ** c.nu_see
     else:
         f_see = 0.0
     A = c.A0 * L_A * (1 + 3 * q) / 4
@@ -180,9 +183,9 @@ def numba_kernel(c: Constants) -> Callable[..., None] | None:
     except ImportError:
         return None
     F_max, l_opt, A0, B0, S_e, F_e = c.F_max, c.l_opt, c.A0, c.B0, c.S_e, c.F_e
-    dW_des, dW_asc, v_des, v_asc = c.dW_des, c.dW_asc, c.v_des, c.v_asc
-    l_pee0, v_pee, K_pee, d, R = c.l_pee0, c.v_pee, c.K_pee, c.d, c.R
-    l_see0, l_seenll, v_see, K_seenl, K_seel, dF0 = c.l_see0, c.l_seenll, c.v_see, c.K_seenl, c.K_seel, c.dF_see0
+    dW_des, dW_asc, v_des, v_asc = c.dW_des, c.dW_asc, c.nu_des, c.nu_asc
+    l_pee0, v_pee, K_pee, d, R = c.l_pee0, c.nu_pee, c.K_pee, c.d, c.R
+    l_see0, l_seenll, v_see, K_seenl, K_seel, dF0 = c.l_see0, c.l_seenll, c.nu_see, c.K_seenl, c.K_seel, c.dF_see0
 
     @numba.njit(cache=False, fastmath=False)
     def root(A: float, B: float, sign: float, qf: float, f_pee: float, f_see: float, v_mtc: float) -> float:
@@ -264,12 +267,10 @@ def bench_evaluate(n: int, repeat: int) -> None:
     c = Constants(p)
     cols = states(n, p)
     print(f"== hill.evaluate, {n:,} random flexor states (golden domain), median of {repeat}")
-    for model in hill.MODELS:
-        ours = hill.evaluate(p, *cols, model=model)
+    for model in hill.VARIANTS:
+        ours = hill.evaluate(p, *cols, variant=model)
         ref = numpy_mtc(c, *cols, eccentric=model == "haeufle2014")
-        worst = max(
-            max_rel_err(getattr(ours, k), ref[k], 1e-12 if k in ("dot_l_ce", "f_isom") else 1e-9) for k in ref
-        )
+        worst = max(max_rel_err(getattr(ours, k), ref[k], 1e-12 if k in ("dot_l_ce", "f_isom") else 1e-9) for k in ref)
         assert worst <= 1.0e-9, f"NumPy reference disagrees with hill.evaluate ({model}): {worst:.3g}"
         print(f"   {model}: NumPy reference agrees, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
     model = "haeufle2014"
@@ -285,16 +286,17 @@ def bench_evaluate(n: int, repeat: int) -> None:
         print(f"   numba loop agrees with hill.evaluate, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
         t_numba = median_time(lambda: kernel(*cols, dot_out, f_out), repeat)
         rows.append(("numba @njit loop (2 outputs)", t_numba))
+
     def rust(fresh: bool, **kw: object) -> float:
         return statistics.median(
-            hill._hill._bench_batch(p, *cols, model=model, threads=1, repeat=repeat, fresh=fresh, **kw)
+            hill._hill._bench_batch(p, *cols, variant=model, threads=1, repeat=repeat, fresh=fresh, **kw)
         )
 
-    t_hill2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=1, outputs=two), repeat)
+    t_hill2 = median_time(lambda: hill.evaluate(p, *cols, variant=model, threads=1, outputs=two), repeat)
     t_rust2, t_rust2_new = rust(False, outputs=two), rust(True, outputs=two)
-    t_hill = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=1), repeat)
+    t_hill = median_time(lambda: hill.evaluate(p, *cols, variant=model, threads=1), repeat)
     t_rust, t_rust_new = rust(False), rust(True)
-    t_hill_t2 = median_time(lambda: hill.evaluate(p, *cols, model=model, threads=2, outputs=two), repeat)
+    t_hill_t2 = median_time(lambda: hill.evaluate(p, *cols, variant=model, threads=2, outputs=two), repeat)
     rows += [
         ("hill.evaluate, 2 outputs", t_hill2),
         ("Rust batch alone, 2 outputs", t_rust2),
@@ -327,7 +329,8 @@ def bench_small(repeat: int) -> None:
             ("broadcast q=0.5 (float), outputs=2", (l_ce, l_mtc, dot, 0.5), {"outputs": ("dot_l_ce", "f_mtc")}),
         ]
         for name, args, kw in cases:
-            t = min(timeit.repeat(lambda: hill.evaluate(p, *args, threads=1, **kw), number=calls, repeat=repeat)) / calls
+            call = functools.partial(hill.evaluate, p, *args, threads=1, **kw)
+            t = min(timeit.repeat(call, number=calls, repeat=repeat)) / calls
             print(f"   n={n:<3} {name:<38} {t * 1e6:6.2f} us per call")
     arm = hill.ArmModel()
     y0 = arm.y0
@@ -338,11 +341,12 @@ def bench_small(repeat: int) -> None:
 def bench_arm(repeat: int) -> None:
     rtol, atol = 1e-6, 1e-9
     print(f"== arm scenario, t = 0..1 s, rtol={rtol:g}, atol={atol:g}, median of {repeat}")
-    for model in hill.MODELS:
+    for model in hill.VARIANTS:
         arm = hill.ArmModel(model)
         y0 = arm.y0
         py_rhs = python_arm_rhs(model)
-        np.testing.assert_allclose(py_rhs(0.1, y0 + [0.1, 2.0, 0.0, 0.0]), arm.rhs(0.1, y0 + [0.1, 2.0, 0.0, 0.0]),
+        y1 = y0 + np.array([0.1, 2.0, 0.0, 0.0])
+        np.testing.assert_allclose(py_rhs(0.1, y1), arm.rhs(0.1, y1),
                                    rtol=1e-9, atol=1e-9)  # fmt: skip
         ours = hill.simulate_arm(model, rtol=rtol, atol=atol)
         sol = solve_ivp(py_rhs, (0.0, 1.0), y0, method="RK45", rtol=rtol, atol=atol, dense_output=True)
@@ -351,13 +355,10 @@ def bench_arm(repeat: int) -> None:
         d_phi = np.degrees(np.max(np.abs(sol.sol(ours.t)[0] - ours.phi)))
         print(f"   {model}: omega_max {ours.summary['omega_max_deg_s']:.2f} (hill) vs {omega_max:.2f} deg/s (SciPy, "
               f"pure-Python rhs); max |delta phi| = {d_phi:.2e} deg; nfev {ours.nfev} vs {sol.nfev}")  # fmt: skip
-        t_hill = median_time(lambda: hill.simulate_arm(model, rtol=rtol, atol=atol), repeat)
-        t_py = median_time(
-            lambda: solve_ivp(py_rhs, (0.0, 1.0), y0, method="RK45", rtol=rtol, atol=atol), repeat
-        )
-        t_mixed = median_time(
-            lambda: solve_ivp(arm.rhs, (0.0, 1.0), y0, method="RK45", rtol=rtol, atol=atol), repeat
-        )
+        tol = {"rtol": rtol, "atol": atol}
+        t_hill = median_time(functools.partial(hill.simulate_arm, model, **tol), repeat)
+        t_py = median_time(functools.partial(solve_ivp, py_rhs, (0.0, 1.0), y0, method="RK45", **tol), repeat)
+        t_mixed = median_time(functools.partial(solve_ivp, arm.rhs, (0.0, 1.0), y0, method="RK45", **tol), repeat)
         for name, tt in (
             ("solve_ivp + pure-Python rhs", t_py),
             ("solve_ivp + hill.ArmModel.rhs", t_mixed),

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -13,9 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def run(*args: str, env: dict[str, str] | None = None, cwd: Path = ROOT) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600
-    )
+    return subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600)
 
 
 def test_the_installed_wheel_is_under_test() -> None:
@@ -37,12 +37,32 @@ def test_stubtest() -> None:
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_mypy_strict_on_the_package_source() -> None:
+def test_mypy_strict_on_every_module_of_the_package() -> None:
     pytest.importorskip("mypy")
     source = ROOT / "python" / "hill"
-    files = [str(source / name) for name in ("__init__.py", "_hill.pyi", "dask.py")]
-    result = run("-m", "mypy", "--strict", *files)
+    modules = sorted(p.name for p in source.iterdir() if p.suffix in (".py", ".pyi"))
+    assert {"energy.py", "mujoco.py", "dask.py", "_hill.pyi", "_errors.py"} <= set(modules)
+    # pyproject.toml's [tool.mypy] files is the whole package, so `mypy` alone checks it.
+    result = run("-m", "mypy", "--strict", str(source))
     assert result.returncode == 0, result.stdout + result.stderr
+    assert "Success: no issues found" in result.stdout and f"{len(modules)} source files" in result.stdout
+
+
+def test_ruff_lint_and_format_are_clean() -> None:
+    ruff = shutil.which("ruff", path=str(Path(sys.executable).parent)) or shutil.which("ruff")
+    if ruff is None:
+        pytest.skip("ruff is not installed (pip install ruff)")
+    for args in (["check", "python", "benches"], ["format", "--check", "python", "benches"]):
+        done = subprocess.run([ruff, *args], cwd=ROOT, capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_benches_name_no_absolute_path_of_this_machine() -> None:
+    absolute = re.compile(r"(?<![\w.])/(work|root|home|tmp|Users)/")
+    for path in sorted((ROOT / "benches").rglob("*")):
+        if path.is_file() and path.suffix in (".py", ".md", ".cpp", ".sh"):
+            for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+                assert not absolute.search(line), f"{path.relative_to(ROOT)}:{number}: {line}"
 
 
 CLIENT = """
@@ -55,8 +75,13 @@ out: hill.MtcResult = hill.evaluate(p, np.linspace(0.08, 0.1, 5), 0.27, [0.0], 0
 f: npt.NDArray[np.float64] = out.f_mtc
 l_ce: npt.NDArray[np.float64] = hill.equilibrium_l_ce(p, 0.27, 0.5)
 run: hill.ArmResult = hill.simulate_arm("previous", q_flex=0.5, t_eval=[0.0, 0.5])
+variant: hill.Variant = run.variant
+rows = hill.sweep_arm({"q_flex": [0.5]}, variant="previous", scenario=hill.ArmScenario(I=0.06))
+counts: npt.NDArray[np.int64] = rows["rhs_evals"]
+buf = np.empty(5)
+filled: hill.MtcResult = hill.evaluate(p, np.linspace(0.08, 0.1, 5), 0.27, 0.0, 0.5, out={"f_mtc": buf})
 reach: float | None = run.summary["t_reach_s"]
-arm = hill.ArmModel(params=hill.ArmScenario(q_ext=0.2))
+arm = hill.ArmModel(scenario=hill.ArmScenario(q_ext=0.2))
 dy: npt.NDArray[np.float64] = arm.rhs(0.0, arm.y0)
 names: list[str] = hill.flag_names(hill.FLAG_C2_NEAR_ZERO)
 value: float = p.F_max + arm.scenario.I
@@ -64,6 +89,20 @@ try:
     hill.Params(F_max=-1.0)
 except hill.HillError as e:
     message: str = str(e)
+try:
+    hill.evaluate(p, float("nan"), 0.27, 0.0, 0.5)
+except hill.InvalidStateError as bad:
+    where: tuple[int, ...] = bad.multi_index
+try:
+    hill.simulate_arm(flex_lmtc=[0.45, -0.2, 0.0])
+except hill.IntegrationError as failed:
+    when: float = failed.t
+"""
+
+OLD_NAMES = """
+import hill
+hill.evaluate(hill.Params(), 0.09, 0.27, 0.0, 0.5, model="previous")
+hill.evaluate(hill.Params(), 0.09, 0.27, 0.0, 0.5, variant="haeufle2015")
 """
 
 
@@ -73,6 +112,17 @@ def test_the_installed_package_is_typed_for_users(tmp_path: Path) -> None:
     client.write_text(CLIENT)
     result = run("-m", "mypy", "--strict", "--no-incremental", str(client), cwd=tmp_path)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_type_checkers_flag_old_and_misspelt_names(tmp_path: Path) -> None:
+    pytest.importorskip("mypy")
+    client = tmp_path / "old.py"
+    client.write_text(OLD_NAMES)
+    result = run("-m", "mypy", "--strict", "--no-incremental", str(client), cwd=tmp_path)
+    out = result.stdout
+    assert result.returncode == 1, out
+    assert 'Unexpected keyword argument "model"' in out, out
+    assert "'haeufle2015'" in out and "Literal['haeufle2014', 'previous']" in out, out
 
 
 @pytest.mark.parametrize(
