@@ -36,7 +36,7 @@ Variant: TypeAlias = Literal["haeufle2014", "previous"]
 Errors: TypeAlias = Literal["raise", "nan"]
 
 #: Activation dynamics of the arm and of co-simulated muscles.
-Activation: TypeAlias = Literal["none", "first-order", "hatze", "umberger"]
+Activation: TypeAlias = Literal["none", "first-order", "hatze", "umberger", "millard"]
 
 #: Activation dynamics of a driven muscle (simulate_driven).
 DrivenActivation: TypeAlias = Literal["none", "first-order", "umberger"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _close import assert_close, assert_same_results
 
 import hill
 
@@ -27,13 +28,14 @@ def scalar_fields(i: int, *cols: np.ndarray, variant: str = "haeufle2014") -> di
 
 
 @pytest.mark.parametrize("model", hill.VARIANTS)
-def test_array_equals_elementwise_scalar_calls_exactly(model: str) -> None:
+def test_array_equals_elementwise_scalar_calls_to_round_off(model: str) -> None:
+    # Arrays run through the SIMD lanes, single states through the scalar path.
     cols = random_states(300)
     out = hill.evaluate(FLEXOR, *cols, variant=model)
     for i in range(cols[0].size):
         expected = scalar_fields(i, *cols, variant=model)
         for name in FIELDS:
-            assert getattr(out, name)[i] == expected[name], (i, name)
+            assert_close(getattr(out, name)[i], expected[name], FLEXOR, name, f"[{i}]")
 
 
 def test_dtypes_and_attributes() -> None:
@@ -82,7 +84,7 @@ def test_broadcasting_3x1_with_4() -> None:
         for j in range(4):
             one = hill.evaluate(FLEXOR, l_ce[i, 0], 0.27, -0.2, q[j])
             for name in FIELDS:
-                assert getattr(out, name)[i, j] == getattr(one, name)[()]
+                assert_close(getattr(out, name)[i, j], getattr(one, name)[()], FLEXOR, name)
 
 
 def test_equilibrium_broadcasts() -> None:
@@ -106,8 +108,7 @@ def test_input_dtypes_and_layouts() -> None:
     reference = hill.evaluate(FLEXOR, l_ce, l_mtc, dot, q)
 
     def same(out: hill.MtcResult, ref: hill.MtcResult) -> None:
-        for name in FIELDS:
-            np.testing.assert_array_equal(getattr(out, name), getattr(ref, name))
+        assert_same_results(out, ref, FLEXOR)
 
     # lists
     same(hill.evaluate(FLEXOR, list(l_ce), list(l_mtc), list(dot), list(q)), reference)
@@ -119,7 +120,7 @@ def test_input_dtypes_and_layouts() -> None:
     out = hill.evaluate(FLEXOR, *grid)
     assert out.shape == (4, 6)
     for name in FIELDS:
-        np.testing.assert_array_equal(getattr(out, name).reshape(-1), getattr(reference, name))
+        assert_close(getattr(out, name).reshape(-1), getattr(reference, name), FLEXOR, name)
     # float32: the same as evaluating the float32 values converted to float64
     f32 = [c.astype(np.float32) for c in (l_ce, l_mtc, dot, q)]
     same(hill.evaluate(FLEXOR, *f32), hill.evaluate(FLEXOR, *(c.astype(np.float64) for c in f32)))

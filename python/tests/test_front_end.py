@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _close import assert_close
 
 import hill
 
@@ -120,7 +121,8 @@ def test_errors_nan_marks_invalid_states_and_evaluates_the_rest(threads: int) ->
     good = {k: v[~invalid] for k, v in cols.items()}
     ref = hill.evaluate(FLEXOR, **good)  # type: ignore[arg-type]
     for name in hill.MtcResult.FIELDS:
-        np.testing.assert_array_equal(getattr(out, name)[~invalid], getattr(ref, name))
+        # The valid states sit at other lane positions than in `ref`: equal to round-off.
+        assert_close(getattr(out, name)[~invalid], getattr(ref, name), FLEXOR, name)
     with pytest.raises(hill.HillError, match=r"^state 1: invalid input l_CE = NaN"):
         hill.evaluate(FLEXOR, **cols, threads=threads)  # type: ignore[arg-type]
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _close import assert_close
 from scipy.integrate import solve_ivp
 
 import hill
@@ -40,7 +41,8 @@ def test_evaluate_jacobian_matches_central_differences(model: str) -> None:
     x = random_states(400)
     out = hill.evaluate(FLEXOR, *x, variant=model, jacobian=True)
     plain = hill.evaluate(FLEXOR, *x, variant=model)
-    np.testing.assert_array_equal(out.f_mtc, plain.f_mtc)
+    # The values of the dual-number evaluation (scalar path) and of the SIMD batch.
+    assert_close(out.f_mtc, plain.f_mtc, FLEXOR, "f_mtc")
     assert out.d_dot_l_ce is not None and out.d_f_mtc is not None and out.kinks is not None
     assert out.d_dot_l_ce.shape == (400, 4) and out.d_f_mtc.shape == (400, 4)
     assert out.kinks.dtype == np.uint8
@@ -117,6 +119,9 @@ def test_arm_jac_matches_central_differences(activation: str) -> None:
     for k in range(run.t.size):
         y = run.y[:, k]
         if abs(run.flexor_dot_l_ce[k]) < 2e-3 or abs(run.extensor_dot_l_ce[k]) < 2e-3:
+            continue
+        # MuJoCo's muscle activation switches its time constant at u = act (a kink).
+        if activation == "millard" and np.any(np.abs(y[4:] - [model.scenario.q_flex, model.scenario.q_ext]) < 1e-4):
             continue
         jac = model.jac(0.0, y)
         assert jac.shape == (model.dim, model.dim)

@@ -46,11 +46,13 @@ def test_every_literal_value_is_accepted_and_others_are_not() -> None:
 def test_unknown_names_list_the_core_names() -> None:
     # The lists come from hill-core's ALL arrays: "umberger" is an activation too.
     with pytest.raises(
-        hill.HillError, match="unknown activation 'fast': expected 'none', 'first-order', 'hatze' or 'umberger'"
+        hill.HillError,
+        match="unknown activation 'fast': expected 'none', 'first-order', 'hatze', 'umberger' or 'millard'",
     ):
         hill.simulate_arm(activation="fast")  # type: ignore[arg-type]
     with pytest.raises(
-        hill.HillError, match="unknown activation 'fast': expected 'none', 'first-order', 'hatze' or 'umberger'"
+        hill.HillError,
+        match="unknown activation 'fast': expected 'none', 'first-order', 'hatze', 'umberger' or 'millard'",
     ):
         hill.ArmScenario(activation="fast")
     with pytest.raises(hill.HillError, match="unknown geometry 'tube': expected 'polynomials' or 'sites'"):

@@ -63,23 +63,18 @@
 use alloc::vec::Vec;
 
 use crate::activation::{ActivationDynamics, ActivationModel};
-use crate::contraction::{Flags, ModelVariant, MtcInput, MtcOutput};
+use crate::contraction::{ModelVariant, MtcInput, MtcOutput};
 use crate::error::{Allowed, HillError};
 use crate::params::Muscle;
 
 mod path;
+mod scheme;
+mod step;
 
 pub use path::PathSegment;
 
 /// Sub-steps per engine step unless set with [`MuscleBank::with_substeps`].
 pub const DEFAULT_SUBSTEPS: u32 = 1;
-
-/// `γ = 1 − 1/√2` of the two-stage SDIRK method (the L-stable, stiffly accurate choice).
-const GAMMA: f64 = 1.0 - core::f64::consts::FRAC_1_SQRT_2;
-
-/// Smallest admitted Newton denominator `1 − γ h J` (a locally unstable muscle is damped,
-/// and flagged).
-const W_FLOOR: f64 = 0.5;
 
 /// Which safeguard of the scheme acted on a muscle during a step (a bit set).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -387,12 +382,30 @@ impl MuscleBank {
         state: State<'_>,
         report: Report<'_>,
     ) -> Result<(), BankError> {
+        self.step_at(crate::batch::Level::detect(), dt, path, u, state, report)
+    }
+
+    /// [`Self::step`] on a forced instruction set (for tests and benches; an unavailable
+    /// level runs the best available one below it).
+    ///
+    /// # Errors
+    /// As [`Self::step`].
+    #[doc(hidden)]
+    pub fn step_at(
+        &self,
+        level: crate::batch::Level,
+        dt: f64,
+        path: &Path<'_>,
+        u: &[f64],
+        state: State<'_>,
+        report: Report<'_>,
+    ) -> Result<(), BankError> {
         let n = self.len();
         HillError::check_input("dt", dt, Allowed::Above(0.0))
             .map_err(|error| BankError { index: 0, error })?;
         check_lens(&path.columns(), n)?;
         self.check_state(u, &state)?;
-        let Report { mut f_mtc, mut flags, mut limits } = report;
+        let Report { f_mtc, flags, limits } = report;
         let lens = [
             ("f_mtc", f_mtc.as_deref().map_or(n, <[f64]>::len)),
             ("flags", flags.as_deref().map_or(n, <[u8]>::len)),
@@ -401,24 +414,12 @@ impl MuscleBank {
         check_lens(&lens, n)?;
         for i in 0..n {
             let at = |error| BankError { index: i, error };
-            let seg = path.segment(i, dt);
-            check_path(&seg).map_err(at)?;
+            check_path(&path.segment(i, dt)).map_err(at)?;
             self.check_drive(i, u[i], state.act[i]).map_err(at)?;
-            let mut y = Substate { l_ce: state.l_ce[i], act: state.act[i] };
-            let r = self.advance(i, &seg, u[i], &mut y).map_err(at)?;
-            state.l_ce[i] = y.l_ce;
-            state.act[i] = y.act;
-            if let Some(c) = f_mtc.as_deref_mut() {
-                c[i] = r.f_mtc;
-            }
-            if let Some(c) = flags.as_deref_mut() {
-                c[i] = r.flags.bits();
-            }
-            if let Some(c) = limits.as_deref_mut() {
-                c[i] = r.limits.bits();
-            }
         }
-        Ok(())
+        let report = Report { f_mtc, flags, limits };
+        let op = step::Step { bank: self, dt, path, u, state, report };
+        crate::batch::dispatch(level, op)
     }
 
     /// Check the lengths of the stimulation and state columns.
@@ -441,7 +442,7 @@ impl MuscleBank {
     }
 
     /// The MTC input of muscle `i`: its activity from `u`, `act` and `l_CE`.
-    fn input(
+    pub(super) fn input(
         &self,
         i: usize,
         l_ce: f64,
@@ -453,140 +454,6 @@ impl MuscleBank {
         let (m, a) = (&self.muscles[i], &self.activation[i]);
         let q = a.activity(u, act, l_ce, m.params().q_0, m.params().l_ce_opt)?;
         Ok(MtcInput { l_ce, l_mtc, dot_l_mtc, q })
-    }
-
-    /// Advance muscle `i` over `path` (see the module docs for the scheme).
-    fn advance(
-        &self,
-        i: usize,
-        path: &PathSegment,
-        u: f64,
-        y: &mut Substate,
-    ) -> Result<StepReport, HillError> {
-        let h = path.dt / self.substeps as f64;
-        let mut report = self.substep(i, path, 0.0, h, u, y)?;
-        for k in 1..self.substeps {
-            let r = self.substep(i, path, h * k as f64, h, u, y)?;
-            report.flags |= r.flags;
-            report.limits |= r.limits;
-        }
-        Ok(report)
-    }
-
-    /// One SDIRK sub-step `[t, t + h]` of muscle `i`.
-    fn substep(
-        &self,
-        i: usize,
-        path: &PathSegment,
-        t: f64,
-        h: f64,
-        u: f64,
-        y: &mut Substate,
-    ) -> Result<StepReport, HillError> {
-        let (m, a) = (&self.muscles[i], &self.activation[i]);
-        let mut limits = Limits::NONE;
-        let act_end = a.relax(u, y.act, h);
-        let (l0, v0, acc0) = path.at_with_acceleration(t);
-        let (l1, v1) = path.at(t + h);
-        let bounds = Bounds::new(m, y.l_ce, l0, l1);
-        // Stage 1: f, J, f_t at the start.
-        let start = self.rate(i, y.l_ce, l0, v0, u, y.act)?;
-        let q_rate = start.dq_dact * a.rate(u, y.act);
-        let f_t = start.d_mtc * v0 + start.d_vel * acc0 + start.d_q * q_rate;
-        let w0 = newton_denominator(h, start.j, &mut limits);
-        let k = (start.f + GAMMA * h * f_t) / w0;
-        let y1 = bounds.clamp(y.l_ce + GAMMA * h * k, &mut limits);
-        // Stage 2: one Newton step on g(Y) = Y − y − (1 − γ) h f₁ − γ h f(t + h, Y).
-        let f1 = (y1 - y.l_ce) / (GAMMA * h);
-        let stage = self.rate(i, y1, l1, v1, u, act_end)?;
-        let g = y1 - y.l_ce - (1.0 - GAMMA) * h * f1 - GAMMA * h * stage.f;
-        let w1 = newton_denominator(h, stage.j, &mut limits);
-        y.l_ce = bounds.clamp(y1 - g / w1, &mut limits);
-        y.act = act_end;
-        Ok(StepReport { f_mtc: start.out.f_mtc, flags: start.out.flags | stage.out.flags, limits })
-    }
-
-    /// `l̇_CE` of muscle `i` with its derivatives: `∂/∂l_CE` (including Hatze's
-    /// length-dependent activity), `∂/∂l_MTC`, `∂/∂l̇_MTC`, `∂/∂q`.
-    fn rate(
-        &self,
-        i: usize,
-        l_ce: f64,
-        l_mtc: f64,
-        dot_l_mtc: f64,
-        u: f64,
-        act: f64,
-    ) -> Result<Rate, HillError> {
-        let (m, a) = (&self.muscles[i], &self.activation[i]);
-        let (q_0, l_opt) = (m.params().q_0, m.params().l_ce_opt);
-        let input = self.input(i, l_ce, l_mtc, dot_l_mtc, u, act)?;
-        let (out, jac) = m.evaluate_with_jacobian(self.variant, &input)?;
-        let (dq_dact, dq_dl) = a.activity_slopes(act, l_ce, q_0, l_opt)?;
-        let [d_l, d_mtc, d_vel, d_q] = jac.d_dot_l_ce;
-        Ok(Rate { out, f: out.dot_l_ce, j: d_l + d_q * dq_dl, d_mtc, d_vel, d_q, dq_dact })
-    }
-}
-
-/// `l̇_CE` of one state with its derivatives (see [`MuscleBank::rate`]).
-struct Rate {
-    out: MtcOutput,
-    f: f64,
-    j: f64,
-    d_mtc: f64,
-    d_vel: f64,
-    d_q: f64,
-    dq_dact: f64,
-}
-
-/// What one muscle's step reports.
-struct StepReport {
-    f_mtc: f64,
-    flags: Flags,
-    limits: Limits,
-}
-
-/// One muscle's state during a step.
-#[derive(Debug, Clone, Copy)]
-struct Substate {
-    l_ce: f64,
-    act: f64,
-}
-
-/// `1 − γ h J`, floored at [`W_FLOOR`] (recorded as [`Limits::UNSTABLE`]).
-fn newton_denominator(h: f64, j: f64, limits: &mut Limits) -> f64 {
-    let w = 1.0 - GAMMA * h * j;
-    if w < W_FLOOR {
-        *limits |= Limits::UNSTABLE;
-        W_FLOOR
-    } else {
-        w
-    }
-}
-
-/// The admitted range of `l_CE` over one sub-step (see the module docs).
-struct Bounds {
-    lo: f64,
-    hi: f64,
-}
-
-impl Bounds {
-    /// The range for a sub-step from `l_CE = l_ce` at MTC length `l0` to MTC length `l1`.
-    fn new(m: &Muscle, l_ce: f64, l0: f64, l1: f64) -> Self {
-        let gap = 0.5 * (l0 - l_ce).min(m.params().l_see0);
-        Bounds { lo: 0.5 * l_ce, hi: l1 - gap }
-    }
-
-    /// Clamp `x` into the range, recording which bound acted.
-    fn clamp(&self, x: f64, limits: &mut Limits) -> f64 {
-        if x > self.hi {
-            *limits |= Limits::TENDON_GAP;
-            self.hi
-        } else if x < self.lo {
-            *limits |= Limits::CE_HALVED;
-            self.lo
-        } else {
-            x
-        }
     }
 }
 

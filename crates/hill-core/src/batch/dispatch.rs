@@ -13,7 +13,9 @@ use core::sync::atomic::{AtomicU8, Ordering};
 
 use crate::constants::Consts;
 use crate::contraction::ModelVariant;
+use crate::numeric::dual::Dual;
 use crate::numeric::lanes::{F, Lanes};
+use crate::numeric::real::Real;
 use crate::params::Muscle;
 
 use super::simd::{self, Place, Run};
@@ -97,6 +99,63 @@ impl Source<'_> {
     }
 }
 
+/// An operation on lanes, run at the instruction set [`dispatch`] picks: `run` with the
+/// level's lane type and its token (inside a function compiled for that level), `scalar`
+/// for [`Level::Scalar`].
+pub(crate) trait LaneOp {
+    /// What the operation returns.
+    type Output;
+    /// Run on lanes `L` (whose dual numbers with one and two derivatives are numbers too).
+    fn run<L: Lanes>(self, t: L::Token) -> Self::Output
+    where
+        Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
+        Dual<L, 2>: Real<Coef = L, Mask = L::Mask>;
+    /// Run without lanes.
+    fn scalar(self) -> Self::Output;
+}
+
+/// Run `op` at `level` (an unavailable level runs the best available one below it).
+pub(crate) fn dispatch<Op: LaneOp>(level: Level, op: Op) -> Op::Output {
+    match level {
+        Level::Scalar => op.scalar(),
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx512 | Level::Avx2 => {
+            use crate::numeric::native::V;
+            use pulp::Simd;
+            use pulp::x86::{V3, V4};
+            if let (Level::Avx512, Some(t)) = (level, V4::try_new()) {
+                return Simd::vectorize(t, Native::<V<V4>, Op> { t, op });
+            }
+            match V3::try_new() {
+                Some(t) => Simd::vectorize(t, Native::<V<V3>, Op> { t, op }),
+                None => op.run::<F<4>>(()),
+            }
+        }
+        _ => op.run::<F<4>>(()),
+    }
+}
+
+/// A [`LaneOp`] as a `pulp` operation (compiled inside the instruction set's function).
+#[cfg(target_arch = "x86_64")]
+struct Native<L: Lanes, Op> {
+    t: L::Token,
+    op: Op,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl<L: Lanes, Op: LaneOp> pulp::WithSimd for Native<L, Op>
+where
+    Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
+    Dual<L, 2>: Real<Coef = L, Mask = L::Mask>,
+{
+    type Output = Op::Output;
+
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        self.op.run::<L>(self.t)
+    }
+}
+
 /// Evaluate `inputs` (state `j` is batch state `offset + j`) at `level` into `out`.
 ///
 /// An unavailable level runs the best available one below it. Lengths must have been checked.
@@ -108,35 +167,11 @@ pub(crate) fn run(
     out: &mut Selected<'_>,
     offset: usize,
 ) -> Result<(), BatchError> {
-    let n = inputs.l_ce.len();
-    match level {
-        Level::Scalar => scalar(src, variant, inputs, out, offset, 0, n),
-        #[cfg(target_arch = "x86_64")]
-        Level::Avx512 | Level::Avx2 => {
-            use crate::numeric::native::V;
-            use pulp::Simd;
-            use pulp::x86::{V3, V4};
-            if let (Level::Avx512, Some(t)) = (level, V4::try_new()) {
-                return Simd::vectorize(
-                    t,
-                    Kernel::<V<V4>> { t, src, variant, inputs, out, offset },
-                );
-            }
-            match V3::try_new() {
-                Some(t) => {
-                    Simd::vectorize(t, Kernel::<V<V3>> { t, src, variant, inputs, out, offset })
-                }
-                None => lanes::<F<4>>((), src, variant, inputs, out, offset),
-            }
-        }
-        _ => lanes::<F<4>>((), src, variant, inputs, out, offset),
-    }
+    dispatch(level, Batch { src, variant, inputs, out, offset })
 }
 
-/// The chunk loop as a `pulp` operation (compiled inside the instruction set's function).
-#[cfg(target_arch = "x86_64")]
-struct Kernel<'s, 'i, 'o, 'p, L: Lanes> {
-    t: L::Token,
+/// One batch call as a [`LaneOp`].
+struct Batch<'s, 'i, 'o, 'p> {
     src: Source<'s>,
     variant: ModelVariant,
     inputs: &'i Inputs<'i>,
@@ -144,13 +179,21 @@ struct Kernel<'s, 'i, 'o, 'p, L: Lanes> {
     offset: usize,
 }
 
-#[cfg(target_arch = "x86_64")]
-impl<L: Lanes> pulp::WithSimd for Kernel<'_, '_, '_, '_, L> {
+impl LaneOp for Batch<'_, '_, '_, '_> {
     type Output = Result<(), BatchError>;
 
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        lanes::<L>(self.t, self.src, self.variant, self.inputs, self.out, self.offset)
+    fn run<L: Lanes>(self, t: L::Token) -> Self::Output
+    where
+        Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
+        Dual<L, 2>: Real<Coef = L, Mask = L::Mask>,
+    {
+        lanes::<L>(t, self.src, self.variant, self.inputs, self.out, self.offset)
+    }
+
+    fn scalar(self) -> Self::Output {
+        let n = self.inputs.l_ce.len();
+        scalar(self.src, self.variant, self.inputs, self.out, self.offset, 0, n)
     }
 }
 

@@ -18,6 +18,7 @@ mod simd;
 #[cfg(feature = "alloc")]
 pub use columns::Columns;
 pub use columns::{BatchError, Inputs};
+pub(crate) use dispatch::{LaneOp, dispatch};
 pub use dispatch::Level;
 #[cfg(feature = "parallel")]
 pub use parallel::{
