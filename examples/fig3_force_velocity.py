@@ -1,7 +1,13 @@
-"""Force-velocity relation of the contractile element, both models (the look of the paper's Fig. 3c).
+"""
+Force–velocity relation (Fig. 3c)
+=================================
 
-Usage: python examples/fig3_force_velocity.py [OUTPUT_DIR]
-(or set HILL_EXAMPLES_OUT; default: the current directory). Writes fig3_force_velocity.png.
+The force-velocity relation of the contractile element, both models (the look of the
+paper's Fig. 3c).
+
+Usage: ``python examples/fig3_force_velocity.py [OUTPUT_DIR]``
+(or set ``HILL_EXAMPLES_OUT``; default: the current directory). Writes
+fig3_force_velocity.png.
 
 The curve is traced the way the muscle itself moves along it: the CE is held at its
 optimal length and the tendon is stretched from slack to twice F_max, with the MTC at
@@ -67,7 +73,6 @@ def main() -> Path:
     ax.grid(alpha=0.3)
     path = output_dir() / "fig3_force_velocity.png"
     fig.savefig(path, dpi=150)
-    plt.close(fig)
     print(f"wrote {path}")
     return path
 

@@ -1,7 +1,11 @@
-"""The elbow-arm scenario with both models (the look of the paper's Fig. 5).
+"""
+The elbow-arm scenario (Fig. 5)
+===============================
 
-Usage: python examples/fig5_arm.py [OUTPUT_DIR]
-(or set HILL_EXAMPLES_OUT; default: the current directory). Writes fig5_arm.png and
+The elbow-arm scenario with both models (the look of the paper's Fig. 5).
+
+Usage: ``python examples/fig5_arm.py [OUTPUT_DIR]``
+(or set ``HILL_EXAMPLES_OUT``; default: the current directory). Writes fig5_arm.png and
 prints the side-by-side table next to the paper's numbers (its unpublished arm
 geometry differs, so equality is not expected; arm-scenario.md).
 """
@@ -63,7 +67,6 @@ def main() -> Path:
     fig.suptitle(f"Elbow movement, q_flex = {scenario.q_flex}, q_ext = {scenario.q_ext} (paper, Fig. 5)")
     path = output_dir() / "fig5_arm.png"
     fig.savefig(path, dpi=150)
-    plt.close(fig)
 
     print(f"{'model':<12} {'t_reach (s)':>12} {'paper':>6} {'ω_max (°/s)':>12} {'paper':>6}")
     for model, run in runs.items():

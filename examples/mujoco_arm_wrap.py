@@ -1,8 +1,13 @@
-"""A musculoskeletal-style arm in MuJoCo: its built-in <muscle> actuators against Haeufle
+"""
+MuJoCo muscles against Haeufle muscles on a wrapping arm
+========================================================
+
+A musculoskeletal-style arm in MuJoCo: its built-in <muscle> actuators against Haeufle
 muscles (hill.mujoco) on the same model, with the triceps path wrapping over a cylinder
 at the elbow.
 
-Usage: python examples/mujoco_arm_wrap.py [OUTPUT_DIR]   (needs: pip install "hill-muscle[mujoco,plot]")
+Usage: ``python examples/mujoco_arm_wrap.py [OUTPUT_DIR]``
+(needs: ``pip install "hill-muscle[mujoco,plot]"``)
 
 The model: a fixed upper arm hanging along -z, a forearm (1.2 kg) on an elbow hinge
 about y, gravity on, light joint damping. Biceps from the shoulder to the forearm

@@ -1,7 +1,12 @@
-"""The site elbow (elbow-sites.md) in MuJoCo driven by hill.mujoco.MuscleSet, against
+"""
+The site elbow in MuJoCo
+========================
+
+The site elbow (elbow-sites.md) in MuJoCo driven by hill.mujoco.MuscleSet, against
 hill.simulate_arm on the same geometry.
 
-Usage: python examples/mujoco_elbow.py [OUTPUT_DIR]   (needs: pip install "hill-muscle[mujoco,plot]")
+Usage: ``python examples/mujoco_elbow.py [OUTPUT_DIR]``
+(needs: ``pip install "hill-muscle[mujoco,plot]"``)
 Writes mujoco_elbow.png (phi, omega and both tensions, MuJoCo vs hill) for both models and
 prints the comparison figures and the per-step cost of the muscles.
 """

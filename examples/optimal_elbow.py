@@ -1,12 +1,17 @@
-"""Optimal constant flexor/extensor activities with CasADi: 45 deg -> 135 deg and hold, fastest.
+"""
+The optimal elbow: exact gradients for IPOPT
+============================================
 
-Usage: python examples/optimal_elbow.py [OUTPUT_DIR]
-(or set HILL_EXAMPLES_OUT; default: the current directory). Writes optimal_elbow.png
+Optimal constant flexor/extensor activities with CasADi: 45 deg -> 135 deg and hold,
+fastest.
+
+Usage: ``python examples/optimal_elbow.py [OUTPUT_DIR]``
+(or set ``HILL_EXAMPLES_OUT``; default: the current directory). Writes optimal_elbow.png
 and prints the optimum next to the scenario's default activities.
 Needs casadi (pip install "hill-muscle[optimal]"); without it the same objective and
 gradient go to scipy.optimize's L-BFGS-B instead (the output says which optimiser ran).
 
-What only derivatives make possible: the cost
+What only derivatives make possible: the cost ::
 
     J(u) = 1/T * integral_0^T (phi(t) - phi_des)^2 dt        (rad^2)
 
@@ -14,7 +19,7 @@ of the elbow-arm scenario (arm-scenario.md; activities u = (q_flex, q_ext), cons
 the run, no activation dynamics) is minimised by IPOPT (bundled with CasADi) with bounds
 Q_MIN <= q <= 1 and a limited-memory Hessian. J is a casadi.Callback whose Jacobian
 (has_jacobian / get_jacobian) is a second Callback returning hill's exact gradient,
-from the forward sensitivity equations
+from the forward sensitivity equations ::
 
     y' = f(y, u),   S' = (df/dy) S + df/du,   S = dy/du  (4 x 2),   S(0) = dy0/du
 
