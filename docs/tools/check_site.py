@@ -188,6 +188,12 @@ class _Handler(http.server.SimpleHTTPRequestHandler):
     def log_message(self, format: str, *args: object) -> None:  # noqa: A002 - the base class's name
         pass
 
+    def end_headers(self) -> None:
+        # The files do not change while the check runs: let the browser cache them
+        # instead of asking again for every page (rustdoc's fonts and scripts, the theme's).
+        self.send_header("Cache-Control", "max-age=3600")
+        super().end_headers()
+
     def log_request(self, code: int | str = "-", size: int | str = "-") -> None:
         try:
             status = int(code)
@@ -223,7 +229,8 @@ _WAIT_FOR_MATH = """async () => {
   return true;
 }"""
 
-_PAGE_CHECKS = """() => {
+_PAGE_CHECKS = """async () => {
+  if (window.MathJax && MathJax.startup && MathJax.startup.promise) { await MathJax.startup.promise; }
   const problems = [];
   for (const img of document.images) {
     if (img.loading === "lazy" && !img.complete) continue;   // checked as a file instead
@@ -235,7 +242,8 @@ _PAGE_CHECKS = """() => {
     else if (document.querySelectorAll("mjx-container").length === 0) problems.push("MathJax rendered no math");
     if (document.querySelectorAll("mjx-merror").length > 0) problems.push("MathJax reported a TeX error");
   }
-  return problems;
+  const links = Array.from(document.querySelectorAll("a[href]"), a => a.href);
+  return {problems, links};
 }"""
 
 
@@ -274,9 +282,9 @@ class Tab:
             if redirect is not None:
                 target = urljoin(url, redirect).split("#")[0]
                 await page.wait_for_url(lambda u: u.split("#")[0] == target, wait_until="load", timeout=60_000)
-            await page.evaluate(_WAIT_FOR_MATH)
-            self.problems.extend(await page.evaluate(_PAGE_CHECKS))
-            links = await page.eval_on_selector_all("a[href]", "els => els.map(e => e.href)")
+            found = await page.evaluate(_PAGE_CHECKS)  # one round trip: math, images, links
+            self.problems.extend(found["problems"])
+            links = found["links"]
         except Exception as err:  # noqa: BLE001 - playwright's errors: time-outs, a destroyed context
             if "Execution context was destroyed" not in str(err):
                 self.problems.append(f"{type(err).__name__}: {err}")
