@@ -39,8 +39,39 @@ from numpy.typing import ArrayLike, NDArray
 import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
 
 from . import HillError, Params, _hill
+from ._mujoco_convert import _peak_force, convert, muscle_params
+from ._mujoco_plugin import (
+    LIMIT_CE_HALVED,
+    LIMIT_CTRL_CLAMPED,
+    LIMIT_NO_EQUILIBRIUM,
+    LIMIT_TENDON_GAP,
+    LIMIT_UNSTABLE,
+    MUJOCO_HEADER_VERSION,
+    PLUGIN_NAME,
+    attributes,
+    instance_config,
+    plugin_library,
+    state,
+)
 
-__all__ = ["MuscleSet", "params_from_muscle_actuator", "site_elbow_xml"]
+__all__ = [
+    "LIMIT_CE_HALVED",
+    "LIMIT_CTRL_CLAMPED",
+    "LIMIT_NO_EQUILIBRIUM",
+    "LIMIT_TENDON_GAP",
+    "LIMIT_UNSTABLE",
+    "MUJOCO_HEADER_VERSION",
+    "PLUGIN_NAME",
+    "MuscleSet",
+    "attributes",
+    "convert",
+    "instance_config",
+    "muscle_params",
+    "params_from_muscle_actuator",
+    "plugin_library",
+    "site_elbow_xml",
+    "state",
+]
 
 
 def _check_actuator(model: Any, name: str) -> int:
@@ -287,8 +318,8 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
     if model.actuator_gaintype[aid] != mujoco.mjtGain.mjGAIN_MUSCLE:
         raise HillError(f"actuator {actuator!r} is not a MuJoCo <muscle> (gaintype muscle)")
     g = model.actuator_gainprm[aid]
-    r0, r1, force, scale = float(g[0]), float(g[1]), float(g[2]), float(g[3])
-    f0 = force if force > 0 else scale / float(model.actuator_acc0[aid])
+    r0, r1 = float(g[0]), float(g[1])
+    f0 = _peak_force(model, aid)  # force if > 0, scale/acc0 if < 0; force = 0 is an error
     lmin, lmax = (float(v) for v in model.actuator_lengthrange[aid])
     if not lmax > lmin:
         raise HillError(f"actuator {actuator!r}: lengthrange {lmin, lmax} is empty (compile with lengthrange computed)")
