@@ -590,3 +590,20 @@ def test_the_documented_attributes_are_the_plugins() -> None:
     text = guide.read_text()
     for name in names:
         assert f"`{name}`" in text, name
+
+
+def test_the_comparison_example_writes_its_figure(tmp_path: Path) -> None:
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "out"
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    result = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "mujoco_compare.py"), str(out)],
+        capture_output=True, text=True, env=env, check=False,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert (out / "mujoco_compare.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "Haeufle (hill.muscle): shoulder" in result.stdout
