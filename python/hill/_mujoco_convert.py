@@ -168,12 +168,11 @@ def _check_overrides(model: Any, ids: list[int], overrides: Mapping[str, Mapping
 
 def _drive_range(activation: str, q_0: float, source: tuple[float, float] | None) -> tuple[float, float]:
     """The control range of a converted muscle: the drive range intersected with the source's."""
-    lo, hi = (q_0, 1.0) if activation == "none" else (0.0, 1.0)
-    if source is not None and source[1] > source[0]:
-        lo, hi = max(lo, source[0]), min(hi, source[1])
-        if not hi > lo:
-            lo, hi = (q_0, 1.0) if activation == "none" else (0.0, 1.0)
-    return lo, hi
+    drive = (q_0, 1.0) if activation == "none" else (0.0, 1.0)
+    if source is None or not source[1] > source[0]:
+        return drive
+    lo, hi = max(drive[0], source[0]), min(drive[1], source[1])
+    return (lo, hi) if hi > lo else drive
 
 
 def convert(
@@ -257,9 +256,18 @@ def convert(
 
     actdim = 1 if activation == "none" else 2
     actuators = list(spec.actuators)
+    no_dynamics = [_name(model, i) for i in ids if model.actuator_dyntype[i] != mujoco.mjtDyn.mjDYN_MUSCLE]
+    if activation == "first-order" and no_dynamics:
+        warnings.warn(
+            f"convert: muscles {no_dynamics} have no muscle activation dynamics in MuJoCo (dyntype is not "
+            "muscle); they get MuJoCo's default timeconst 0.01 0.04",
+            stacklevel=2,
+        )
     for aid, p, offset in zip(ids, params, offsets):
         values = p.to_dict()
-        values.update(zip(_TIMECONST, (float(v) for v in model.actuator_dynprm[aid][:3])), offset=offset)
+        muscle_dynamics = model.actuator_dyntype[aid] == mujoco.mjtDyn.mjDYN_MUSCLE
+        timeconst = model.actuator_dynprm[aid][:3] if muscle_dynamics else (0.01, 0.04, 0.0)
+        values.update(zip(_TIMECONST, (float(v) for v in timeconst)), offset=offset)
         row = [float(v) for v in model.actuator_user[aid]] if user_offset else []
         row += [values[k] for k in per_actuator]
         ctrl = model.actuator_ctrlrange[aid]

@@ -216,12 +216,15 @@ def state(model: Any, data: Any) -> dict[str, NDArray[Any]]:
     lib = load()
     ids: list[NDArray[np.int32]] = []
     cols: dict[str, list[NDArray[Any]]] = {k: [] for k in ("q", "f_mtc", "flags", "limits")}
+    slot = int(lib.hill_plugin_slot())
     for inst in _hill_instances(model):
-        address = int(data.plugin_data[inst])
-        if address == 0:
+        address = int(data.plugin_data[inst]) if inst < len(data.plugin_data) else 0
+        if address == 0 or int(data.plugin[inst]) != slot:
             raise HillError(f"data has no {PLUGIN_NAME} instance {inst}: is it an MjData of this model?")
         c = lib.hill_instance_columns(address)
         n = int(c.n)
+        if n != int(np.count_nonzero(np.asarray(model.actuator_plugin) == inst)):
+            raise HillError(f"{PLUGIN_NAME} instance {inst} of data has {n} muscles, not the model's: is data an MjData of this model?")
         ids.append(np.ctypeslib.as_array(c.actuator, (n,)).copy() if n else np.zeros(0, np.int32))
         for key in cols:
             ptr = getattr(c, key)

@@ -242,6 +242,16 @@ def test_copy_data_continues_bit_for_bit() -> None:
     assert np.array_equal(_stepped(model, clone, 10, (0.5, 0.5)), _stepped(model, data, 10, (0.5, 0.5)))
 
 
+def test_state_refuses_data_of_another_model() -> None:
+    elbow, elbow_data = _model_data(site_elbow())
+    arm, arm_data = _model_data(hm.convert(planar_arms_xml(6)).to_xml())
+    with pytest.raises(hill.HillError, match="is data an MjData of this model"):
+        hm.state(elbow, arm_data)
+    assert hm.state(arm, arm_data)["actuator"].tolist() == list(range(6))
+    assert hm.state(mujoco.MjModel.from_xml_string(planar_arms_xml(6)), arm_data)["actuator"].size == 0
+    del elbow_data
+
+
 def test_rollout_on_several_threads_equals_serial_stepping() -> None:
     from mujoco import rollout
 
