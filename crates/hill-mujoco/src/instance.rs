@@ -136,8 +136,10 @@ impl Instance {
     /// [`SetupError`] naming the first actuator (or the instance) whose configuration is
     /// unusable.
     pub fn new(config: &Config, actuators: &[Actuator<'_>]) -> Result<Self, SetupError> {
-        let nuser = actuators.first().map_or(0, |a| a.user.len());
-        config.check_user_size(nuser).map_err(|error| SetupError { index: None, error })?;
+        if let Some(first) = actuators.first() {
+            let error = |error| SetupError { index: None, error };
+            config.check_user_size(first.user.len()).map_err(error)?;
+        }
         let mut muscles: Vec<Muscle> = Vec::with_capacity(actuators.len());
         let mut activation: Vec<ActivationDynamics> = Vec::with_capacity(actuators.len());
         let mut offset = Vec::with_capacity(actuators.len());
