@@ -27,7 +27,6 @@ import numpy as np
 
 import hill.mujoco as hm
 from hill import _mujoco_plugin
-from hill._mujoco_models import planar_arms_xml
 
 
 def _per_step(model: Any, data: Any, controls: np.ndarray) -> float:
@@ -61,7 +60,7 @@ def _bank_step(model: Any, data: Any, calls: int) -> float:
 
 
 def bench(n: int, steps: int, repeats: int) -> dict[str, float]:
-    xml = planar_arms_xml(n, lengthrange="sampled")
+    xml = hm.planar_arms_xml(n, lengthrange="sampled")
     native = mujoco.MjModel.from_xml_string(xml)
     hill_model = hm.convert(xml, activation="first-order").compile()
     datas = mujoco.MjData(native), mujoco.MjData(hill_model)

@@ -33,7 +33,6 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hill.mujoco as hm  # noqa: E402
-from hill._mujoco_models import planar_arms_xml  # noqa: E402
 
 T_END = 1.5
 MUSCLES = ("shoulder_flexor", "shoulder_extensor", "elbow_flexor", "elbow_extensor", "biarticular_flexor", "biarticular_extensor")
@@ -66,7 +65,7 @@ def run(model: Any, fibre: Callable[[Any, Any], np.ndarray]) -> dict[str, np.nda
 def main() -> None:
     out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else os.environ.get("HILL_EXAMPLES_OUT", "."))
     out_dir.mkdir(parents=True, exist_ok=True)
-    xml = planar_arms_xml(6)
+    xml = hm.planar_arms_xml(6)
     native = mujoco.MjModel.from_xml_string(xml)
     converted = hm.convert(xml, activation="first-order").compile()
 

@@ -40,6 +40,7 @@ import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
 
 from . import HillError, Params, _hill
 from ._mujoco_convert import _peak_force, convert, muscle_params
+from ._mujoco_models import planar_arms_xml
 from ._mujoco_plugin import (
     LIMIT_CE_HALVED,
     LIMIT_CTRL_CLAMPED,
@@ -68,6 +69,7 @@ __all__ = [
     "instance_config",
     "muscle_params",
     "params_from_muscle_actuator",
+    "planar_arms_xml",
     "plugin_library",
     "site_elbow_xml",
     "state",

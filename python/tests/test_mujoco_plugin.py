@@ -26,7 +26,6 @@ import hill
 
 mujoco = pytest.importorskip("mujoco")
 import hill.mujoco as hm  # noqa: E402
-from hill._mujoco_models import planar_arms_xml  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 FLEX, EXT = hill.Params.flexor_2014(), hill.Params.extensor_2014()
@@ -244,11 +243,11 @@ def test_copy_data_continues_bit_for_bit() -> None:
 
 def test_state_refuses_data_of_another_model() -> None:
     elbow, elbow_data = _model_data(site_elbow())
-    arm, arm_data = _model_data(hm.convert(planar_arms_xml(6)).to_xml())
+    arm, arm_data = _model_data(hm.convert(hm.planar_arms_xml(6)).to_xml())
     with pytest.raises(hill.HillError, match="is data an MjData of this model"):
         hm.state(elbow, arm_data)
     assert hm.state(arm, arm_data)["actuator"].tolist() == list(range(6))
-    assert hm.state(mujoco.MjModel.from_xml_string(planar_arms_xml(6)), arm_data)["actuator"].size == 0
+    assert hm.state(mujoco.MjModel.from_xml_string(hm.planar_arms_xml(6)), arm_data)["actuator"].size == 0
     del elbow_data
 
 
@@ -339,7 +338,7 @@ def test_a_control_outside_the_drive_range_is_clamped_and_flagged(tmp_path: Path
 
 @pytest.mark.parametrize("n", [6, 50, 200])
 def test_generated_models_run_under_the_plugin(n: int) -> None:
-    xml = planar_arms_xml(n, lengthrange="sampled")
+    xml = hm.planar_arms_xml(n, lengthrange="sampled")
     source = mujoco.MjModel.from_xml_string(xml)
     model = hm.convert(xml, activation="first-order").compile()
     assert model.nu == n and model.na == 2 * n and np.all(model.actuator_plugin == 0)
@@ -378,7 +377,7 @@ def _expected_params(model: Any, aid: int, base: hill.Params = FLEX) -> dict[str
 
 
 def test_convert_keeps_names_tendons_and_ranges_and_maps_the_parameters() -> None:
-    xml = planar_arms_xml(6)
+    xml = hm.planar_arms_xml(6)
     source = mujoco.MjModel.from_xml_string(xml)
     for activation, lo in (("none", FLEX.q_0), ("first-order", 0.0), ("hatze", 0.0)):
         spec = hm.convert(xml, activation=activation)
@@ -484,7 +483,7 @@ def test_convert_copes_with_what_real_models_contain() -> None:
 
 
 def test_convert_takes_a_model_saved_by_mujoco_and_includes_from_a_path(tmp_path: Path) -> None:
-    xml = planar_arms_xml(6)
+    xml = hm.planar_arms_xml(6)
     direct = hm.convert(xml).compile()
     saved = mujoco.MjSpec.from_string(xml)
     saved.compile()
@@ -513,7 +512,7 @@ def test_convert_takes_a_model_saved_by_mujoco_and_includes_from_a_path(tmp_path
 
 
 def test_convert_muscles_and_overrides_select_and_change() -> None:
-    xml = planar_arms_xml(6)
+    xml = hm.planar_arms_xml(6)
     spec = hm.convert(xml, muscles=["a0_elbow_flexor", "a0_elbow_extensor"], variant="previous")
     model = spec.compile()
     assert model.actuator_plugin.tolist() == [-1, -1, 0, 0, -1, -1]
@@ -545,7 +544,7 @@ def test_convert_muscles_and_overrides_select_and_change() -> None:
 )
 def test_convert_names_what_it_cannot_use(kwargs: dict[str, Any], message: str) -> None:
     with pytest.raises(hill.HillError, match=message):
-        hm.convert(planar_arms_xml(6), **kwargs)
+        hm.convert(hm.planar_arms_xml(6), **kwargs)
 
 
 def test_convert_rejects_unsuitable_muscles_by_name() -> None:
