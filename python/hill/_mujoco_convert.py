@@ -10,8 +10,8 @@ and becomes a ``hill.muscle`` actuator of one plugin instance, with the paramete
 
 (``F0 = force`` if ``force > 0``, ``scale/acc0`` if ``force < 0``; ``L0``, ``LT`` from
 ``range`` and the compiled ``lengthrange``), every other parameter from ``base`` (default
-the 2014 flexor) and ``overrides``. Where ``LT <= 0`` (a fixed tendon, whose length is no
-path length) the muscle gets ``l_SEE0 = L0 * base.l_SEE0/base.l_CEopt`` and the offset
+the 2014 flexor) and ``overrides``. Where ``LT <= 0`` (MuJoCo's tendon length is then no
+length: a fixed tendon, or a length range short against ``range``) the muscle gets ``l_SEE0 = L0 * base.l_SEE0/base.l_CEopt`` and the offset
 ``l_MTC = actuator_length + l_SEE0 - LT``, so that its fibre length at a rigid tendon is
 MuJoCo's ``L * L0``.
 """
@@ -223,58 +223,75 @@ def convert(
     if not ids:
         warnings.warn("convert: the model has no muscle actuator to convert", stacklevel=2)
         return spec
-    base_params = base or Params.flexor_2014()
-    params, offsets = [], []
-    for aid in ids:
-        p, offset = muscle_params(model, aid, base_params)
-        extra = changes.get(_name(model, aid), {})
-        params.append(p.replace(**extra) if extra else p)
-        offsets.append(offset)
-
-    per_actuator = list(_MAPPED)
-    shared = base_params.to_dict()
-    for p in params:
-        for key, value in p.to_dict().items():
-            if key not in per_actuator and value != shared[key]:
-                per_actuator.append(key)
-    if activation == "first-order":
-        per_actuator += list(_TIMECONST)
-    if any(offsets):
-        per_actuator.append("offset")
+    base = base or Params.flexor_2014()
+    table = [_Muscle(model, aid, base, changes.get(_name(model, aid), {}), activation) for aid in ids]
+    per_actuator = _per_actuator(table, base, activation)
     user_offset = int(model.nuser_actuator)
+    instance = _add_instance(spec, base, variant, activation, per_actuator, user_offset)
+    actdim = 1 if activation == "none" else 2
+    actuators = list(spec.actuators)
+    for m in table:
+        user = [float(v) for v in model.actuator_user[m.aid]] if user_offset else []
+        user += [m.values[k] for k in per_actuator]
+        _make_plugin_actuator(actuators[m.aid], instance, actdim, user, m.ctrlrange)
+    _remap_keyframes(spec, model, ids, actdim)
+    return spec
 
-    instance = _instance_name(spec)
-    plugin = spec.add_plugin(name=instance, plugin_name=PLUGIN_NAME, active=True)
+
+class _Muscle:
+    """One muscle to convert: its actuator id, the values of every per-actuator quantity
+    (parameters, time constants, offset) and its control range."""
+
+    def __init__(self, model: Any, aid: int, base: Params, changes: dict[str, float], activation: str) -> None:
+        params, offset = muscle_params(model, aid, base)
+        if changes:
+            params = params.replace(**changes)
+        if activation == "first-order" and model.actuator_dyntype[aid] != mujoco.mjtDyn.mjDYN_MUSCLE:
+            warnings.warn(
+                f"convert: muscle {_name(model, aid)!r} has no muscle activation dynamics in MuJoCo "
+                "(dyntype is not muscle): it gets MuJoCo's default timeconst 0.01 0.04",
+                stacklevel=4,
+            )
+            timeconst: Any = (0.01, 0.04, 0.0)
+        else:
+            timeconst = model.actuator_dynprm[aid][:3]
+        self.aid = aid
+        self.params = params
+        self.values: dict[str, float] = params.to_dict()
+        self.values.update(zip(_TIMECONST, (float(v) for v in timeconst)), offset=offset)
+        ctrl = model.actuator_ctrlrange[aid]
+        source = (float(ctrl[0]), float(ctrl[1])) if model.actuator_ctrllimited[aid] else None
+        self.ctrlrange = _drive_range(activation, params.q_0, source)
+
+
+def _per_actuator(muscles: list[_Muscle], base: Params, activation: str) -> list[str]:
+    """The quantities each actuator carries in `user`: the mapped parameters, every other
+    parameter some muscle has apart from `base`, the time constants, the offset if used."""
+    names = list(_MAPPED)
+    shared = base.to_dict()
+    for m in muscles:
+        names += [k for k, v in m.params.to_dict().items() if k not in names and v != shared[k]]
+    if activation == "first-order":
+        names += list(_TIMECONST)
+    if any(m.values["offset"] for m in muscles):
+        names.append("offset")
+    return names
+
+
+def _add_instance(spec: Any, base: Params, variant: str, activation: str, per_actuator: list[str], user_offset: int) -> str:
+    """Add the hill.muscle instance (its shared parameters: `base` where it differs from the
+    2014 flexor) to `spec`; return its name."""
+    name = _instance_name(spec)
+    plugin = spec.add_plugin(name=name, plugin_name=PLUGIN_NAME, active=True)
     defaults = Params.flexor_2014().to_dict()
-    config = {k: repr(v) for k, v in shared.items() if k not in per_actuator and v != defaults[k]}
+    config = {k: repr(v) for k, v in base.to_dict().items() if k not in per_actuator and v != defaults[k]}
     config.update(variant=variant, activation=activation, per_actuator=" ".join(per_actuator))
     if user_offset:
         config["user_offset"] = str(user_offset)
     plugin.config = config
     spec.activate_plugin(PLUGIN_NAME)
     spec.nuser_actuator = user_offset + len(per_actuator)
-
-    actdim = 1 if activation == "none" else 2
-    actuators = list(spec.actuators)
-    no_dynamics = [_name(model, i) for i in ids if model.actuator_dyntype[i] != mujoco.mjtDyn.mjDYN_MUSCLE]
-    if activation == "first-order" and no_dynamics:
-        warnings.warn(
-            f"convert: muscles {no_dynamics} have no muscle activation dynamics in MuJoCo (dyntype is not "
-            "muscle); they get MuJoCo's default timeconst 0.01 0.04",
-            stacklevel=2,
-        )
-    for aid, p, offset in zip(ids, params, offsets):
-        values = p.to_dict()
-        muscle_dynamics = model.actuator_dyntype[aid] == mujoco.mjtDyn.mjDYN_MUSCLE
-        timeconst = model.actuator_dynprm[aid][:3] if muscle_dynamics else (0.01, 0.04, 0.0)
-        values.update(zip(_TIMECONST, (float(v) for v in timeconst)), offset=offset)
-        row = [float(v) for v in model.actuator_user[aid]] if user_offset else []
-        row += [values[k] for k in per_actuator]
-        ctrl = model.actuator_ctrlrange[aid]
-        src = (float(ctrl[0]), float(ctrl[1])) if model.actuator_ctrllimited[aid] else None
-        _make_plugin_actuator(actuators[aid], instance, actdim, row, _drive_range(activation, p.q_0, src))
-    _remap_keyframes(spec, model, ids, actdim)
-    return spec
+    return name
 
 
 def _make_plugin_actuator(a: Any, instance: str, actdim: int, user: list[float], ctrlrange: tuple[float, float]) -> None:
