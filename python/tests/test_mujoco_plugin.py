@@ -300,7 +300,6 @@ def test_rollout_on_several_threads_equals_serial_stepping() -> None:
          ""),  # F_max comes from user (per_actuator): the instance value is not used
         (('<config key="variant" value="haeufle2014"/>', '<config key="L_PEE0" value="2"/>'),
          "actuator 'flexor': invalid parameter L_PEE0 = 2: must be finite and < 1.35 (from attribute L_PEE0)"),
-        (('<size nuser_actuator="4"/>', '<size nuser_actuator="2"/>'), "user"),
         (('tendon="flexor" actdim="1"', 'tendon="flexor" actdim="1" gear="-1"'),
          "actuator 'flexor': gear = -1: must be > 0"),
     ],
@@ -315,6 +314,18 @@ def test_bad_configuration_names_the_actuator_and_the_attribute(change: tuple[st
     with pytest.raises(ValueError) as info:
         mujoco.MjModel.from_xml_string(bad)
     assert message in str(info.value)
+
+
+def test_per_actuator_numbers_need_user_data() -> None:
+    import re
+
+    xml = re.sub(r' user="[^"]*"', "", site_elbow()).replace('<size nuser_actuator="4"/>', "")
+    with pytest.raises(ValueError) as info:
+        mujoco.MjModel.from_xml_string(xml)
+    assert (
+        "hill.muscle instance 'elbow': attributes per_actuator and user_offset read user[0..4], "
+        "but the model has nuser_actuator = 0"
+    ) in str(info.value)
 
 
 def test_a_control_outside_the_drive_range_is_clamped_and_flagged(tmp_path: Path, monkeypatch: Any) -> None:
