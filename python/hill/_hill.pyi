@@ -237,8 +237,7 @@ class CoupledSet:
         variant: Variant = "haeufle2014",
         activation: Activation = "none",
         tau_act: float = 0.01,
-        rtol: float = 1e-9,
-        atol: float = 1e-12,
+        substeps: int = 1,
         work: bool = False,
         names: list[str] | None = None,
     ) -> CoupledSet: ...

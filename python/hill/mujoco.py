@@ -17,11 +17,16 @@ Scheme of one ``MuscleSet.step`` (hill-core's ``cosim`` module; the same for rap
 2. ``mujoco.mj_step`` advances the bodies from ``t`` to ``t + dt`` with the model's
    integrator (RK4 in the tests);
 3. ``mj_fwdPosition`` and ``mj_fwdVelocity`` give ``l_MTC`` and ``dl_MTC/dt`` at ``t + dt``;
-4. one batch call into the core integrates every muscle's ODE (``dl_CE/dt`` of Eq. 19, plus
-   the activation state's rate with activation dynamics) over ``[t, t + dt]`` with
-   Dormand-Prince 5(4) to ``rtol``/``atol`` (default 1e-9/1e-12), the path ``l_MTC(s)``
-   being the cubic Hermite interpolant of both ends' lengths and velocities, and
-   evaluates ``F_MTC(t + dt)``, which is written to ``data.ctrl`` for the next step.
+4. one batch call into hill-core's muscle bank advances every muscle (``dl_CE/dt`` of
+   Eq. 19, plus the activation state with activation dynamics) over ``[t, t + dt]`` by a
+   fixed-cost, L-stable second-order scheme that never leaves the model's domain (``substeps``
+   sub-steps, default 1), the path ``l_MTC(s)`` being the cubic Hermite interpolant of both
+   ends' lengths and velocities, and evaluates ``F_MTC(t + dt)``, which is written to
+   ``data.ctrl`` for the next step.
+
+The native way to run Haeufle muscles in MuJoCo is the ``hill.muscle`` actuator plugin
+(``convert``, then plain ``mujoco.mj_step``); ``MuscleSet`` is the older coupling from
+Python.
 
 No MuJoCo callback is installed (they are process-global): any number of ``MuscleSet``
 objects on any number of ``MjModel``/``MjData`` pairs can coexist; each set drives the
@@ -30,6 +35,7 @@ objects on any number of ``MjModel``/``MjData`` pairs can coexist; each set driv
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -153,11 +159,14 @@ class MuscleSet:
         Per muscle (by actuator name or in set order): ``l_MTC = offset + scale * length``
         (m); defaults 0 and 1 (spatial tendons measure absolute lengths; fixed tendons
         need an offset).
-    rtol, atol : float, default 1e-9, 1e-12
-        Tolerances of the muscle ODE over one step.
+    substeps : int, default 1
+        Sub-steps of the bank's scheme per MuJoCo step (1 to 64).
+    rtol, atol : float, optional
+        Deprecated and ignored (the muscles no longer run an adaptive solver per step; use
+        ``substeps``).
     work : bool, default False
-        Keep each muscle's element work over the steps since ``reset`` (``work``; three
-        extra MTC evaluations per step of the muscle ODE).
+        Keep each muscle's element work over the steps since ``reset`` (``work``; one extra
+        MTC evaluation per muscle and step).
 
     Attributes
     ----------
@@ -201,10 +210,19 @@ class MuscleSet:
         tau_act: float = 0.01,
         offset: ArrayLike | Mapping[str, float] | None = None,
         scale: ArrayLike | Mapping[str, float] | None = None,
-        rtol: float = 1e-9,
-        atol: float = 1e-12,
+        substeps: int = 1,
+        rtol: float | None = None,
+        atol: float | None = None,
         work: bool = False,
     ) -> None:
+        for old, value in (("rtol", rtol), ("atol", atol)):
+            if value is not None:
+                warnings.warn(
+                    f"MuscleSet(): '{old}' is deprecated and ignored (the muscle bank's scheme has a "
+                    "fixed cost per step); use 'substeps'",
+                    DeprecationWarning,
+                    stacklevel=2,
+                )
         if not muscles:
             raise HillError("a MuscleSet needs at least one muscle")
         self.model = model
@@ -228,7 +246,7 @@ class MuscleSet:
         self.variant = variant
         self.activation = activation or "none"
         self._core = _hill.CoupledSet(
-            list(muscles.values()), variant, self.activation, tau_act, rtol, atol, work, list(self.names)
+            list(muscles.values()), variant, self.activation, tau_act, substeps, work, list(self.names)
         )
         self._identity = bool(np.all(self.offset == 0.0) and np.all(self.scale == 1.0))
         self._dt = float(model.opt.timestep)
@@ -385,7 +403,8 @@ class MuscleSet:
         ----------
         name : str
             One of l_ce (m), q, act (1), f_mtc, f_see, f_pee, f_ce, f_sde (N), dot_l_ce
-            (m/s), t (s), branch, flags, rhs_evals (as float64 codes).
+            (m/s), t (s), branch, flags, limits (as float64 codes; limits are the bank's
+            safeguard bits of the last step).
 
         Returns
         -------

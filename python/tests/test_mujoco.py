@@ -168,20 +168,28 @@ def _work_and_kinetic(variant: str, timestep: float) -> tuple[dict[str, dict[str
     return s.work, 0.5 * 0.05 * float(data.qvel[0]) ** 2
 
 
+def _balance(w: dict[str, float]) -> float:
+    """W_CE - (W_MTC + dE_SEE + dE_PEE + D_SDE), relative to |W_CE|."""
+    return abs(w["w_ce"] - (w["w_mtc"] + w["de_see"] + w["de_pee"] + w["d_sde"])) / abs(w["w_ce"])
+
+
 @pytest.mark.parametrize("variant", ["haeufle2014", "previous"])
 def test_muscle_set_work_obeys_the_energy_balance(variant: str) -> None:
     work, kinetic = _work_and_kinetic(variant, 1e-4)
+    work2, kinetic2 = _work_and_kinetic(variant, 5e-5)
     assert set(work) == {"flexor", "extensor"}
     for name, w in work.items():
         assert w["d_sde"] >= 0.0, name
-        # W_CE = W_MTC + dE_SEE + dE_PEE + D_SDE to the muscle ODE's tolerance (rtol 1e-9).
-        balance = w["w_ce"] - (w["w_mtc"] + w["de_see"] + w["de_pee"] + w["d_sde"])
-        assert abs(balance) <= 1e-6 * abs(w["w_ce"]), (name, w)
+        # The ledger integrates each element's power by the trapezoid rule over the
+        # sub-steps: the balance W_CE = W_MTC + dE_SEE + dE_PEE + D_SDE holds to second
+        # order in dt (the residual quarters when the step halves).
+        assert _balance(w) <= 1e-3, (name, w)
+        ratio = _balance(work2[name]) / _balance(w)
+        assert 0.15 <= ratio <= 0.35, (name, ratio)
     # Through MuJoCo: the muscles' work on the forearm (the only torque, from rest) is its
     # kinetic energy, up to the force hold over each step (first order in dt): the gap is
     # a few per cent at most and halves with the step.
     gap = abs((work["flexor"]["w_mtc"] + work["extensor"]["w_mtc"]) / kinetic - 1.0)
-    work2, kinetic2 = _work_and_kinetic(variant, 5e-5)
     gap2 = abs((work2["flexor"]["w_mtc"] + work2["extensor"]["w_mtc"]) / kinetic2 - 1.0)
     assert kinetic > 1e-3 and gap <= 5e-2
     assert 0.4 <= gap2 / gap <= 0.6, (gap, gap2)

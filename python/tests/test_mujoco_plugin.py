@@ -528,12 +528,12 @@ def test_convert_muscles_and_overrides_select_and_change() -> None:
     model = spec.compile()
     assert model.actuator_plugin.tolist() == [-1, -1, 0, 0, -1, -1]
     assert hm.instance_config(model)["variant"] == "previous"
-    base = FLEX.replace(v_PEE=3.0)
+    base = FLEX.replace(nu_PEE=3.0)
     spec = hm.convert(xml, base=base, overrides={"a0_shoulder_flexor": {"F_max": 1234.0, "S_eccentric": 2.5}})
     model = spec.compile()
     names = hm.instance_config(model)["per_actuator"].split()
-    assert "S_eccentric" in names and "v_PEE" not in names
-    assert hm.instance_config(model)["v_PEE"] == "3.0"
+    assert "S_eccentric" in names and "nu_PEE" not in names
+    assert hm.instance_config(model)["nu_PEE"] == "3.0"
     got = dict(zip(names, model.actuator_user[0]))
     assert got["F_max"] == 1234.0 and got["S_eccentric"] == 2.5
     assert dict(zip(names, model.actuator_user[1]))["S_eccentric"] == FLEX.S_eccentric

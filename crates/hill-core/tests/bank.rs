@@ -193,17 +193,20 @@ fn lanes_equal_the_scalar_scheme_for_every_muscle_and_activation_model() {
     let activation: Vec<ActivationDynamics> = (0..n)
         .map(|k| {
             let mut a = ActivationDynamics::new(models[k % models.len()]);
-            a.millard = Millard { smoothing: if k % 2 == 0 { 0.0 } else { 0.2 }, ..Millard::MUJOCO };
+            a.millard =
+                Millard { smoothing: if k % 2 == 0 { 0.0 } else { 0.2 }, ..Millard::MUJOCO };
             a
         })
         .collect();
     let l_mtc: Vec<f64> = (0..n).map(|k| 0.255 + 0.002 * k as f64).collect();
     let v0: Vec<f64> = (0..n).map(|k| 0.3 * ((k as f64) - 10.0) / 10.0).collect();
-    let u: Vec<f64> = (0..n).map(|k| if k % 4 == 0 { 0.02 } else { 0.2 + 0.03 * k as f64 }).collect();
+    let u: Vec<f64> =
+        (0..n).map(|k| if k % 4 == 0 { 0.02 } else { 0.2 + 0.03 * k as f64 }).collect();
     let act0: Vec<f64> = (0..n).map(|k| if k % 5 == 2 { 0.0 } else { 0.5 }).collect();
     let start = Kinematics { l_mtc: &l_mtc, dot_l_mtc: &v0 };
     for variant in ModelVariant::ALL {
-        let bank = MuscleBank::new(variant, &muscles, &activation).unwrap().with_substeps(2).unwrap();
+        let bank =
+            MuscleBank::new(variant, &muscles, &activation).unwrap().with_substeps(2).unwrap();
         let mut l_ce0 = vec![0.0; n];
         let mut act = act0.clone();
         bank.equilibrium(&start, &u, State { l_ce: &mut l_ce0, act: &mut act }, None).unwrap();
@@ -218,8 +221,14 @@ fn lanes_equal_the_scalar_scheme_for_every_muscle_and_activation_model() {
                 let (mut f, mut fl) = ([0.0], [0u8]);
                 let kin = Kinematics { l_mtc: &l_mtc[k..=k], dot_l_mtc: &v0[k..=k] };
                 let report = Report { f_mtc: Some(&mut f), flags: Some(&mut fl), limits: None };
-                one.step(3e-3, &Path::Linear { start: kin }, &u[k..=k], State { l_ce: &mut l, act: &mut a }, report)
-                    .unwrap();
+                one.step(
+                    3e-3,
+                    &Path::Linear { start: kin },
+                    &u[k..=k],
+                    State { l_ce: &mut l, act: &mut a },
+                    report,
+                )
+                .unwrap();
                 (l[0], a[0], f[0], fl[0])
             })
             .collect();
@@ -227,14 +236,26 @@ fn lanes_equal_the_scalar_scheme_for_every_muscle_and_activation_model() {
             let (mut l, mut a) = (l_ce0.clone(), act0.clone());
             let (mut f, mut fl) = (vec![0.0; n], vec![0u8; n]);
             let report = Report { f_mtc: Some(&mut f), flags: Some(&mut fl), limits: None };
-            bank.step_at(level, 3e-3, &Path::Linear { start }, &u, State { l_ce: &mut l, act: &mut a }, report)
-                .unwrap();
+            bank.step_at(
+                level,
+                3e-3,
+                &Path::Linear { start },
+                &u,
+                State { l_ce: &mut l, act: &mut a },
+                report,
+            )
+            .unwrap();
             for k in 0..n {
                 let (l1, a1, f1, fl1) = alone[k];
-                let what = format!("{} {} muscle {k} ({:?})", level.name(), variant.name(), models[k % 5]);
+                let what =
+                    format!("{} {} muscle {k} ({:?})", level.name(), variant.name(), models[k % 5]);
                 assert!((l[k] - l1).abs() <= 1e-12 * l1, "{what}: l_CE {} vs {l1}", l[k]);
                 assert_eq!(a[k], a1, "{what}: act");
-                assert!((f[k] - f1).abs() <= 1e-12 * f1.abs().max(1.0), "{what}: F_MTC {} vs {f1}", f[k]);
+                assert!(
+                    (f[k] - f1).abs() <= 1e-12 * f1.abs().max(1.0),
+                    "{what}: F_MTC {} vs {f1}",
+                    f[k]
+                );
                 assert_eq!(fl[k], fl1, "{what}: flags");
             }
         }

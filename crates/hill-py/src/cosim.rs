@@ -1,24 +1,26 @@
-//! `hill._hill.CoupledSet`: hill-core's co-simulation muscles for an engine driven from
-//! Python (`hill.mujoco.MuscleSet` builds on it).
+//! `hill._hill.CoupledSet`: hill-core's co-simulation set (the muscle bank with its states)
+//! for an engine driven from Python (`hill.mujoco.MuscleSet` builds on it).
 //!
 //! One call advances every muscle of the set over one engine step (hill-core's
-//! `cosim::advance_all`), so a Python coupling does no per-muscle work.
+//! `cosim::CoupledSet::advance`), so a Python coupling does no per-muscle work.
 
 use hill_core::ActivationDynamics;
-use hill_core::cosim::{BatchCosimError, CosimError, CoupledMuscle, advance_all, reset_all};
+use hill_core::bank::{BankError, MuscleBank};
+use hill_core::cosim;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadwriteArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::batch::columns;
-use crate::errors::{arm_error_with, hill_error};
+use crate::errors::hill_error;
 use crate::names::activation_model;
 use crate::params::Params;
 
 /// Muscles whose CE lengths (and activation states) an engine advances step by step.
 ///
-/// The building block of ``hill.mujoco.MuscleSet`` (use that); see hill-core's ``cosim``
-/// module for the scheme.
+/// The building block of ``hill.mujoco.MuscleSet`` (use that); see hill-core's ``bank``
+/// and ``cosim`` modules for the scheme (a fixed-cost, L-stable second-order step that
+/// never leaves the model's domain).
 ///
 /// Parameters
 /// ----------
@@ -26,12 +28,12 @@ use crate::params::Params;
 ///     One entry per muscle.
 /// variant : {"haeufle2014", "previous"}, default "haeufle2014"
 ///     The model variant.
-/// activation : {"none", "first-order", "hatze", "umberger"}, default "none"
+/// activation : {"none", "first-order", "hatze", "umberger", "millard"}, default "none"
 ///     Activation dynamics (with them, ``u`` is the stimulation).
 /// tau_act : float, default 0.01
 ///     First-order activation time constant (s).
-/// rtol, atol : float, default 1e-9, 1e-12
-///     Tolerances of the muscle ODE over one engine step.
+/// substeps : int, default 1
+///     Sub-steps of the scheme per engine step (1 to 64).
 /// work : bool, default False
 ///     Keep each muscle's element work (``work()``).
 /// names : list of str, optional
@@ -45,7 +47,7 @@ use crate::params::Params;
 #[pyclass(module = "hill._hill")]
 #[derive(Debug)]
 pub struct CoupledSet {
-    muscles: Vec<CoupledMuscle>,
+    set: cosim::CoupledSet,
     names: Vec<String>,
 }
 
@@ -53,32 +55,27 @@ pub struct CoupledSet {
 const NAMES: [&str; 3] = ["l_mtc", "dot_l_mtc", "u"];
 
 impl CoupledSet {
-    /// Translate a batch failure: bad inputs are `HillError`s, failures during a step
-    /// `IntegrationError`s with the time; the message starts with the muscle's name.
-    fn error(&self, e: &BatchCosimError) -> PyErr {
+    /// Translate a failure into a `HillError` whose message starts with the muscle's name.
+    fn error(&self, e: &BankError) -> PyErr {
         let who = match self.names.get(e.index) {
             Some(name) => format!("muscle '{name}'"),
             None => format!("muscle {}", e.index),
         };
-        match &e.error {
-            CosimError::Step(s) => arm_error_with(s, format!("{who}: {s}")),
-            other => hill_error(format!("{who}: {other}")),
-        }
+        hill_error(format!("{who}: {}", e.error))
     }
 }
 
 #[pymethods]
 impl CoupledSet {
     #[new]
-    #[pyo3(signature = (params, variant = "haeufle2014", activation = "none", tau_act = 0.01, rtol = 1e-9, atol = 1e-12, work = false, names = None))]
+    #[pyo3(signature = (params, variant = "haeufle2014", activation = "none", tau_act = 0.01, substeps = 1, work = false, names = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         params: Vec<PyRef<'_, Params>>,
         variant: &str,
         activation: &str,
         tau_act: f64,
-        rtol: f64,
-        atol: f64,
+        substeps: u32,
         work: bool,
         names: Option<Vec<String>>,
     ) -> PyResult<Self> {
@@ -94,20 +91,19 @@ impl CoupledSet {
         }
         let mut dynamics = ActivationDynamics::new(model);
         dynamics.first_order.tau = tau_act;
+        dynamics.millard.tau_act = tau_act;
         dynamics.validate().map_err(hill_error)?;
-        let muscles = params
-            .iter()
-            .map(|p| {
-                let m = CoupledMuscle::new(*p.muscle(), variant, dynamics);
-                let m = if work { m.with_work() } else { m };
-                m.with_tolerances(rtol, atol).map_err(hill_error)
-            })
-            .collect::<PyResult<_>>()?;
-        Ok(CoupledSet { muscles, names })
+        let muscles: Vec<_> = params.iter().map(|p| *p.muscle()).collect();
+        let bank = MuscleBank::new(variant, &muscles, &vec![dynamics; muscles.len()])
+            .map_err(|e| hill_error(e.to_string()))?
+            .with_substeps(substeps)
+            .map_err(hill_error)?;
+        let set = cosim::CoupledSet::new(bank);
+        Ok(CoupledSet { set: if work { set.with_work() } else { set }, names })
     }
 
     fn __len__(&self) -> usize {
-        self.muscles.len()
+        self.set.len()
     }
 
     /// Start every muscle at time ``t`` (s): activation at rest, l_CE from the static
@@ -120,7 +116,7 @@ impl CoupledSet {
         u: PyReadonlyArray1<'_, f64>,
     ) -> PyResult<()> {
         let ([l, v, u], _) = columns(NAMES, [&l_mtc, &dot_l_mtc, &u])?;
-        reset_all(&mut self.muscles, t, l, v, u).map_err(|e| self.error(&e))
+        self.set.reset(t, l, v, u).map_err(|e| self.error(&e))
     }
 
     /// Advance every muscle over an engine step of ``dt`` (s) that ended at ``l_mtc``
@@ -138,17 +134,27 @@ impl CoupledSet {
         let f = f_mtc
             .as_slice_mut()
             .map_err(|_| hill_error("f_mtc must be a writable C-contiguous 1-D float64 array"))?;
-        advance_all(&mut self.muscles, dt, l, v, u, f).map_err(|e| self.error(&e))
+        if f.len() != self.set.len() {
+            return Err(hill_error(format!(
+                "f_mtc has {} entries, expected one per muscle ({})",
+                f.len(),
+                self.set.len()
+            )));
+        }
+        self.set.advance(dt, l, v, u).map_err(|e| self.error(&e))?;
+        for (i, f) in f.iter_mut().enumerate() {
+            *f = self.set.output(i).f_mtc;
+        }
+        Ok(())
     }
 
     /// Return each muscle's element work since the last reset, one dict of floats (J)
     /// per muscle: w_ce, w_mtc, d_sde, de_see, de_pee, residual (hill-core's
     /// `MechanicalWork::TERMS`). Raises HillError unless the set was built with work=True.
     fn work<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.muscles
-            .iter()
-            .map(|m| {
-                let w = m.work().ok_or_else(|| {
+        (0..self.set.len())
+            .map(|i| {
+                let w = self.set.work(i).ok_or_else(|| {
                     hill_error("element work is not tracked: build the set with work=True")
                 })?;
                 crate::energy::work_dict(py, w)
@@ -156,25 +162,35 @@ impl CoupledSet {
             .collect()
     }
 
-    /// Return one quantity per muscle: "l_ce", "q", "act", "f_mtc", "f_see", "f_sde",
-    /// "dot_l_ce", "t" (float64) or "flags", "branch" (uint8 as float64 codes).
+    /// Return one quantity per muscle: "l_ce", "q", "act", "f_mtc", "f_see", "f_pee",
+    /// "f_ce", "f_sde", "dot_l_ce", "t" (float64) or "flags", "branch", "limits" (uint8
+    /// codes as float64).
     fn column<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let get: fn(&CoupledMuscle) -> f64 = match name {
-            "l_ce" => |m| m.l_ce(),
-            "q" => |m| m.q(),
-            "act" => |m| m.activation_state(),
-            "t" => |m| m.t(),
-            "f_mtc" => |m| m.output().f_mtc,
-            "f_see" => |m| m.output().f_see,
-            "f_sde" => |m| m.output().f_sde,
-            "f_ce" => |m| m.output().f_ce,
-            "f_pee" => |m| m.output().f_pee,
-            "dot_l_ce" => |m| m.output().dot_l_ce,
-            "flags" => |m| f64::from(m.output().flags.bits()),
-            "branch" => |m| f64::from(m.output().branch as u8),
-            "rhs_evals" => |m| m.rhs_evals() as f64,
-            _ => return Err(hill_error(format!("unknown column '{name}'"))),
+        let s = &self.set;
+        let get = |i: usize| -> Option<f64> {
+            let o = s.output(i);
+            Some(match name {
+                "l_ce" => s.l_ce()[i],
+                "q" => s.q()[i],
+                "act" => s.activation_state()[i],
+                "t" => s.t(),
+                "f_mtc" => o.f_mtc,
+                "f_see" => o.f_see,
+                "f_sde" => o.f_sde,
+                "f_ce" => o.f_ce,
+                "f_pee" => o.f_pee,
+                "dot_l_ce" => o.dot_l_ce,
+                "flags" => f64::from(s.flags(i)),
+                "branch" => f64::from(o.branch as u8),
+                "limits" => f64::from(s.limits()[i]),
+                _ => return None,
+            })
         };
-        Ok(PyArray1::from_iter(py, self.muscles.iter().map(get)))
+        let values: Option<Vec<f64>> = (0..s.len()).map(get).collect();
+        match values {
+            Some(v) => Ok(PyArray1::from_vec(py, v)),
+            None if s.is_empty() => Ok(PyArray1::from_vec(py, vec![])),
+            None => Err(hill_error(format!("unknown column '{name}'"))),
+        }
     }
 }

@@ -7,9 +7,10 @@
 //! towards each other — equal and opposite forces along the line, applied with
 //! `RigidBody::add_force_at_point` to the dynamic bodies after resetting their user
 //! forces. The CE lengths (and activation states) are advanced over each rapier step by
-//! hill-core's co-simulation stepper ([`hill_core::cosim`]: Dormand–Prince 5(4) over
-//! `[t, t + dt]` with `l_MTC` Hermite-interpolated between the step's ends; the tension
-//! is held over the step, like any actuator signal). Vectors at the boundary are glam's
+//! hill-core's muscle bank through its co-simulation set ([`hill_core::cosim::CoupledSet`]:
+//! a fixed-cost, L-stable second-order scheme over `[t, t + dt]` along the Hermite path of
+//! `l_MTC` between the step's ends; the tension is held over the step, like any actuator
+//! signal). Vectors at the boundary are glam's
 //! `DVec3`, which is what rapier's `math::Vector` is since its 0.3x releases.
 //! [`MuscleSet::with_work`] also keeps each muscle's element work ([`MuscleSet::work`]).
 //!
@@ -36,9 +37,10 @@
 //! # Ok::<(), hill_rapier::Error>(())
 //! ```
 
-use hill_core::cosim::{BatchCosimError, CoupledMuscle, reset_all};
+use hill_core::bank::{BankError, MuscleBank};
+use hill_core::cosim::CoupledSet;
 use hill_core::energy::MechanicalWork;
-use hill_core::{ActivationDynamics, Allowed, HillError, ModelVariant, MuscleParams};
+use hill_core::{ActivationDynamics, Allowed, HillError, ModelVariant, Muscle, MuscleParams};
 use rapier3d_f64::prelude::*;
 
 pub mod elbow;
@@ -81,8 +83,8 @@ pub enum Error {
     Muscle {
         /// The muscle's name.
         name: String,
-        /// What went wrong.
-        error: BatchCosimError,
+        /// What went wrong (with the muscle's index in the set).
+        error: BankError,
     },
     /// An attachment refers to a body that is not in the set.
     MissingBody,
@@ -124,20 +126,20 @@ impl From<HillError> for Error {
 pub struct MuscleSet {
     names: Vec<String>,
     ends: Vec<[Attachment; 2]>,
-    muscles: Vec<CoupledMuscle>,
+    muscles: Vec<Muscle>,
     variant: ModelVariant,
     activation: ActivationDynamics,
-    tolerances: (f64, f64),
+    substeps: u32,
     work: bool,
+    set: Option<CoupledSet>,
     l_mtc: Vec<f64>,
     dot_l_mtc: Vec<f64>,
     f_mtc: Vec<f64>,
-    t: f64,
-    reset: bool,
 }
 
 impl MuscleSet {
-    /// An empty set: every muscle will use `variant` and `activation`.
+    /// An empty set of muscles of `variant` with `activation` dynamics (one sub-step of the
+    /// bank's scheme per rapier step; see [`Self::with_substeps`]).
     pub fn new(variant: ModelVariant, activation: ActivationDynamics) -> Self {
         MuscleSet {
             names: Vec::new(),
@@ -145,34 +147,37 @@ impl MuscleSet {
             muscles: Vec::new(),
             variant,
             activation,
-            tolerances: (hill_core::cosim::RTOL, hill_core::cosim::ATOL),
+            substeps: hill_core::bank::DEFAULT_SUBSTEPS,
             work: false,
+            set: None,
             l_mtc: Vec::new(),
             dot_l_mtc: Vec::new(),
             f_mtc: Vec::new(),
-            t: 0.0,
-            reset: false,
         }
     }
 
-    /// Set the muscle ODE's tolerances for muscles added afterwards (default
-    /// [`hill_core::cosim::RTOL`], [`hill_core::cosim::ATOL`]).
-    pub fn with_tolerances(mut self, rtol: f64, atol: f64) -> Self {
-        self.tolerances = (rtol, atol);
-        self
+    /// Return this set with `n` sub-steps of the bank's scheme per rapier step (1 to 64).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `substeps` outside `[1, 64]`.
+    pub fn with_substeps(mut self, n: u32) -> Result<Self, Error> {
+        HillError::check_parameter("substeps", n as f64, Allowed::Closed(1.0, 64.0))?;
+        self.substeps = n;
+        Ok(self)
     }
 
-    /// Keep a ledger of element work in the muscles added afterwards (see [`Self::work`]).
+    /// Return this set keeping each muscle's element work from the next [`Self::reset`] on
+    /// ([`Self::work`]; one more evaluation per muscle and step).
     pub fn with_work(mut self) -> Self {
         self.work = true;
         self
     }
 
-    /// Add a muscle from `origin` to `insertion`; return its index. The set must be
-    /// [`Self::reset`] again before stepping.
+    /// Add a muscle named `name` between `origin` and `insertion`; return its index.
+    /// Call [`Self::reset`] after adding muscles.
     ///
     /// # Errors
-    /// [`Error::Invalid`] for invalid parameters, activation constants or tolerances.
+    /// [`Error::Invalid`] for invalid parameters or activation constants.
     pub fn add(
         &mut self,
         name: &str,
@@ -181,20 +186,16 @@ impl MuscleSet {
         insertion: Attachment,
     ) -> Result<usize, Error> {
         self.activation.validate()?;
-        let m = CoupledMuscle::new(params.validate()?, self.variant, self.activation);
-        let m = if self.work { m.with_work() } else { m };
-        let m = m.with_tolerances(self.tolerances.0, self.tolerances.1)?;
+        self.muscles.push(params.validate()?);
         self.names.push(name.to_owned());
         self.ends.push([origin, insertion]);
-        self.muscles.push(m);
         self.l_mtc.push(0.0);
         self.dot_l_mtc.push(0.0);
         self.f_mtc.push(0.0);
-        self.reset = false;
+        self.set = None;
         Ok(self.muscles.len() - 1)
     }
 
-    /// Read every muscle's `l_MTC` and `l̇_MTC` from the bodies.
     fn measure(&mut self, bodies: &RigidBodySet) -> Result<(), Error> {
         for (i, [o, ins]) in self.ends.iter().enumerate() {
             let ((po, vo), (pi, vi)) = (o.kinematics(bodies)?, ins.kinematics(bodies)?);
@@ -214,37 +215,46 @@ impl MuscleSet {
         }
     }
 
-    fn muscle_error(&self, error: BatchCosimError) -> Error {
+    fn muscle_error(&self, error: BankError) -> Error {
         Error::Muscle { name: self.names[error.index].clone(), error }
     }
 
-    /// Start at time 0 from the bodies' current poses and velocities: each muscle's
-    /// activation at rest and `l_CE` from the static equilibrium at its `l_MTC`, under
-    /// stimulation `u` (one entry per muscle, in [`Self::add`] order).
+    fn take_forces(&mut self) {
+        if let Some(set) = &self.set {
+            for (i, f) in self.f_mtc.iter_mut().enumerate() {
+                *f = set.output(i).f_mtc;
+            }
+        }
+    }
+
+    /// Start from the bodies' current state: each `l_CE` from the static equilibrium at its
+    /// MTC length under stimulation `u` (activation at rest), time 0.
     ///
     /// # Errors
-    /// [`Error::Stimulation`], [`Error::MissingBody`], or the failing muscle's error
-    /// (e.g. no equilibrium for a slack tendon).
+    /// [`Error::Stimulation`], [`Error::MissingBody`], [`Error::Muscle`] naming the muscle
+    /// whose reset failed.
     pub fn reset(&mut self, bodies: &RigidBodySet, u: &[f64]) -> Result<(), Error> {
         self.check_u(u)?;
         self.measure(bodies)?;
-        self.t = 0.0;
-        reset_all(&mut self.muscles, 0.0, &self.l_mtc, &self.dot_l_mtc, u)
-            .map_err(|e| self.muscle_error(e))?;
-        for (f, m) in self.f_mtc.iter_mut().zip(&self.muscles) {
-            *f = m.output().f_mtc;
-        }
-        self.reset = true;
+        let dynamics = vec![self.activation; self.muscles.len()];
+        let bank = MuscleBank::new(self.variant, &self.muscles, &dynamics)
+            .map_err(|e| self.muscle_error(e))?
+            .with_substeps(self.substeps)?;
+        let set = CoupledSet::new(bank);
+        let mut set = if self.work { set.with_work() } else { set };
+        set.reset(0.0, &self.l_mtc, &self.dot_l_mtc, u).map_err(|e| self.muscle_error(e))?;
+        self.set = Some(set);
+        self.take_forces();
         Ok(())
     }
 
-    /// Reset the user forces and torques of every dynamic body a muscle is attached to, then add each
-    /// muscle's current tension at both ends, equal and opposite along its line.
+    /// Apply each muscle's current tension to its two bodies (after resetting their user
+    /// forces and torques): equal and opposite forces along the line between the points.
     ///
     /// # Errors
     /// [`Error::NotReset`], [`Error::MissingBody`].
     pub fn apply_forces(&self, bodies: &mut RigidBodySet) -> Result<(), Error> {
-        if !self.reset {
+        if self.set.is_none() {
             return Err(Error::NotReset);
         }
         for [o, i] in &self.ends {
@@ -268,34 +278,30 @@ impl MuscleSet {
         Ok(())
     }
 
-    /// Advance every muscle over the step of `dt` (s) the bodies have just taken, under
-    /// stimulation `u` held over the step: one batch call into hill-core.
+    /// Advance the muscles over the rapier step of `dt` seconds the bodies have just
+    /// taken, under stimulation `u` held over it; the new tensions apply from the next step.
     ///
     /// # Errors
-    /// [`Error::NotReset`], [`Error::Stimulation`], [`Error::MissingBody`], or the failing
-    /// muscle's error (with the time).
+    /// [`Error::NotReset`], [`Error::Stimulation`], [`Error::Invalid`] for `dt ≤ 0`,
+    /// [`Error::MissingBody`], [`Error::Muscle`] naming the muscle whose step failed.
     pub fn advance(&mut self, bodies: &RigidBodySet, dt: f64, u: &[f64]) -> Result<(), Error> {
-        if !self.reset {
+        if self.set.is_none() {
             return Err(Error::NotReset);
         }
         self.check_u(u)?;
         HillError::check_input("dt", dt, Allowed::Above(0.0))?;
         self.measure(bodies)?;
-        hill_core::cosim::advance_all(
-            &mut self.muscles,
-            dt,
-            &self.l_mtc,
-            &self.dot_l_mtc,
-            u,
-            &mut self.f_mtc,
-        )
-        .map_err(|e| self.muscle_error(e))?;
-        self.t += dt;
+        let (l, v) = (&self.l_mtc, &self.dot_l_mtc);
+        let result = self.set.as_mut().map(|set| set.advance(dt, l, v, u));
+        if let Some(Err(e)) = result {
+            return Err(self.muscle_error(e));
+        }
+        self.take_forces();
         Ok(())
     }
 
-    /// One rapier step driven by the muscles: [`Self::apply_forces`], `world.step()`,
-    /// [`Self::advance`] over `world.integration_parameters.dt`.
+    /// Apply the tensions, step the world, advance the muscles (one rapier step driven by
+    /// the muscles).
     ///
     /// # Errors
     /// As [`Self::apply_forces`] and [`Self::advance`].
@@ -322,7 +328,7 @@ impl MuscleSet {
 
     /// Return the time since [`Self::reset`] (s).
     pub fn t(&self) -> f64 {
-        self.t
+        self.set.as_ref().map_or(0.0, CoupledSet::t)
     }
 
     /// Return each muscle's tension `F_MTC` (N) applied over the next step.
@@ -336,15 +342,17 @@ impl MuscleSet {
     }
 
     /// Return each muscle's element work since [`Self::reset`] (J, in [`Self::add`] order),
-    /// or `None` unless the set was built [`Self::with_work`]: hill-core's
-    /// [`CoupledMuscle::work`] (Gauss–Legendre quadrature of the element powers on the
-    /// muscle ODE's dense output, along each step's Hermite path of `l_MTC`).
+    /// or `None` unless the set was built [`Self::with_work`] and reset: hill-core's
+    /// [`CoupledSet::work`] (the element powers integrated by the trapezoidal rule over
+    /// each step, second order in `dt`).
     pub fn work(&self) -> Option<Vec<MechanicalWork>> {
-        self.muscles.iter().map(|m| m.work().copied()).collect()
+        let set = self.set.as_ref()?;
+        (0..set.len()).map(|i| set.work(i).copied()).collect()
     }
 
-    /// Return the coupled muscles (CE length, activity, full MTC output of each).
-    pub fn muscles(&self) -> &[CoupledMuscle] {
-        &self.muscles
+    /// Return the coupled muscles (CE lengths, activities, full MTC outputs), or `None`
+    /// before [`Self::reset`].
+    pub fn muscles(&self) -> Option<&CoupledSet> {
+        self.set.as_ref()
     }
 }

@@ -71,8 +71,9 @@ fn bad_settings_are_named() {
 }
 
 /// Run the elbow with element work for 0.15 s (the forearm still moves; it reaches 130°
-/// after 0.17–0.9 s) at rapier step `dt`; return `ΣW_MTC` and `½ I ω²` at the end (J).
-fn work_and_kinetic(variant: ModelVariant, dt: f64) -> (f64, f64) {
+/// after 0.17–0.9 s) at rapier step `dt`; return `ΣW_MTC`, `½ I ω²` at the end and the
+/// largest balance residual relative to its `|W_CE|`.
+fn work_and_kinetic(variant: ModelVariant, dt: f64) -> (f64, f64, f64) {
     use hill_rapier::elbow::Elbow;
     let config = ElbowConfig { variant, work: true, dt, ..ElbowConfig::default() };
     let mut elbow = Elbow::new(&config).unwrap();
@@ -80,17 +81,18 @@ fn work_and_kinetic(variant: ModelVariant, dt: f64) -> (f64, f64) {
         elbow.step().unwrap();
     }
     let work = elbow.muscles.work().expect("built with work");
-    let mut w_mtc = 0.0;
+    let (mut w_mtc, mut residual) = (0.0, 0.0_f64);
     for (name, w) in elbow.muscles.names().iter().zip(&work) {
         // The damper only dissipates.
         assert!(w.sde >= 0.0, "{variant:?} {name}: {w:?}");
-        // W_CE = W_MTC + ΔE_SEE + ΔE_PEE + D_SDE to the muscle ODE's tolerance (rtol 1e-9,
-        // Gauss–Legendre on its dense output): 1e-6 of |W_CE| (≈ 1–10 J) leaves a margin.
-        assert!(w.residual().abs() <= 1e-6 * w.ce.abs(), "{variant:?} {name}: {w:?}");
+        // W_CE = W_MTC + ΔE_SEE + ΔE_PEE + D_SDE to the error of the trapezoid over the
+        // rapier steps: 2e-3 of |W_CE| (≈ 1–10 J) at dt = 1e-4 (measured 4e-4).
+        assert!(w.residual().abs() <= 2e-3 * w.ce.abs(), "{variant:?} {name}: {w:?}");
+        residual = residual.max(w.residual().abs() / w.ce.abs());
         w_mtc += w.mtc;
     }
     let omega = elbow.sample().omega_deg_s.to_radians();
-    (w_mtc, 0.5 * config.inertia * omega * omega)
+    (w_mtc, 0.5 * config.inertia * omega * omega, residual)
 }
 
 #[test]
@@ -100,8 +102,13 @@ fn rapier_muscle_work_obeys_the_energy_balance() {
         // torque; it starts at rest) is its kinetic energy ½ I ω², up to the coupling's
         // force hold and rapier's step, both first order in dt: the gap is small and
         // halves with the step (measured: 0.7 % → 0.36 % and 2.7 % → 1.4 %).
-        let (w1, k1) = work_and_kinetic(variant, 1e-4);
-        let (w2, k2) = work_and_kinetic(variant, 5e-5);
+        let (w1, k1, r1) = work_and_kinetic(variant, 1e-4);
+        let (w2, k2, r2) = work_and_kinetic(variant, 5e-5);
+        // The balance residual shrinks with the step: first order here (half the step, half
+        // the residual; ≥ 1.6×), because rapier's symplectic Euler gives each step's end
+        // velocities at first order in dt, so the Hermite path's acceleration jumps from
+        // step to step (on the smooth path of hill-core's own test it is second order).
+        assert!(r2 * 1.6 <= r1, "{variant:?}: residual {r1:e} → {r2:e}");
         let (gap1, gap2) = ((w1 / k1 - 1.0).abs(), (w2 / k2 - 1.0).abs());
         println!("{variant:?}: ΣW_MTC/½Iω² − 1 = {gap1:e} (dt 1e-4), {gap2:e} (dt 5e-5)");
         assert!(k1 > 1e-3 && gap1 <= 5e-2, "{variant:?}: {w1} vs {k1}");

@@ -412,10 +412,10 @@ impl MuscleBank {
             ("limits", limits.as_deref().map_or(n, <[u8]>::len)),
         ];
         check_lens(&lens, n)?;
-        for i in 0..n {
+        for (i, (&u, &act)) in u.iter().zip(state.act.iter()).enumerate() {
             let at = |error| BankError { index: i, error };
             check_path(&path.segment(i, dt)).map_err(at)?;
-            self.check_drive(i, u[i], state.act[i]).map_err(at)?;
+            self.check_drive(i, u, act).map_err(at)?;
         }
         let report = Report { f_mtc, flags, limits };
         let op = step::Step { bank: self, dt, path, u, state, report };

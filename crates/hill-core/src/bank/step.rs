@@ -66,7 +66,15 @@ impl LaneOp for Step<'_, '_, '_, '_> {
 impl Step<'_, '_, '_, '_> {
     /// The drive of muscle `i` over the sub-step `[t, t + h]` of its path, with the
     /// activation state `act` at `t` and `l_CE = l_ce`; and the activation state at `t + h`.
-    fn drive(&self, i: usize, seg: &PathSegment, t: f64, h: f64, l_ce: f64, act: f64) -> Result<(Drive<f64>, f64), HillError> {
+    fn drive(
+        &self,
+        i: usize,
+        seg: &PathSegment,
+        t: f64,
+        h: f64,
+        l_ce: f64,
+        act: f64,
+    ) -> Result<(Drive<f64>, f64), HillError> {
         let (m, a) = self.bank.muscle(i);
         let (q_0, l_opt) = (m.params().q_0, m.params().l_ce_opt);
         let u = self.u[i];
@@ -157,7 +165,8 @@ impl Step<'_, '_, '_, '_> {
         }
         for step in 0..bank.substeps() {
             let t0 = h * step as f64;
-            let mut drives = [Drive { start: [0.0; 3], end: [0.0; 2], q: [0.0; 2], q_rate: 0.0, dq_dl: 0.0 }; 8];
+            let mut drives =
+                [Drive { start: [0.0; 3], end: [0.0; 2], q: [0.0; 2], q_rate: 0.0, dq_dl: 0.0 }; 8];
             let mut act_end = [0.0; 8];
             for k in 0..L::LANES {
                 let (d, a) = self.drive(i + k, &segs[k], t0, h, out[k].l_ce, out[k].act).ok()?;

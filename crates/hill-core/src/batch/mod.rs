@@ -18,8 +18,8 @@ mod simd;
 #[cfg(feature = "alloc")]
 pub use columns::Columns;
 pub use columns::{BatchError, Inputs};
-pub(crate) use dispatch::{LaneOp, dispatch};
 pub use dispatch::Level;
+pub(crate) use dispatch::{LaneOp, dispatch};
 #[cfg(feature = "parallel")]
 pub use parallel::{
     evaluate_each_parallel, evaluate_parallel, evaluate_selected_each_parallel,
