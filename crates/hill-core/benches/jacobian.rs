@@ -3,10 +3,12 @@
 //! Headline: a mixed workload of 4096 states over both branches and limbs (the states of
 //! `benches/core.rs`'s batches), `evaluate` vs `evaluate_with_jacobian` in the same run;
 //! then one repeated state per branch (best case), the residual form, and the arm's
-//! right-hand side vs its Jacobian. Run with
+//! right-hand side vs its Jacobian; and on lanes, the batch Jacobian (`l̇_CE`, `F_MTC` and
+//! their rows) vs the batch evaluation of the same two outputs. Run with
 //! `cargo bench -p hill-core --bench jacobian -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hill_core::batch::{self, Inputs, Partials, Selected};
 use hill_core::{ArmScenario, ModelVariant, MtcInput, MuscleParams, ResidualInput};
 use std::hint::black_box;
 
@@ -71,6 +73,8 @@ fn jacobian(c: &mut Criterion) {
     });
     group.finish();
 
+    lanes(c);
+
     let l_ce = m.equilibrium_l_ce(0.264, 0.5).unwrap();
     let mut group = c.benchmark_group("jacobian/one_state");
     for (name, dot_l_mtc) in [("concentric", -0.3), ("eccentric", 0.3)] {
@@ -97,6 +101,59 @@ fn jacobian(c: &mut Criterion) {
         let mut jac = [0.0; 16];
         b.iter(|| arm.jacobian(0.0, black_box(&y), &mut jac))
     });
+    group.finish();
+}
+
+/// The batch kernel (detected level) over 65 536 mixed states: two outputs, then the same
+/// two outputs with their Jacobian rows (eight more columns).
+fn lanes(c: &mut Criterion) {
+    const N: usize = 65_536;
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let v = ModelVariant::Haeufle2014;
+    let states = mixed(N);
+    let col = |f: fn(&MtcInput) -> f64| states.iter().map(f).collect::<Vec<_>>();
+    let (l_ce, l_mtc) = (col(|x| x.l_ce), col(|x| x.l_mtc));
+    let (dot_l_mtc, q) = (col(|x| x.dot_l_mtc), col(|x| x.q));
+    let inputs = Inputs { l_ce: &l_ce, l_mtc: &l_mtc, dot_l_mtc: &dot_l_mtc, q: &q };
+    let (mut dot, mut f_mtc) = (vec![0.0; N], vec![0.0; N]);
+    let mut d = vec![vec![0.0; N]; 8];
+    let mut group = c.benchmark_group("jacobian/lanes65536");
+    group.throughput(Throughput::Elements(N as u64)).sample_size(20);
+    group.bench_function("evaluate/2", |b| {
+        b.iter(|| {
+            let mut sel = Selected {
+                dot_l_ce: Some(&mut dot),
+                f_mtc: Some(&mut f_mtc),
+                ..Default::default()
+            };
+            batch::evaluate_selected(&m, v, black_box(&inputs), &mut sel)
+        })
+    });
+    for level in [batch::Level::detect(), batch::Level::Scalar] {
+        group.bench_function(format!("evaluate_with_jacobian/{}/2", level.name()), |b| {
+            b.iter(|| {
+                let mut sel = Selected {
+                    dot_l_ce: Some(&mut dot),
+                    f_mtc: Some(&mut f_mtc),
+                    ..Default::default()
+                };
+                let [a0, a1, a2, a3, b0, b1, b2, b3] = d.as_mut_slice() else { unreachable!() };
+                let mut partials = Partials {
+                    d_dot_l_ce: Some([a0, a1, a2, a3]),
+                    d_f_mtc: Some([b0, b1, b2, b3]),
+                    ..Default::default()
+                };
+                batch::evaluate_with_jacobian_at(
+                    level,
+                    &m,
+                    v,
+                    black_box(&inputs),
+                    &mut sel,
+                    &mut partials,
+                )
+            })
+        });
+    }
     group.finish();
 }
 

@@ -412,3 +412,171 @@ fn flags_of_extreme_states_equal_the_scalar_path() {
         println!("{}: {near_zero} branch/flag differences near a zero root", level.name());
     }
 }
+
+/// Partial columns for `n` states, filled with a sentinel: `[row][input][state]`.
+fn partial_columns(n: usize) -> Vec<Vec<Vec<f64>>> {
+    vec![vec![vec![-7.0; n]; 4]; 4]
+}
+
+/// All four rows of `cols` as [`batch::Partials`].
+fn all_partials(cols: &mut [Vec<Vec<f64>>]) -> batch::Partials<'_> {
+    let [r0, r1, r2, r3] = cols else { unreachable!("four rows") };
+    fn row(r: &mut [Vec<f64>]) -> batch::Row<'_> {
+        let [a, b, c, d] = r else { unreachable!("four inputs") };
+        [a, b, c, d]
+    }
+    batch::Partials {
+        d_dot_l_ce: Some(row(r0)),
+        d_f_mtc: Some(row(r1)),
+        d_f_see: Some(row(r2)),
+        d_f_ce: Some(row(r3)),
+    }
+}
+
+/// The batch Jacobian's partials equal the scalar Jacobian's to round-off: each entry to
+/// `1e-11` of the largest term of its row scaled to the same units (`|∂y/∂x_k| · x_k`, with
+/// `x_k` the input's natural scale). Derivatives of the hyperbola amplify round-off by
+/// `κ²` near its pole (see `check_row`), hence a looser bound than for the values.
+fn check_partials(got: &[Vec<Vec<f64>>], want: &[[f64; 4]; 4], i: usize, p: &MuscleParams) {
+    let x_scale = [p.l_ce_opt, p.l_ce_opt, p.l_ce_opt * p.b_rel0, 1.0];
+    for (r, w) in want.iter().enumerate() {
+        let size = (0..4).map(|k| (w[k] * x_scale[k]).abs()).fold(0.0, f64::max);
+        for k in 0..4 {
+            let tol = 1e-11 * size / x_scale[k];
+            let g = got[r][k][i];
+            assert!((g - w[k]).abs() <= tol, "state {i} row {r} input {k}: {g:e} vs {:e}", w[k]);
+        }
+    }
+}
+
+#[test]
+fn batch_jacobian_equals_the_scalar_jacobian_at_every_level() {
+    const N: usize = 200_003;
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let p = *m.params();
+    let cols = random_states(N, &p, 23);
+    for variant in ModelVariant::ALL {
+        let want: Vec<_> =
+            (0..N).map(|i| m.evaluate_with_jacobian(variant, &state(&cols, i)).unwrap()).collect();
+        for level in Level::ALL.into_iter().filter(|l| l.is_available()) {
+            let mut out = Columns::new(N);
+            let mut d = partial_columns(N);
+            batch::evaluate_with_jacobian_at(
+                level,
+                &m,
+                variant,
+                &inputs(&cols),
+                &mut Selected::from(out.outputs()),
+                &mut all_partials(&mut d),
+            )
+            .unwrap();
+            let what = format!("{} {}", level.name(), variant.name());
+            let mut at_threshold = 0;
+            for (i, (o, jac)) in want.iter().enumerate() {
+                if check_row(&out.row(i), o, &m, &state(&cols, i), &what) {
+                    at_threshold += 1;
+                    continue; // the other branch's slopes
+                }
+                let rows = [jac.d_dot_l_ce, jac.d_f_mtc, jac.d_f_see, jac.d_f_ce];
+                check_partials(&d, &rows, i, &p);
+            }
+            println!("{what}: {N} states, {at_threshold} at a branch threshold");
+        }
+    }
+}
+
+#[test]
+fn batch_jacobian_writes_only_present_columns_and_names_errors() {
+    let m = MuscleParams::flexor_2014().validate().unwrap();
+    let mut cols = random_states(1001, m.params(), 29);
+    let v = ModelVariant::Haeufle2014;
+    for level in Level::ALL.into_iter().filter(|l| l.is_available()) {
+        let (mut dot, mut f_see) = (vec![-7.0; 1001], vec![-7.0; 1001]);
+        let mut d = partial_columns(1001);
+        let [_, row_mtc, _, _] = d.as_mut_slice() else { unreachable!() };
+        let [a, b, c, e] = row_mtc.as_mut_slice() else { unreachable!() };
+        let mut partials = batch::Partials { d_f_mtc: Some([a, b, c, e]), ..Default::default() };
+        let mut sel = Selected { dot_l_ce: Some(&mut dot), ..Default::default() };
+        batch::evaluate_with_jacobian_at(level, &m, v, &inputs(&cols), &mut sel, &mut partials)
+            .unwrap();
+        for i in [0, 500, 1000] {
+            let (o, jac) = m.evaluate_with_jacobian(v, &state(&cols, i)).unwrap();
+            assert!((dot[i] - o.dot_l_ce).abs() <= 1e-12 * o.dot_l_ce.abs().max(0.1));
+            for (column, w) in d[1].iter().zip(jac.d_f_mtc) {
+                assert!((column[i] - w).abs() <= 1e-9 * w.abs().max(1.0), "{}", level.name());
+            }
+        }
+        assert!(f_see.iter().all(|&x| x == -7.0));
+        for r in [0, 2, 3] {
+            assert!(d[r].iter().flatten().all(|&x| x == -7.0), "row {r} untouched");
+        }
+        // A short partial column is named.
+        let mut short = vec![0.0; 1000];
+        let [a, b, c, _] = d[2].as_mut_slice() else { unreachable!() };
+        let mut partials =
+            batch::Partials { d_f_see: Some([a, b, c, &mut short]), ..Default::default() };
+        let mut sel = Selected { f_see: Some(&mut f_see), ..Default::default() };
+        let err =
+            batch::evaluate_with_jacobian_at(level, &m, v, &inputs(&cols), &mut sel, &mut partials)
+                .unwrap_err();
+        let want = BatchError::LengthMismatch { name: "d_f_see/d_q", len: 1000, expected: 1001 };
+        assert_eq!(err, want, "{}", level.name());
+    }
+    // The first bad state is named, as by the plain kernel.
+    cols[0][410] = f64::NAN;
+    cols[3][413] = 1.5;
+    for level in Level::ALL.into_iter().filter(|l| l.is_available()) {
+        let mut out = Columns::new(1001);
+        let mut d = partial_columns(1001);
+        let err = batch::evaluate_with_jacobian_at(
+            level,
+            &m,
+            v,
+            &inputs(&cols),
+            &mut Selected::from(out.outputs()),
+            &mut all_partials(&mut d),
+        )
+        .unwrap_err();
+        assert_invalid_input_at(&err, 410, "l_CE", level);
+    }
+}
+
+#[test]
+fn batch_jacobian_each_uses_each_states_muscle() {
+    let table = [
+        MuscleParams::flexor_2014().validate().unwrap(),
+        MuscleParams::extensor_2014().validate().unwrap(),
+    ];
+    let which: Vec<u32> = (0..777).map(|i| (i * 7 % 3 == 0) as u32).collect();
+    let cols = random_states_each(&which, &table, 31);
+    let v = ModelVariant::Haeufle2014;
+    let mut out = Columns::new(777);
+    let mut d = partial_columns(777);
+    batch::evaluate_with_jacobian_each(
+        &table,
+        &which,
+        v,
+        &inputs(&cols),
+        &mut Selected::from(out.outputs()),
+        &mut all_partials(&mut d),
+    )
+    .unwrap();
+    for (i, &w) in which.iter().enumerate() {
+        let m = &table[w as usize];
+        let (o, jac) = m.evaluate_with_jacobian(v, &state(&cols, i)).unwrap();
+        if check_row(&out.row(i), &o, m, &state(&cols, i), "each") {
+            continue;
+        }
+        check_partials(&d, &[jac.d_dot_l_ce, jac.d_f_mtc, jac.d_f_see, jac.d_f_ce], i, m.params());
+    }
+    let bad: Vec<u32> = which.iter().map(|&w| if w == 1 { 2 } else { 0 }).collect();
+    let err = batch::evaluate_with_jacobian_each(
+        &table,
+        &bad,
+        v,
+        &inputs(&cols),
+        &mut Selected::from(out.outputs()),
+        &mut all_partials(&mut d),
+    );
+    assert!(err.is_err());
+}

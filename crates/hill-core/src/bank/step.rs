@@ -7,9 +7,8 @@ use crate::batch::LaneOp;
 use crate::constants::Consts;
 use crate::contraction::FlagMasks;
 use crate::error::HillError;
-use crate::numeric::dual::Dual;
 use crate::numeric::lanes::Lanes;
-use crate::numeric::real::{Mask, Real};
+use crate::numeric::real::Mask;
 
 use super::scheme::{self, Drive};
 use super::{BankError, Limits, MuscleBank, Path, PathSegment, Report, State};
@@ -38,11 +37,7 @@ impl LaneOp for Step<'_, '_, '_, '_> {
     type Output = Result<(), BankError>;
 
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn run<L: Lanes>(mut self, t: L::Token) -> Self::Output
-    where
-        Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
-        Dual<L, 2>: Real<Coef = L, Mask = L::Mask>,
-    {
+    fn run<L: Lanes>(mut self, t: L::Token) -> Self::Output {
         let n = self.bank.len();
         let full = n - n % L::LANES;
         for i in (0..full).step_by(L::LANES) {
@@ -149,11 +144,7 @@ impl Step<'_, '_, '_, '_> {
 
     /// Step the muscles `i..i + L` on lanes; `None` when a lane fails (nothing written).
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn chunk<L: Lanes>(&self, t: L::Token, i: usize) -> Option<[Outcome; 8]>
-    where
-        Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
-        Dual<L, 2>: Real<Coef = L, Mask = L::Mask>,
-    {
+    fn chunk<L: Lanes>(&self, t: L::Token, i: usize) -> Option<[Outcome; 8]> {
         let bank = self.bank;
         let c = Consts::<L>::gather(t, |k| bank.muscle(i + k).0.consts());
         let h = self.dt / bank.substeps() as f64;

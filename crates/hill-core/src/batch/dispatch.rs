@@ -13,9 +13,7 @@ use core::sync::atomic::{AtomicU8, Ordering};
 
 use crate::constants::Consts;
 use crate::contraction::ModelVariant;
-use crate::numeric::dual::Dual;
 use crate::numeric::lanes::{F, Lanes};
-use crate::numeric::real::Real;
 use crate::params::Muscle;
 
 use super::simd::{self, Place, Run};
@@ -105,11 +103,8 @@ impl Source<'_> {
 pub(crate) trait LaneOp {
     /// What the operation returns.
     type Output;
-    /// Run on lanes `L` (whose dual numbers with one and two derivatives are numbers too).
-    fn run<L: Lanes>(self, t: L::Token) -> Self::Output
-    where
-        Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
-        Dual<L, 2>: Real<Coef = L, Mask = L::Mask>;
+    /// Run on lanes `L`.
+    fn run<L: Lanes>(self, t: L::Token) -> Self::Output;
     /// Run without lanes.
     fn scalar(self) -> Self::Output;
 }
@@ -143,11 +138,7 @@ struct Native<L: Lanes, Op> {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl<L: Lanes, Op: LaneOp> pulp::WithSimd for Native<L, Op>
-where
-    Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
-    Dual<L, 2>: Real<Coef = L, Mask = L::Mask>,
-{
+impl<L: Lanes, Op: LaneOp> pulp::WithSimd for Native<L, Op> {
     type Output = Op::Output;
 
     #[cfg_attr(not(debug_assertions), inline(always))]
@@ -183,11 +174,7 @@ impl LaneOp for Batch<'_, '_, '_, '_> {
     type Output = Result<(), BatchError>;
 
     #[cfg_attr(not(debug_assertions), inline(always))]
-    fn run<L: Lanes>(self, t: L::Token) -> Self::Output
-    where
-        Dual<L, 1>: Real<Coef = L, Mask = L::Mask>,
-        Dual<L, 2>: Real<Coef = L, Mask = L::Mask>,
-    {
+    fn run<L: Lanes>(self, t: L::Token) -> Self::Output {
         lanes::<L>(t, self.src, self.variant, self.inputs, self.out, self.offset)
     }
 

@@ -9,6 +9,7 @@
 mod columns;
 mod dispatch;
 mod grouped;
+mod jacobian;
 #[cfg(feature = "parallel")]
 mod parallel;
 mod selected;
@@ -20,6 +21,9 @@ pub use columns::Columns;
 pub use columns::{BatchError, Inputs};
 pub use dispatch::Level;
 pub(crate) use dispatch::{LaneOp, dispatch};
+pub use jacobian::{
+    Partials, Row, evaluate_with_jacobian, evaluate_with_jacobian_at, evaluate_with_jacobian_each,
+};
 #[cfg(feature = "parallel")]
 pub use parallel::{
     evaluate_each_parallel, evaluate_parallel, evaluate_selected_each_parallel,

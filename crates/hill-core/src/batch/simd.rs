@@ -8,7 +8,7 @@ use crate::constants::Consts;
 use crate::contraction::evaluation::{Evaluation, Input, evaluate, valid};
 use crate::contraction::{FlagMasks, ModelVariant, real_outputs};
 use crate::numeric::lanes::Lanes;
-use crate::numeric::real::Mask;
+use crate::numeric::real::{Mask, Real};
 
 use super::{Inputs, Selected};
 
@@ -96,10 +96,15 @@ pub(super) fn chunk<L: Lanes, P: Place>(
 
 macro_rules! store_outputs {
     ($([$f:ident, $col:ident, $name:literal, $unit:literal, $doc:literal])*) => {
-        /// Write the present columns of an evaluated chunk.
+        /// Write the present columns of an evaluated chunk (the values, for dual numbers).
         #[cfg_attr(not(debug_assertions), inline(always))]
-        fn store<L: Lanes, P: Place>(out: &mut Selected<'_>, place: P, e: &Evaluation<L>) {
-            $(if let Some(c) = out.$f.as_deref_mut() { place.store(e.$f, c); })*
+        pub(super) fn store<R, L, P>(out: &mut Selected<'_>, place: P, e: &Evaluation<R>)
+        where
+            R: Real<Coef = L, Mask = L::Mask>,
+            L: Lanes,
+            P: Place,
+        {
+            $(if let Some(c) = out.$f.as_deref_mut() { place.store(e.$f.value(), c); })*
             if let Some(c) = out.branch.as_deref_mut() {
                 let eccentric = e.eccentric.lanes();
                 for k in 0..L::LANES {

@@ -15,6 +15,7 @@
 use crate::error::HillError;
 use crate::numeric::dual::Dual;
 use crate::numeric::math;
+use crate::numeric::real::Coef;
 use crate::params::Muscle;
 
 use super::evaluation::{Input, evaluate, evaluation_error};
@@ -134,7 +135,9 @@ impl Muscle {
         input: &MtcInput,
     ) -> Result<(MtcOutput, MtcJacobian), HillError> {
         self.check_input(input)?;
-        let e = evaluate(self.consts(), variant, &seeded(input));
+        let x =
+            Input { l_ce: input.l_ce, l_mtc: input.l_mtc, dot_l_mtc: input.dot_l_mtc, q: input.q };
+        let e = evaluate(self.consts(), variant, &seeded(x));
         if e.error {
             return Err(evaluation_error(&e, input));
         }
@@ -156,7 +159,8 @@ impl Muscle {
 }
 
 /// The inputs as the variables `(l_CE, l_MTC, l̇_MTC, q)` of a dual evaluation.
-fn seeded(x: &MtcInput) -> Input<Dual<f64, 4>> {
+#[cfg_attr(not(debug_assertions), inline(always))]
+pub(crate) fn seeded<C: Coef>(x: Input<C>) -> Input<Dual<C, 4>> {
     Input {
         l_ce: Dual::variable(x.l_ce, 0),
         l_mtc: Dual::variable(x.l_mtc, 1),

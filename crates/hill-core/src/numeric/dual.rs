@@ -15,6 +15,7 @@
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
+use super::lanes::Lanes;
 use super::real::{Coef, Real};
 
 /// `v + Σ d[i] εᵢ`: a value and its derivatives with respect to `N` inputs.
@@ -136,34 +137,18 @@ impl<R: Coef, const N: usize> Div<R> for Dual<R, N> {
     }
 }
 
-/// `Dual<R, N> op f64` for the lane bases (for `R = f64` it is `Dual<f64, N> op R`).
+/// `Dual<L, N> op f64` for lanes (for `R = f64` it is `Dual<f64, N> op R`): with these,
+/// a dual number over any [`Lanes`] type is a [`Real`] without further bounds.
 macro_rules! literal_ops {
-    ($([$($g:tt)*] $base:ty),*) => {$(
-        impl<$($g)*, const N: usize> Add<f64> for Dual<$base, N> {
+    ($($tr:ident $f:ident $op:tt),*) => {$(
+        impl<L: Lanes, const N: usize> $tr<f64> for Dual<L, N> {
             type Output = Self;
             #[cfg_attr(not(debug_assertions), inline(always))]
-            fn add(self, c: f64) -> Self { self + self.v.constant(c) }
-        }
-        impl<$($g)*, const N: usize> Sub<f64> for Dual<$base, N> {
-            type Output = Self;
-            #[cfg_attr(not(debug_assertions), inline(always))]
-            fn sub(self, c: f64) -> Self { self - self.v.constant(c) }
-        }
-        impl<$($g)*, const N: usize> Mul<f64> for Dual<$base, N> {
-            type Output = Self;
-            #[cfg_attr(not(debug_assertions), inline(always))]
-            fn mul(self, c: f64) -> Self { self * self.v.constant(c) }
-        }
-        impl<$($g)*, const N: usize> Div<f64> for Dual<$base, N> {
-            type Output = Self;
-            #[cfg_attr(not(debug_assertions), inline(always))]
-            fn div(self, c: f64) -> Self { self / self.v.constant(c) }
+            fn $f(self, c: f64) -> Self { self $op self.v.constant(c) }
         }
     )*};
 }
-literal_ops!([const L: usize] super::lanes::F<L>);
-#[cfg(target_arch = "x86_64")]
-literal_ops!([S: super::native::Level] super::native::V<S>);
+literal_ops!(Add add +, Sub sub -, Mul mul *, Div div /);
 
 impl<R: Coef, const N: usize> Real for Dual<R, N>
 where
