@@ -83,7 +83,10 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=15)
     args = parser.parse_args()
     print(f"MuJoCo {mujoco.__version__}, Euler dt = 1 ms, {args.steps} steps x {args.repeats} repeats, medians")
-    print(f"{'muscles':>8} {'native (us/step)':>17} {'hill (us/step)':>15} {'ratio':>6} {'bank step (us)':>15} {'bank share':>10}")
+    print(
+        f"{'muscles':>8} {'native (us/step)':>17} {'hill (us/step)':>15} {'ratio':>6} "
+        f"{'bank step (us)':>15} {'bank share':>10}"
+    )
     for n in args.muscles:
         r = bench(n, args.steps, args.repeats)
         print(

@@ -11,7 +11,8 @@ and becomes a ``hill.muscle`` actuator of one plugin instance, with the paramete
 (``F0 = force`` if ``force > 0``, ``scale/acc0`` if ``force < 0``; ``L0``, ``LT`` from
 ``range`` and the compiled ``lengthrange``), every other parameter from ``base`` (default
 the 2014 flexor) and ``overrides``. Where ``LT <= 0`` (MuJoCo's tendon length is then no
-length: a fixed tendon, or a length range short against ``range``) the muscle gets ``l_SEE0 = L0 * base.l_SEE0/base.l_CEopt`` and the offset
+length: a fixed tendon, or a length range short against ``range``) the muscle gets
+``l_SEE0 = L0 * base.l_SEE0/base.l_CEopt`` and the offset
 ``l_MTC = actuator_length + l_SEE0 - LT``, so that its fibre length at a rigid tendon is
 MuJoCo's ``L * L0``.
 """
@@ -24,9 +25,8 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
+import numpy as np
 
 from . import HillError, Params
 from ._mujoco_plugin import PLUGIN_NAME, load
@@ -92,7 +92,7 @@ def muscle_params(model: Any, actuator: str | int, base: Params | None = None) -
     if not lmax > lmin:
         raise HillError(
             f"actuator {_name(model, aid)!r}: lengthrange [{lmin}, {lmax}] is empty "
-            "(compile with the muscle lengthrange computed, <compiler><lengthrange mode=\"muscle\"/>)"
+            '(compile with the muscle lengthrange computed, <compiler><lengthrange mode="muscle"/>)'
         )
     if not r1 > r0:
         raise HillError(f"actuator {_name(model, aid)!r}: range [{r0}, {r1}] is empty")
@@ -133,7 +133,9 @@ def _select(model: Any, muscles: Iterable[str] | None) -> list[int]:
         if aid < 0:
             raise HillError(f"convert: muscles names {name!r}, which is not an actuator (muscle actuators: {names})")
         if aid not in muscle_ids:
-            raise HillError(f"convert: actuator {name!r} is not a MuJoCo muscle (gaintype muscle; muscle actuators: {names})")
+            raise HillError(
+                f"convert: actuator {name!r} is not a MuJoCo muscle (gaintype muscle; muscle actuators: {names})"
+            )
         if not _is_tendon(model, aid):
             trn = mujoco.mjtTrn(model.actuator_trntype[aid]).name
             raise HillError(f"convert: actuator {name!r} acts through {trn}, but a Haeufle muscle needs a tendon")
@@ -150,7 +152,9 @@ def _instance_name(spec: Any) -> str:
     return name
 
 
-def _check_overrides(model: Any, ids: list[int], overrides: Mapping[str, Mapping[str, float]] | None) -> dict[str, dict[str, float]]:
+def _check_overrides(
+    model: Any, ids: list[int], overrides: Mapping[str, Mapping[str, float]] | None
+) -> dict[str, dict[str, float]]:
     if overrides is None:
         return {}
     names = {_name(model, i) for i in ids}
@@ -161,7 +165,9 @@ def _check_overrides(model: Any, ids: list[int], overrides: Mapping[str, Mapping
     for actuator, changes in overrides.items():
         bad = sorted(set(changes) - set(Params.NAMES))
         if bad:
-            raise HillError(f"convert: overrides[{actuator!r}] names {bad}, which are not parameters ({list(Params.NAMES)})")
+            raise HillError(
+                f"convert: overrides[{actuator!r}] names {bad}, which are not parameters ({list(Params.NAMES)})"
+            )
         out[actuator] = {k: float(v) for k, v in changes.items()}
     return out
 
@@ -258,7 +264,7 @@ class _Muscle:
         self.aid = aid
         self.params = params
         self.values: dict[str, float] = params.to_dict()
-        self.values.update(zip(_TIMECONST, (float(v) for v in timeconst)), offset=offset)
+        self.values.update(zip(_TIMECONST, (float(v) for v in timeconst), strict=True), offset=offset)
         ctrl = model.actuator_ctrlrange[aid]
         source = (float(ctrl[0]), float(ctrl[1])) if model.actuator_ctrllimited[aid] else None
         self.ctrlrange = _drive_range(activation, params.q_0, source)
@@ -278,7 +284,9 @@ def _per_actuator(muscles: list[_Muscle], base: Params, activation: str) -> list
     return names
 
 
-def _add_instance(spec: Any, base: Params, variant: str, activation: str, per_actuator: list[str], user_offset: int) -> str:
+def _add_instance(
+    spec: Any, base: Params, variant: str, activation: str, per_actuator: list[str], user_offset: int
+) -> str:
     """Add the hill.muscle instance (its shared parameters: `base` where it differs from the
     2014 flexor) to `spec`; return its name."""
     name = _instance_name(spec)
@@ -294,7 +302,9 @@ def _add_instance(spec: Any, base: Params, variant: str, activation: str, per_ac
     return name
 
 
-def _make_plugin_actuator(a: Any, instance: str, actdim: int, user: list[float], ctrlrange: tuple[float, float]) -> None:
+def _make_plugin_actuator(
+    a: Any, instance: str, actdim: int, user: list[float], ctrlrange: tuple[float, float]
+) -> None:
     """Turn spec actuator `a` into a ``hill.muscle`` actuator of `instance`."""
     a.gaintype = mujoco.mjtGain.mjGAIN_FIXED
     a.biastype = mujoco.mjtBias.mjBIAS_NONE

@@ -57,7 +57,10 @@ def _muscle(arm: int, slot: int, scale: float) -> _Muscle:
     path = []
     if joints[0] == "shoulder":
         m.world.append(_site(f"{tag}_origin", -0.08 * scale, y))
-        path += [f'<site site="{tag}_origin"/>', f'<geom geom="a{arm}_shoulder_wrap" sidesite="a{arm}_shoulder_{wrap}"/>']
+        path += [
+            f'<site site="{tag}_origin"/>',
+            f'<geom geom="a{arm}_shoulder_wrap" sidesite="a{arm}_shoulder_{wrap}"/>',
+        ]
     if joints == ("shoulder",):
         m.upper.append(_site(f"{tag}_insertion", 0.12 * scale, 0.5 * y))
     else:
@@ -110,7 +113,9 @@ def _with_sampled_lengthranges(xml: str) -> str:
     for i in range(model.nu):
         name = model.actuator(i).name
         t = int(model.actuator_trnid[i, 0])
-        xml = xml.replace(f'<muscle name="{name}" ', f'<muscle name="{name}" lengthrange="{float(lo[t])!r} {float(hi[t])!r}" ', 1)
+        xml = xml.replace(
+            f'<muscle name="{name}" ', f'<muscle name="{name}" lengthrange="{float(lo[t])!r} {float(hi[t])!r}" ', 1
+        )
     return xml
 
 

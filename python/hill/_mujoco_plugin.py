@@ -23,10 +23,9 @@ import os
 from pathlib import Path
 from typing import Any
 
+import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
 import numpy as np
 from numpy.typing import NDArray
-
-import mujoco  # type: ignore[import-untyped,import-not-found,unused-ignore]
 
 from . import HillError
 
@@ -188,8 +187,9 @@ def instance_config(model: Any, instance: int | str = 0) -> dict[str, str]:
     if instance not in ids:
         raise HillError(f"plugin instance {instance} is not a {PLUGIN_NAME} instance (those are {ids})")
     raw = bytes(np.asarray(model.plugin_attr, dtype=np.uint8)[int(model.plugin_attradr[instance]) :])
+    # The attribute block runs on into the next instances': only the first len(attributes()) belong here.
     values = raw.split(b"\x00")
-    return {k: v.decode() for k, v in zip(attributes(), values) if v}
+    return {k: v.decode() for k, v in zip(attributes(), values, strict=False) if v}
 
 
 def _hill_instances(model: Any) -> list[int]:
@@ -224,7 +224,10 @@ def state(model: Any, data: Any) -> dict[str, NDArray[Any]]:
         c = lib.hill_instance_columns(address)
         n = int(c.n)
         if n != int(np.count_nonzero(np.asarray(model.actuator_plugin) == inst)):
-            raise HillError(f"{PLUGIN_NAME} instance {inst} of data has {n} muscles, not the model's: is data an MjData of this model?")
+            raise HillError(
+                f"{PLUGIN_NAME} instance {inst} of data has {n} muscles, not the model's: "
+                "is data an MjData of this model?"
+            )
         ids.append(np.ctypeslib.as_array(c.actuator, (n,)).copy() if n else np.zeros(0, np.int32))
         for key in cols:
             ptr = getattr(c, key)

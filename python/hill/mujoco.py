@@ -46,7 +46,6 @@ from numpy.typing import ArrayLike, NDArray
 from . import _hill
 from ._errors import HillError
 from ._hill import Params
-from ._types import Activation, Variant
 from ._mujoco_convert import _peak_force, convert, muscle_params
 from ._mujoco_models import planar_arms_xml
 from ._mujoco_plugin import (
@@ -62,6 +61,7 @@ from ._mujoco_plugin import (
     plugin_library,
     state,
 )
+from ._types import Activation, Variant
 
 __all__ = [
     "LIMIT_CE_HALVED",

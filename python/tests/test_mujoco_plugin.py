@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
@@ -49,7 +50,7 @@ def site_elbow(
     extension = f"""<extension><plugin plugin="hill.muscle"><instance name="elbow">
       <config key="variant" value="{variant}"/>
       <config key="activation" value="{activation}"/>
-      <config key="per_actuator" value="{' '.join(MAPPED)}"/>
+      <config key="per_actuator" value="{" ".join(MAPPED)}"/>
     </instance></plugin></extension>
   <size nuser_actuator="4"/>
   <worldbody>"""
@@ -135,7 +136,9 @@ def relax_reference() -> Any:
 
     (l1, _), (l2, _) = site_lengths(PHI0)
     q0 = SEGMENTS[0][2]
-    y = np.array([PHI0, 0.0, float(hill.equilibrium_l_ce(FLEX, l1, q0[0])), float(hill.equilibrium_l_ce(EXT, l2, q0[1]))])
+    y = np.array(
+        [PHI0, 0.0, float(hill.equilibrium_l_ce(FLEX, l1, q0[0])), float(hill.equilibrium_l_ce(EXT, l2, q0[1]))]
+    )
     solutions = []
     for a, b, q in SEGMENTS:
         sol = solve_ivp(_arm_rhs(q), (a, b), y, method="Radau", rtol=1e-10, atol=1e-12, dense_output=True)
@@ -145,7 +148,7 @@ def relax_reference() -> Any:
 
     def phi(t: np.ndarray) -> np.ndarray:
         out = np.empty_like(t)
-        for (a, b, _), sol in zip(SEGMENTS, solutions):
+        for (a, b, _), sol in zip(SEGMENTS, solutions, strict=True):
             inside = (t >= a - 1e-12) & (t <= b + 1e-12)
             out[inside] = sol.sol(np.clip(t[inside], a, b))[0]
         return out
@@ -171,8 +174,11 @@ def _relax_error(dt: float, reference: Any) -> float:
 def test_relax_transition_converges_at_the_engines_steps(relax_reference: Any) -> None:
     steps = [5e-3, 2e-3, 1e-3, 5e-4, 1e-4]
     errors = [_relax_error(dt, relax_reference) for dt in steps]
-    print("\nrelax transition, max |phi - reference| (deg):", {f"{dt * 1e3:g} ms": round(e, 4) for dt, e in zip(steps, errors)})
-    for (dt0, e0), (dt1, e1) in zip(zip(steps, errors), zip(steps[1:], errors[1:])):
+    print(
+        "\nrelax transition, max |phi - reference| (deg):",
+        {f"{dt * 1e3:g} ms": round(e, 4) for dt, e in zip(steps, errors, strict=True)},
+    )
+    for (dt0, e0), (dt1, e1) in pairwise(zip(steps, errors, strict=True)):
         assert e1 / e0 <= 1.1 * dt1 / dt0, (dt0, e0, dt1, e1)  # at least first order
     assert errors[1] <= 1.0
     assert errors[-1] <= 0.1
@@ -183,14 +189,19 @@ def test_relax_transition_converges_at_the_engines_steps(relax_reference: Any) -
 
 
 def test_reset_and_keyframe_start_from_the_static_equilibrium() -> None:
-    xml = site_elbow().replace("</mujoco>", '<keyframe><key name="bent" qpos="1.2" ctrl="0.4 0.3"/></keyframe></mujoco>')
+    xml = site_elbow().replace(
+        "</mujoco>", '<keyframe><key name="bent" qpos="1.2" ctrl="0.4 0.3"/></keyframe></mujoco>'
+    )
     model, data = _model_data(xml)
     data.qpos[0] = PHI0
     data.ctrl[:] = (0.66, 0.12)
     assert np.all(data.act == 0)  # mj_resetData's state: not started
     mujoco.mj_forward(model, data)
     lengths = [length for length, _ in site_lengths(PHI0)]
-    expected = [float(hill.equilibrium_l_ce(p, length, q)) for p, length, q in zip((FLEX, EXT), lengths, (0.66, 0.12))]
+    expected = [
+        float(hill.equilibrium_l_ce(p, length, q))
+        for p, length, q in zip((FLEX, EXT), lengths, (0.66, 0.12), strict=True)
+    ]
     assert data.act == pytest.approx(expected, rel=1e-12)
     s = hm.state(model, data)
     assert list(s["actuator"]) == [0, 1] and np.array_equal(s["l_ce"], data.act)
@@ -201,7 +212,10 @@ def test_reset_and_keyframe_start_from_the_static_equilibrium() -> None:
     assert np.all(data.act == 0)
     mujoco.mj_forward(model, data)
     lengths = [length for length, _ in site_lengths(1.2)]
-    expected = [float(hill.equilibrium_l_ce(p, length, q)) for p, length, q in zip((FLEX, EXT), lengths, (0.4, 0.3))]
+    expected = [
+        float(hill.equilibrium_l_ce(p, length, q))
+        for p, length, q in zip((FLEX, EXT), lengths, (0.4, 0.3), strict=True)
+    ]
     assert data.act == pytest.approx(expected, rel=1e-12)
 
 
@@ -285,23 +299,42 @@ def test_rollout_on_several_threads_equals_serial_stepping() -> None:
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        (('<config key="variant"', '<config key="Fmax" value="1"/><config key="variant"'),
-         "unrecognized attribute 'plugin:Fmax' for plugin 'hill.muscle'"),
-        ((f'user="{_row(FLEX)}"', f'user="0 {_row(FLEX).split(" ", 1)[1]}"'),
-         "hill.muscle instance 'elbow', actuator 'flexor': invalid parameter F_max = 0: must be finite and > 0 "
-         "(from user[0] of the actuator, listed in attribute per_actuator)"),
-        (('instance="elbow" tendon="flexor"', 'instance="elbow" joint="elbow"'),
-         "actuator 'flexor': a hill muscle must act on a tendon (tendon=\"...\"), not through joint"),
-        (('name="extensor" instance="elbow" tendon="extensor" actdim="1"', 'name="extensor" instance="elbow" tendon="extensor" actdim="2"'),
-         "actuator 'extensor': actdim = 2: must be 1 with activation = \"none\" (act holds l_CE)"),
-        (('<config key="variant" value="haeufle2014"/>', '<config key="variant" value="2014"/>'),
-         "instance 'elbow': attribute variant = \"2014\": must be one of haeufle2014, previous"),
-        (('<config key="variant" value="haeufle2014"/>', '<config key="F_max" value="-3"/>'),
-         ""),  # F_max comes from user (per_actuator): the instance value is not used
-        (('<config key="variant" value="haeufle2014"/>', '<config key="L_PEE0" value="2"/>'),
-         "actuator 'flexor': invalid parameter L_PEE0 = 2: must be finite and < 1.35 (from attribute L_PEE0)"),
-        (('tendon="flexor" actdim="1"', 'tendon="flexor" actdim="1" gear="-1"'),
-         "actuator 'flexor': gear = -1: must be > 0"),
+        (
+            ('<config key="variant"', '<config key="Fmax" value="1"/><config key="variant"'),
+            "unrecognized attribute 'plugin:Fmax' for plugin 'hill.muscle'",
+        ),
+        (
+            (f'user="{_row(FLEX)}"', f'user="0 {_row(FLEX).split(" ", 1)[1]}"'),
+            "hill.muscle instance 'elbow', actuator 'flexor': invalid parameter F_max = 0: must be finite and > 0 "
+            "(from user[0] of the actuator, listed in attribute per_actuator)",
+        ),
+        (
+            ('instance="elbow" tendon="flexor"', 'instance="elbow" joint="elbow"'),
+            "actuator 'flexor': a hill muscle must act on a tendon (tendon=\"...\"), not through joint",
+        ),
+        (
+            (
+                'name="extensor" instance="elbow" tendon="extensor" actdim="1"',
+                'name="extensor" instance="elbow" tendon="extensor" actdim="2"',
+            ),
+            "actuator 'extensor': actdim = 2: must be 1 with activation = \"none\" (act holds l_CE)",
+        ),
+        (
+            ('<config key="variant" value="haeufle2014"/>', '<config key="variant" value="2014"/>'),
+            "instance 'elbow': attribute variant = \"2014\": must be one of haeufle2014, previous",
+        ),
+        (
+            ('<config key="variant" value="haeufle2014"/>', '<config key="F_max" value="-3"/>'),
+            "",
+        ),  # F_max comes from user (per_actuator): the instance value is not used
+        (
+            ('<config key="variant" value="haeufle2014"/>', '<config key="L_PEE0" value="2"/>'),
+            "actuator 'flexor': invalid parameter L_PEE0 = 2: must be finite and < 1.35 (from attribute L_PEE0)",
+        ),
+        (
+            ('tendon="flexor" actdim="1"', 'tendon="flexor" actdim="1" gear="-1"'),
+            "actuator 'flexor': gear = -1: must be > 0",
+        ),
     ],
 )
 def test_bad_configuration_names_the_actuator_and_the_attribute(change: tuple[str, str], message: str) -> None:
@@ -364,7 +397,7 @@ def test_generated_models_run_under_the_plugin(n: int) -> None:
     # A slack tendon's damper can push a little: kept, and flagged (mujoco-mapping.md).
     pushing = s["f_mtc"] < 0
     assert np.all(s["flags"][pushing] & hill.FLAG_NEGATIVE_FORCE)
-    _, offsets = zip(*(hm.muscle_params(source, i) for i in range(n)))
+    _, offsets = zip(*(hm.muscle_params(source, i) for i in range(n)), strict=True)
     l_mtc = data.actuator_length + np.array(offsets)
     assert np.all((s["l_ce"] > 0) & (s["l_ce"] < l_mtc))
     assert np.all((s["act"] > 0) & (s["act"] < 1))
@@ -402,7 +435,7 @@ def test_convert_keeps_names_tendons_and_ranges_and_maps_the_parameters() -> Non
         assert np.all(model.actuator_actnum == (1 if activation == "none" else 2))
         assert np.all(model.actuator_plugin == 0) and np.all(model.actuator_dyntype == 0)
     for aid in range(6):
-        got = dict(zip(MAPPED, model.actuator_user[aid][:4]))
+        got = dict(zip(MAPPED, model.actuator_user[aid][:4], strict=True))
         want = _expected_params(source, aid)
         for k in MAPPED:
             assert got[k] == pytest.approx(want[k], rel=1e-12), (aid, k)
@@ -469,16 +502,16 @@ def test_convert_copes_with_what_real_models_contain() -> None:
     names = hm.instance_config(model)["per_actuator"].split()
     assert offset == 1 and names[:4] == list(MAPPED) and "offset" in names
     for aid in (1, 2, 3):
-        got = dict(zip(names, model.actuator_user[aid][offset:]))
+        got = dict(zip(names, model.actuator_user[aid][offset:], strict=True))
         want = _expected_params(source, aid)
         for k in MAPPED:
             assert got[k] == pytest.approx(want[k], rel=1e-12), (aid, k)
         assert [got["tau_act"], got["tau_deact"]] == pytest.approx(source.actuator_dynprm[aid][:2].tolist())
-    assert model.actuator_user[1][offset:offset + 1].tolist() == [300.0]  # force of class "fast"
-    got_m2 = dict(zip(names, model.actuator_user[2][offset:]))
+    assert model.actuator_user[1][offset : offset + 1].tolist() == [300.0]  # force of class "fast"
+    got_m2 = dict(zip(names, model.actuator_user[2][offset:], strict=True))
     assert got_m2["F_max"] == pytest.approx(100 / source.actuator_acc0[2])  # force < 0: scale/acc0
     # The fixed tendon's length is no path length: an offset keeps MuJoCo's fibre length.
-    got_m3 = dict(zip(names, model.actuator_user[3][offset:]))
+    got_m3 = dict(zip(names, model.actuator_user[3][offset:], strict=True))
     lmin = source.actuator_lengthrange[3][0]
     assert got_m3["offset"] == pytest.approx(got_m3["l_SEE0"] - (lmin - 0.75 * got_m3["l_CEopt"]), rel=1e-12)
     # The keyframe: converted muscles start from equilibrium with the keyframe's activation.
@@ -534,9 +567,9 @@ def test_convert_muscles_and_overrides_select_and_change() -> None:
     names = hm.instance_config(model)["per_actuator"].split()
     assert "S_eccentric" in names and "nu_PEE" not in names
     assert hm.instance_config(model)["nu_PEE"] == "3.0"
-    got = dict(zip(names, model.actuator_user[0]))
+    got = dict(zip(names, model.actuator_user[0], strict=True))
     assert got["F_max"] == 1234.0 and got["S_eccentric"] == 2.5
-    assert dict(zip(names, model.actuator_user[1]))["S_eccentric"] == FLEX.S_eccentric
+    assert dict(zip(names, model.actuator_user[1], strict=True))["S_eccentric"] == FLEX.S_eccentric
     data = mujoco.MjData(model)
     data.ctrl[:] = 0.5
     mujoco.mj_step(model, data)
@@ -547,7 +580,10 @@ def test_convert_muscles_and_overrides_select_and_change() -> None:
     [
         ({"muscles": ["biceps"]}, "muscles names 'biceps', which is not an actuator"),
         ({"overrides": {"biceps": {"F_max": 1.0}}}, r"overrides names \['biceps'\], which are not converted actuators"),
-        ({"overrides": {"a0_elbow_flexor": {"Fmax": 1.0}}}, r"overrides\['a0_elbow_flexor'\] names \['Fmax'\], which are not parameters"),
+        (
+            {"overrides": {"a0_elbow_flexor": {"Fmax": 1.0}}},
+            r"overrides\['a0_elbow_flexor'\] names \['Fmax'\], which are not parameters",
+        ),
         ({"overrides": {"a0_elbow_flexor": {"F_max": -1.0}}}, "F_max = -1"),
         ({"activation": "fast"}, "activation = 'fast': must be one of"),
         ({"variant": "2014"}, "variant = '2014': must be one of"),
@@ -622,7 +658,10 @@ def test_the_comparison_example_writes_its_figure(tmp_path: Path) -> None:
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
         [sys.executable, str(ROOT / "examples" / "mujoco_compare.py"), str(out)],
-        capture_output=True, text=True, env=env, check=False,
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
     assert (out / "mujoco_compare.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
