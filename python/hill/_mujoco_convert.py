@@ -73,13 +73,46 @@ def _peak_force(model: Any, aid: int) -> float:
 
 
 def muscle_params(model: Any, actuator: str | int, base: Params | None = None) -> tuple[Params, float]:
-    """Return the Haeufle parameters of MuJoCo muscle ``actuator`` of a compiled ``model``
-    and its ``l_MTC`` offset (m; 0 unless the tendon length ``LT`` is not positive), by the
-    mapping of the module docstring.
+    """Return the Haeufle parameters of a MuJoCo muscle actuator and its ``l_MTC`` offset.
 
-    Raises:
-        HillError: an unknown actuator, one that is not a muscle, ``force = 0``, an empty
-            ``lengthrange``.
+    The mapping is that of ``docs/reference/mujoco-mapping.md``: ``F_max = F0``,
+    ``l_CEopt = L0``, ``l_SEE0 = LT``, ``DeltaF_SEE0 = 0.4 F0``, every other parameter
+    from ``base``; where ``LT <= 0`` the tendon gets ``l_SEE0 = L0 * base.l_SEE0/base.l_CEopt``
+    and the offset ``l_SEE0 - LT``.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled model (with the muscles' ``lengthrange`` computed).
+    actuator : str or int
+        The muscle actuator's name or id.
+    base : Params, optional
+        The parameters the mapping does not set (default ``Params.flexor_2014()``).
+
+    Returns
+    -------
+    params : Params
+        ``base`` with the actuator's force and lengths.
+    offset : float
+        The ``l_MTC`` offset (m): ``l_MTC = actuator_length + offset``; 0 unless ``LT <= 0``.
+
+    Raises
+    ------
+    HillError
+        An unknown actuator, one that is not a muscle (gaintype muscle), ``force = 0``, an
+        empty ``lengthrange`` or ``range``.
+
+    Examples
+    --------
+    >>> import mujoco, hill.mujoco
+    >>> xml = hill.mujoco.site_elbow_xml().replace(
+    ...     '<general name="flexor" tendon="flexor" gainprm="1" biastype="none" ctrllimited="false"/>',
+    ...     '<muscle name="flexor" tendon="flexor" force="1000" lengthrange="0.22 0.28"/>')
+    >>> p, offset = hill.mujoco.muscle_params(mujoco.MjModel.from_xml_string(xml), "flexor")
+    >>> p.F_max, p.DeltaF_SEE0, offset                # F0 and 0.4 F0; LT > 0: no offset
+    (1000.0, 400.0, 0.0)
+    >>> round(p.l_CEopt, 12), round(p.l_SEE0, 12)     # L0 = 0.06/(1.05 - 0.75), LT = 0.22 - 0.75 L0
+    (0.2, 0.07)
     """
     aid = actuator if isinstance(actuator, int) else mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator)
     if not 0 <= aid < model.nactuator:
@@ -190,30 +223,64 @@ def convert(
     base: Params | None = None,
     overrides: Mapping[str, Mapping[str, float]] | None = None,
 ) -> Any:
-    """Return an ``mujoco.MjSpec`` in which MuJoCo's muscles are Haeufle muscles.
-
-    Args:
-        source: a path to an MJCF file (includes resolved relative to it), an MJCF string,
-            or an ``mujoco.MjSpec`` (not modified).
-        muscles: the actuator names to convert; default every muscle actuator on a tendon
-            (muscles through joints or sites stay MuJoCo muscles, with a warning).
-        variant: ``"haeufle2014"`` or ``"previous"``.
-        activation: ``"none"`` (ctrl is the activity q, ctrlrange [q_0, 1]),
-            ``"first-order"`` (ctrl is the excitation, MuJoCo's own muscle activation
-            dynamics with each muscle's ``timeconst``), or ``"hatze"`` (ctrl is the
-            stimulation); with dynamics ctrlrange is [0, 1] (each within the source's).
-        base: the parameters not set by the mapping (default ``Params.flexor_2014()``).
-        overrides: per actuator name, a dict of parameter overrides (code names).
+    """Return a ``mujoco.MjSpec`` in which MuJoCo's muscles are Haeufle muscles.
 
     The result compiles with ``spec.compile()``; ``mujoco.mj_step`` then runs the muscles
     (the state is in ``data.act``: ``l_CE``, then the activation state; ``hill.mujoco.state``
     reads them). Keyframes keep their other entries; their converted muscles start from
     the static equilibrium (``l_CE = 0``) with the keyframe's activation.
 
-    Raises:
-        HillError: an unknown or unsuitable actuator in ``muscles`` or ``overrides``, an
-            unknown parameter, a bad ``variant``/``activation``, a muscle the mapping
-            cannot take (``force = 0``, empty ``lengthrange``), invalid parameters.
+    Parameters
+    ----------
+    source : str, os.PathLike or mujoco.MjSpec
+        A path to an MJCF file (includes resolved relative to it), an MJCF string, or an
+        ``mujoco.MjSpec`` (not modified).
+    muscles : iterable of str, optional
+        The actuator names to convert; default every muscle actuator on a tendon (muscles
+        through joints or sites stay MuJoCo muscles, with a warning).
+    variant : {"haeufle2014", "previous"}, default "haeufle2014"
+        The model variant.
+    activation : {"none", "first-order", "hatze"}, default "none"
+        ``"none"``: ctrl is the activity q, ctrlrange [q_0, 1]; ``"first-order"``: ctrl is
+        the excitation of MuJoCo's own muscle activation dynamics with each muscle's
+        ``timeconst``; ``"hatze"``: ctrl is the stimulation. With dynamics ctrlrange is
+        [0, 1]; each stays within the source's.
+    base : Params, optional
+        The parameters the mapping does not set (default ``Params.flexor_2014()``).
+    overrides : dict of str to dict of str to float, optional
+        Per actuator name, parameter overrides by code name (``{"a0_elbow_flexor":
+        {"F_max": 700.0}}``).
+
+    Returns
+    -------
+    mujoco.MjSpec
+        A new spec with one ``hill.muscle`` plugin instance carrying the converted
+        actuators (``source`` unchanged if it was a spec; no instance, with a warning, if
+        the model has no muscle to convert).
+
+    Raises
+    ------
+    HillError
+        An unknown or unsuitable actuator in ``muscles`` or ``overrides``, an unknown
+        parameter, a bad ``variant`` or ``activation``, a muscle the mapping cannot take
+        (``force = 0``, empty ``lengthrange``), invalid parameters; the message names the
+        actuator.
+    TypeError
+        ``source`` of another type, ``muscles`` one string, ``base`` not a ``Params``.
+
+    Examples
+    --------
+    >>> import mujoco, hill.mujoco
+    >>> xml = hill.mujoco.planar_arms_xml(6, lengthrange="sampled")
+    >>> model = hill.mujoco.convert(xml, activation="first-order").compile()
+    >>> model.actuator_plugin.tolist(), model.na     # l_CE and the activation per muscle
+    ([0, 0, 0, 0, 0, 0], 12)
+    >>> data = mujoco.MjData(model)
+    >>> data.ctrl[:] = 1.0
+    >>> for _ in range(50):
+    ...     mujoco.mj_step(model, data)
+    >>> bool(all(hill.mujoco.state(model, data)["f_mtc"] > 0))
+    True
     """
     load()
     if variant not in _VARIANTS:

@@ -83,8 +83,44 @@ def planar_arms_xml(
     gravity: bool = False,
     lengthrange: str = "compiler",
 ) -> str:
-    """Return the MJCF of ``ceil(n_muscles / 6)`` planar two-link arms with ``n_muscles``
-    MuJoCo muscles (see the module docstring); ``qpos`` holds (shoulder, elbow) per arm."""
+    """Return the MJCF of planar two-link arms with MuJoCo muscles.
+
+    ``ceil(n_muscles / 6)`` arms side by side, each with up to six ``<muscle>`` actuators
+    on wrapping spatial tendons (see the module docstring); ``qpos`` holds (shoulder,
+    elbow) per arm (rad).
+
+    Parameters
+    ----------
+    n_muscles : int, default 6
+        The number of muscles (>= 1).
+    timestep : float, default 1e-3
+        MuJoCo's time step (s).
+    integrator : str, default "Euler"
+        MuJoCo's integrator name.
+    gravity : bool, default False
+        Gravity along -y (9.81 m/s^2) if true, none otherwise.
+    lengthrange : {"compiler", "sampled"}, default "compiler"
+        ``"compiler"``: MuJoCo's compiler computes each muscle's ``lengthrange`` (slow for
+        many muscles); ``"sampled"``: written into the MJCF from the tendon lengths over a
+        grid of joint angles.
+
+    Returns
+    -------
+    str
+        The MJCF text, for ``mujoco.MjModel.from_xml_string`` or ``hill.mujoco.convert``.
+
+    Raises
+    ------
+    ValueError
+        ``n_muscles < 1`` or an unknown ``lengthrange``.
+
+    Examples
+    --------
+    >>> import mujoco, hill.mujoco
+    >>> model = mujoco.MjModel.from_xml_string(hill.mujoco.planar_arms_xml(8, lengthrange="sampled"))
+    >>> model.nu, model.nq                            # two arms: 6 + 2 muscles, 2 joints each
+    (8, 4)
+    """
     if n_muscles < 1:
         raise ValueError(f"n_muscles = {n_muscles}: must be >= 1")
     if lengthrange not in ("compiler", "sampled"):

@@ -90,8 +90,23 @@ _loaded: ctypes.CDLL | None = None
 
 
 def plugin_library() -> Path:
-    """Return the path of the plugin library: ``$HILL_MUJOCO_PLUGIN`` if set, else the
-    ``libhill_mujoco.so`` shipped in this package (C programs load the same file)."""
+    """Return the path of the ``hill.muscle`` plugin library.
+
+    ``$HILL_MUJOCO_PLUGIN`` if that environment variable is set, else the
+    ``libhill_mujoco.so`` shipped in this package (C programs load the same file).
+
+    Returns
+    -------
+    pathlib.Path
+        The library's path (it need not exist when ``$HILL_MUJOCO_PLUGIN`` names a
+        missing file; ``load`` checks).
+
+    Examples
+    --------
+    >>> import hill.mujoco
+    >>> hill.mujoco.plugin_library().suffix
+    '.so'
+    """
     override = os.environ.get("HILL_MUJOCO_PLUGIN")
     return Path(override) if override else Path(__file__).with_name(_LIBRARY)
 
@@ -126,12 +141,27 @@ def _share_mujoco_symbols() -> None:
 
 
 def load() -> ctypes.CDLL:
-    """Load the plugin library into MuJoCo once (``mujoco.mj_loadPluginLibrary``) and
-    return it; later calls return the same library.
+    """Load the plugin library into MuJoCo once and return it.
 
-    Raises:
-        ImportError: the installed MuJoCo is not 4.2.x, the library is missing, or it did
-            not register the plugin.
+    The first call checks the MuJoCo version and calls ``mujoco.mj_loadPluginLibrary``;
+    later calls return the same library. ``import hill.mujoco`` calls it.
+
+    Returns
+    -------
+    ctypes.CDLL
+        The loaded plugin library.
+
+    Raises
+    ------
+    ImportError
+        The installed MuJoCo is not 4.2.x, the library is missing, it was compiled against
+        other MuJoCo headers, or it did not register the plugin.
+
+    Examples
+    --------
+    >>> from hill._mujoco_plugin import load
+    >>> load() is load()
+    True
     """
     global _loaded
     if _loaded is not None:
@@ -164,7 +194,28 @@ def load() -> ctypes.CDLL:
 
 
 def attributes() -> tuple[str, ...]:
-    """Return the plugin's configuration attributes, in the order MuJoCo stores them."""
+    """Return the plugin's configuration attributes, in the order MuJoCo stores them.
+
+    These are the keys of ``<config key=... value=.../>`` in a ``hill.muscle`` instance
+    (and of ``instance_config``): the model options and every ``hill.Params`` name.
+
+    Returns
+    -------
+    tuple of str
+        The attribute names.
+
+    Raises
+    ------
+    ImportError
+        The plugin library cannot be loaded (see ``load``).
+
+    Examples
+    --------
+    >>> import hill, hill.mujoco
+    >>> names = hill.mujoco.attributes()
+    >>> "variant" in names, "per_actuator" in names, set(hill.Params.NAMES) <= set(names)
+    (True, True, True)
+    """
     lib = load()
     lib.hill_attribute_name.restype = ctypes.c_char_p
     lib.hill_attribute_name.argtypes = [ctypes.c_int]
@@ -172,11 +223,32 @@ def attributes() -> tuple[str, ...]:
 
 
 def instance_config(model: Any, instance: int | str = 0) -> dict[str, str]:
-    """Return the configuration attributes a compiled ``model`` gives hill.muscle
-    ``instance`` (its index or name), ``{}`` entries left out for attributes not set.
+    """Return the configuration attributes a compiled model gives one hill.muscle instance.
 
-    Raises:
-        HillError: no such hill.muscle instance.
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled model.
+    instance : int or str, default 0
+        The plugin instance: its index among the model's plugin instances, or its name.
+
+    Returns
+    -------
+    dict of str to str
+        ``{attribute: value}`` as written in the model; attributes not set are left out.
+
+    Raises
+    ------
+    HillError
+        No hill.muscle instance of that index or name.
+
+    Examples
+    --------
+    >>> import hill.mujoco
+    >>> spec = hill.mujoco.convert(hill.mujoco.planar_arms_xml(2, lengthrange="sampled"))
+    >>> config = hill.mujoco.instance_config(spec.compile(), "hill")
+    >>> config["variant"], config["activation"], config["per_actuator"]
+    ('haeufle2014', 'none', 'F_max l_CEopt l_SEE0 DeltaF_SEE0')
     """
     ids = _hill_instances(model)
     if isinstance(instance, str):
@@ -200,18 +272,44 @@ def _hill_instances(model: Any) -> list[int]:
 def state(model: Any, data: Any) -> dict[str, NDArray[Any]]:
     """Return every hill actuator's muscle state, in actuator order.
 
-    Keys (one entry per hill actuator):
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled model.
+    data : mujoco.MjData
+        Its data.
 
-    - ``actuator``: actuator ids (int);
-    - ``l_ce``: CE length (m), the current state (``data.act``);
-    - ``act``: activation state (``data.act``; NaN without activation dynamics);
-    - ``q``, ``f_mtc`` (N), ``flags`` (``hill.FLAG_*`` bits), ``limits`` (``LIMIT_*``
-      bits): of the last evaluation, i.e. at the start of the step just taken, the same
-      instant as ``data.actuator_force = -f_mtc`` (call ``mujoco.mj_forward`` first for
-      values at the current state).
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        One entry per hill actuator under each key:
 
-    Raises:
-        HillError: ``data`` does not belong to ``model`` (its plugin instances differ).
+        - ``actuator``: actuator ids (intp);
+        - ``l_ce``: CE length (m), the current state (``data.act``);
+        - ``act``: activation state (``data.act``; NaN without activation dynamics);
+        - ``q``, ``f_mtc`` (N), ``flags`` (uint8, ``hill.FLAG_*`` bits), ``limits``
+          (uint8, ``LIMIT_*`` bits): of the last evaluation, i.e. at the start of the step
+          just taken, the same instant as ``data.actuator_force = -f_mtc`` (call
+          ``mujoco.mj_forward`` first for values at the current state).
+
+    Raises
+    ------
+    HillError
+        ``data`` does not belong to ``model`` (its plugin instances differ).
+
+    Examples
+    --------
+    >>> import mujoco, hill.mujoco
+    >>> model = hill.mujoco.convert(hill.mujoco.planar_arms_xml(6, lengthrange="sampled")).compile()
+    >>> data = mujoco.MjData(model)
+    >>> data.ctrl[:] = 0.5
+    >>> for _ in range(10):
+    ...     mujoco.mj_step(model, data)
+    >>> s = hill.mujoco.state(model, data)
+    >>> s["actuator"].tolist(), s["flags"].dtype.name
+    ([0, 1, 2, 3, 4, 5], 'uint8')
+    >>> bool(all(s["f_mtc"] == -data.actuator_force))
+    True
     """
     lib = load()
     ids: list[NDArray[np.int32]] = []

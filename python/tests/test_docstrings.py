@@ -22,8 +22,22 @@ import pytest
 
 import hill
 
-MODULES = ["hill", "hill._errors", "hill._evaluate", "hill._arm", "hill.energy", "hill.dask", "hill.mujoco"]
-"""The package's modules with docstring examples (hill._hill's are collected from its objects)."""
+MODULES = [
+    "hill",
+    "hill._errors",
+    "hill._evaluate",
+    "hill._arm",
+    "hill.energy",
+    "hill.dask",
+    "hill.mujoco",
+    "hill._mujoco_convert",
+    "hill._mujoco_models",
+    "hill._mujoco_plugin",
+]
+"""The package's modules with docstring examples (hill._hill's are collected from its objects).
+
+A module's examples are those of the objects it defines: ``hill.mujoco`` re-exports the
+functions of ``hill._mujoco_*``, whose examples are collected from those modules."""
 
 PUBLIC = {"hill": hill.__all__, "hill.dask": ["sweep_arm"], "hill.energy": None, "hill.mujoco": None}
 """The public namespaces and their names (None: the module's __all__)."""
@@ -35,7 +49,7 @@ OPTIONAL = {"ES01", "SA01", "GL01", "GL02", "SS05", "SS06"}
 
 
 def _module(name: str) -> types.ModuleType:
-    if name == "hill.mujoco":
+    if name.startswith(("hill.mujoco", "hill._mujoco")):
         pytest.importorskip("mujoco")
     if name == "hill.dask":
         pytest.importorskip("dask")
@@ -137,6 +151,14 @@ def test_the_examples_cover_the_extension_and_every_module() -> None:
     for expected in ("hill.evaluate", "hill.Params", "hill.ArmModel.rhs", "hill.flag_names", "hill.ArmResult"):
         assert any(n == expected or n.endswith("." + expected.split(".", 1)[1]) for n in names), expected
     assert len(EXAMPLES) >= 35, sorted(names)
+
+
+def test_every_public_mujoco_function_has_an_example() -> None:
+    mujoco_api = pytest.importorskip("hill.mujoco")
+    functions = [n for n in mujoco_api.__all__ if inspect.isfunction(getattr(mujoco_api, n))]
+    assert "convert" in functions and "state" in functions
+    missing = [n for n in functions if not any(t.rsplit(".", 1)[-1] == n for t in EXAMPLES)]
+    assert not missing, missing
 
 
 @pytest.mark.parametrize("name", sorted(EXAMPLES))
