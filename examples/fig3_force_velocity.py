@@ -46,8 +46,8 @@ def main() -> Path:
     styles = {"haeufle2014": ("C0", "-", "Haeufle et al. 2014"), "previous": ("C3", "--", "previous model")}
     fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
     for q in (1.0, 0.5):
-        for model, (color, ls, label) in styles.items():
-            out = hill.evaluate(p, l_ce, l_ce + l_see, 0.0, q, model=model)
+        for variant, (color, ls, label) in styles.items():
+            out = hill.evaluate(p, l_ce, l_ce + l_see, 0.0, q, variant=variant)
             v = out.dot_l_ce / p.l_CEopt
             order = np.argsort(v)
             keep = (v[order] > -12) & (v[order] < 6) & (out.f_ce[order] / p.F_max < 2.5)

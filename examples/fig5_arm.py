@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 
 import hill  # noqa: E402
 
-PAPER = hill.PAPER  # model -> (t_reach in s, omega_max in deg/s), paper section 3
+PAPER = hill.PAPER  # variant -> (t_reach in s, omega_max in deg/s), paper section 3
 
 
 def output_dir() -> Path:
@@ -35,14 +35,14 @@ def output_dir() -> Path:
 
 def main() -> Path:
     t = np.linspace(0.0, 1.0, 1001)
-    runs = {model: hill.simulate_arm(model, t_eval=t) for model in hill.MODELS}
+    runs = {variant: hill.simulate_arm(variant, t_eval=t) for variant in hill.VARIANTS}
     scenario = hill.ArmScenario()
     styles = {"haeufle2014": ("C0", "-", "Haeufle et al. 2014"), "previous": ("C3", "--", "previous model")}
 
     fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.4), sharex=True, constrained_layout=True)
     (ax_phi, ax_omega), (ax_flex, ax_ext) = axes
-    for model, run in runs.items():
-        color, ls, label = styles[model]
+    for variant, run in runs.items():
+        color, ls, label = styles[variant]
         ax_phi.plot(run.t, run.phi_deg, color=color, ls=ls, label=label)
         ax_omega.plot(run.t, run.omega_deg_s, color=color, ls=ls, label=label)
         ax_flex.plot(run.t, run.flexor_f_mtc, color=color, ls=ls, label=label)
@@ -51,7 +51,7 @@ def main() -> Path:
         if t_reach is not None:
             ax_phi.axvline(t_reach, color=color, lw=0.7, ls=":")
         eccentric = run.extensor_branch == hill.BRANCH_ECCENTRIC
-        if model == "haeufle2014" and eccentric.any():
+        if variant == "haeufle2014" and eccentric.any():
             ax_ext.fill_between(run.t, 0, 1, where=eccentric, transform=ax_ext.get_xaxis_transform(),
                                 color=color, alpha=0.08, lw=0, label="2014: extensor eccentric")  # fmt: skip
     ax_phi.axhline(scenario.phi_des_deg, color="0.5", lw=0.8)
@@ -69,10 +69,10 @@ def main() -> Path:
     fig.savefig(path, dpi=150)
 
     print(f"{'model':<12} {'t_reach (s)':>12} {'paper':>6} {'ω_max (°/s)':>12} {'paper':>6}")
-    for model, run in runs.items():
+    for variant, run in runs.items():
         s = run.summary
         reach = "never" if s["t_reach_s"] is None else f"{s['t_reach_s']:.3f}"
-        print(f"{model:<12} {reach:>12} {PAPER[model][0]:>6} {s['omega_max_deg_s']:>12.1f} {PAPER[model][1]:>6}")
+        print(f"{variant:<12} {reach:>12} {PAPER[variant][0]:>6} {s['omega_max_deg_s']:>12.1f} {PAPER[variant][1]:>6}")
     print(f"wrote {path}")
     return path
 

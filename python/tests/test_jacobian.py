@@ -270,11 +270,12 @@ def test_optimal_elbow_example_finds_a_better_control_with_exact_gradients(tmp_p
     if optimiser == "casadi":
         pytest.importorskip("casadi")
     script = Path(__file__).resolve().parents[2] / "examples" / "optimal_elbow.py"
+    no_deprecations = ["-W", "error::DeprecationWarning"]
     hide = "import sys, runpy; sys.modules['casadi'] = None; sys.argv = sys.argv[1:]; "
     run_script = ["-c", hide + "runpy.run_path(sys.argv[0], run_name='__main__')"] if optimiser == "scipy" else []
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
-        [sys.executable, *run_script, str(script), str(tmp_path)],
+        [sys.executable, *no_deprecations, *run_script, str(script), str(tmp_path)],
         capture_output=True,
         text=True,
         env=env,

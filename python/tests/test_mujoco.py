@@ -144,7 +144,7 @@ def test_mujoco_examples_write_their_figures(tmp_path: object, script: str, png:
     out = Path(str(tmp_path)) / "out"
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
-        [sys.executable, str(root / "examples" / script), str(out)],
+        [sys.executable, "-W", "error::DeprecationWarning", str(root / "examples" / script), str(out)],
         capture_output=True,
         text=True,
         env=env,

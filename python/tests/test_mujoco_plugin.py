@@ -657,7 +657,7 @@ def test_the_comparison_example_writes_its_figure(tmp_path: Path) -> None:
     out = tmp_path / "out"
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
-        [sys.executable, str(ROOT / "examples" / "mujoco_compare.py"), str(out)],
+        [sys.executable, "-W", "error::DeprecationWarning", str(ROOT / "examples" / "mujoco_compare.py"), str(out)],
         capture_output=True,
         text=True,
         env=env,

@@ -125,23 +125,53 @@ def test_type_checkers_flag_old_and_misspelt_names(tmp_path: Path) -> None:
     assert "'haeufle2015'" in out and "Literal['haeufle2014', 'previous']" in out, out
 
 
-@pytest.mark.parametrize(
-    ("script", "png"),
-    [("fig3_force_velocity.py", "fig3_force_velocity.png"), ("fig5_arm.py", "fig5_arm.png")],
-)
+NO_DEPRECATED_NAMES = ("-W", "error::DeprecationWarning")
+"""Python options every example runs with: a deprecated name of hill's API (or anything else
+deprecated) in an example fails its test."""
+
+FIGURE_EXAMPLES = {
+    "fig2_force_length.py": "fig2_force_length.png",
+    "fig3_force_velocity.py": "fig3_force_velocity.png",
+    "fig5_arm.py": "fig5_arm.png",
+    "plantarflexion_energy.py": "plantarflexion_energy.png",
+}
+"""The examples run here (plain NumPy and matplotlib), by the figure each writes."""
+
+EXAMPLES_RUN_ELSEWHERE = {
+    "mujoco_arm_wrap.py": "test_mujoco.py",
+    "mujoco_compare.py": "test_mujoco_plugin.py",
+    "mujoco_elbow.py": "test_mujoco.py",
+    "optimal_elbow.py": "test_jacobian.py",
+}
+"""The examples whose tests check more than the figure, by the test module that runs them."""
+
+
+def test_every_example_is_run_with_deprecations_as_errors() -> None:
+    scripts = {p.name for p in (ROOT / "examples").glob("*.py")}
+    if not scripts:
+        pytest.skip("needs the repository's examples/")
+    assert scripts == set(FIGURE_EXAMPLES) | set(EXAMPLES_RUN_ELSEWHERE)
+    for script, module in EXAMPLES_RUN_ELSEWHERE.items():
+        source = (Path(__file__).parent / module).read_text(encoding="utf-8")
+        assert f'"{script}"' in source, f"{module} does not run examples/{script}"
+        assert "error::DeprecationWarning" in source, f"{module} runs examples with deprecations allowed"
+
+
+@pytest.mark.parametrize(("script", "png"), sorted(FIGURE_EXAMPLES.items()))
 def test_examples_write_their_figures(tmp_path: Path, script: str, png: str) -> None:
     pytest.importorskip("matplotlib")
     path = ROOT / "examples" / script
     if not path.exists():
         pytest.skip(f"{path} not found")
     env = {**os.environ, "MPLBACKEND": "Agg"}
-    result = run(str(path), str(tmp_path / "out"), env=env, cwd=tmp_path)
+    result = run(*NO_DEPRECATED_NAMES, str(path), str(tmp_path / "out"), env=env, cwd=tmp_path)
     assert result.returncode == 0, result.stdout + result.stderr
     out = tmp_path / "out" / png
     assert out.exists() and out.stat().st_size > 10_000
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     # The output directory may also come from the environment.
     env["HILL_EXAMPLES_OUT"] = str(tmp_path / "env")
-    result = run(str(path), env=env, cwd=tmp_path)
+    result = run(*NO_DEPRECATED_NAMES, str(path), env=env, cwd=tmp_path)
     assert result.returncode == 0, result.stdout + result.stderr
     assert (tmp_path / "env" / png).stat().st_size > 10_000
+
