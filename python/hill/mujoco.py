@@ -46,7 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _hill
 from ._errors import HillError
 from ._hill import Params
-from ._mujoco_convert import _peak_force, convert, muscle_params
+from ._mujoco_convert import convert, muscle_params
 from ._mujoco_models import planar_arms_xml
 from ._mujoco_plugin import (
     LIMIT_CE_HALVED,
@@ -431,7 +431,8 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
         F_max = F0,   l_CEopt = L0,   l_SEE0 = LT,   DeltaF_SEE0 = 0.4 F0
 
     (``DeltaF_SEE0/F_max = 0.4`` as in both 2014 presets); every dimensionless parameter
-    keeps ``base``'s value.
+    keeps ``base``'s value. This is ``muscle_params`` for muscles whose ``LT`` is positive
+    (those need no ``l_MTC`` offset).
 
     Parameters
     ----------
@@ -450,7 +451,8 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
     Raises
     ------
     HillError
-        An unknown actuator, one that is not a ``<muscle>``, or an empty length range.
+        An unknown actuator, one that is not a muscle (gaintype muscle), ``force = 0``, an
+        empty length range, or ``LT <= 0`` (a muscle that needs an offset).
 
     Examples
     --------
@@ -462,21 +464,14 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
     >>> p.F_max, p.DeltaF_SEE0                         # F0 and 0.4 F0
     (1000.0, 400.0)
     """
-    aid = actuator if isinstance(actuator, int) else mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator)
-    if aid < 0 or aid >= model.nu:
-        raise HillError(f"actuator {actuator!r} not found in the model")
-    if model.actuator_gaintype[aid] != mujoco.mjtGain.mjGAIN_MUSCLE:
-        raise HillError(f"actuator {actuator!r} is not a MuJoCo <muscle> (gaintype muscle)")
-    g = model.actuator_gainprm[aid]
-    r0, r1 = float(g[0]), float(g[1])
-    f0 = _peak_force(model, aid)  # force if > 0, scale/acc0 if < 0; force = 0 is an error
-    lmin, lmax = (float(v) for v in model.actuator_lengthrange[aid])
-    if not lmax > lmin:
-        raise HillError(f"actuator {actuator!r}: lengthrange {lmin, lmax} is empty (compile with lengthrange computed)")
-    l0 = (lmax - lmin) / (r1 - r0)
-    lt = lmin - r0 * l0
-    base = base or Params.flexor_2014()
-    return base.replace(F_max=f0, l_CEopt=l0, l_SEE0=lt, DeltaF_SEE0=0.4 * f0)
+    params, offset = muscle_params(model, actuator, base)
+    if offset != 0.0:
+        raise HillError(
+            f"actuator {actuator!r}: its tendon length LT = {params.l_SEE0 - offset!r} m is not positive, so "
+            "the muscle needs an l_MTC offset, which a Params cannot carry: use hill.mujoco.muscle_params "
+            "(parameters and offset) or hill.mujoco.convert"
+        )
+    return params
 
 
 def site_elbow_xml(a_e: float = 0.2655, *, timestep: float = 1e-4, integrator: str = "RK4") -> str:

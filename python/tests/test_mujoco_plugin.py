@@ -618,6 +618,25 @@ def test_params_from_muscle_actuator_follows_mujoco_for_the_force() -> None:
         hm.params_from_muscle_actuator(zero, "m2")
 
 
+def test_params_from_muscle_actuator_is_muscle_params_without_an_offset() -> None:
+    model = mujoco.MjModel.from_xml_string(_timeconst_model())
+    base = hill.Params.extensor_2014()
+    for name in ("m1", "m2"):
+        params, offset = hm.muscle_params(model, name, base)
+        assert offset == 0.0
+        assert hm.params_from_muscle_actuator(model, name, base).to_dict() == params.to_dict()
+    # m3's fixed tendon has LT = lengthrange[0] - range[0] * L0 = -0.02 - 0.75 * 0.04/0.3 < 0.
+    lt = -0.02 - 0.75 * (0.04 / (1.05 - 0.75))
+    params, offset = hm.muscle_params(model, "m3")
+    assert params.l_SEE0 - offset == pytest.approx(lt, rel=1e-12)
+    with pytest.raises(hill.HillError, match=r"^actuator 'm3': its tendon length LT = -0\.1\d* m is not positive"):
+        hm.params_from_muscle_actuator(model, "m3")
+    with pytest.raises(hill.HillError, match="'biceps' not found"):
+        hm.params_from_muscle_actuator(model, "biceps")
+    with pytest.raises(hill.HillError, match="actuator 'motor' is not a MuJoCo muscle"):
+        hm.params_from_muscle_actuator(model, 0)
+
+
 # ---------------------------------------------------------------------------------------
 # The library
 
