@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import functools
+import operator
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 from _close import assert_close, assert_same_results
@@ -149,17 +154,39 @@ def test_threads_identical_to_serial(model: str) -> None:
             np.testing.assert_array_equal(getattr(par, name), getattr(serial, name))
 
 
-def test_flag_constants() -> None:
-    flags = [
-        hill.FLAG_CONCENTRIC_DISCRIMINANT_CLAMPED,
-        hill.FLAG_ECCENTRIC_DISCRIMINANT_CLAMPED,
-        hill.FLAG_C2_NEAR_ZERO,
-        hill.FLAG_ECCENTRIC_ROOT_NEGATIVE,
-    ]
-    assert sorted(flags) == [1, 2, 4, 8]
+EXPORTED_FLAGS = {name.removeprefix("FLAG_"): getattr(hill, name) for name in hill.__all__ if name.startswith("FLAG_")}
+"""hill.FLAG_* by flag name."""
+
+MODEL_MD = Path(__file__).resolve().parents[2] / "docs" / "reference" / "model.md"
+
+
+def test_flag_constants_are_distinct_bits_with_their_names() -> None:
+    assert EXPORTED_FLAGS == hill.FLAGS
+    assert "C2_NEAR_ZERO" in EXPORTED_FLAGS and "INVALID_INPUT" in EXPORTED_FLAGS
+    values = list(EXPORTED_FLAGS.values())
+    assert all(v > 0 and v & (v - 1) == 0 for v in values), EXPORTED_FLAGS  # one bit each
+    assert len(set(values)) == len(values)
+    assert all(v < 256 for v in values)  # they fit the uint8 flags arrays
+    assert hill.FLAG_INVALID_INPUT == max(values)  # the highest, kept free of hill-core's flags
+    for name, bit in EXPORTED_FLAGS.items():
+        assert hill.flag_names(bit) == [name.lower()]
+        assert hill.Flag[name] == bit
+    everything = functools.reduce(operator.or_, values)
+    assert sorted(hill.flag_names(everything)) == sorted(n.lower() for n in EXPORTED_FLAGS)
     assert hill.flag_names(0) == []
-    assert hill.flag_names(hill.FLAG_C2_NEAR_ZERO) == ["c2_near_zero"]
-    assert len(hill.flag_names(15)) == 4
+
+
+def test_flag_constants_match_the_reference_table() -> None:
+    """Every row of the flag table of docs/reference/model.md#evaluation-flags is hill.FLAG_NAME."""
+    if not MODEL_MD.exists():
+        pytest.skip("needs the repository's docs/reference/model.md")
+    text = MODEL_MD.read_text(encoding="utf-8")
+    section = text[text.index("(evaluation-flags)=") :]
+    start = section.index("| bit | flag |")
+    table = section[start : section.index("\n\n", start)]
+    rows = {name: int(bit) for bit, name in re.findall(r"^\| (\d+) \| `([A-Z0-9_]+)`", table, re.MULTILINE)}
+    assert {"CONCENTRIC_DISCRIMINANT_CLAMPED", "NEGATIVE_FORCE", "SEE_SLACK", "INVALID_INPUT"} <= set(rows)
+    assert {name: EXPORTED_FLAGS.get(name) for name in rows} == rows
 
 
 def test_previous_model_is_always_concentric() -> None:
