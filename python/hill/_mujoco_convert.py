@@ -318,7 +318,10 @@ class _Muscle:
     def __init__(self, model: Any, aid: int, base: Params, changes: dict[str, float], activation: str) -> None:
         params, offset = muscle_params(model, aid, base)
         if changes:
-            params = params.replace(**changes)
+            try:
+                params = params.replace(**changes)
+            except HillError as err:
+                raise HillError(f"convert: overrides[{_name(model, aid)!r}]: {err}") from err
         if activation == "first-order" and model.actuator_dyntype[aid] != mujoco.mjtDyn.mjDYN_MUSCLE:
             warnings.warn(
                 f"convert: muscle {_name(model, aid)!r} has no muscle activation dynamics in MuJoCo "

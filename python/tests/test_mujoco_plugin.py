@@ -584,7 +584,10 @@ def test_convert_muscles_and_overrides_select_and_change() -> None:
             {"overrides": {"a0_elbow_flexor": {"Fmax": 1.0}}},
             r"overrides\['a0_elbow_flexor'\] names \['Fmax'\], which are not parameters",
         ),
-        ({"overrides": {"a0_elbow_flexor": {"F_max": -1.0}}}, "F_max = -1"),
+        (
+            {"overrides": {"a0_elbow_flexor": {"F_max": -1.0}}},
+            r"^convert: overrides\['a0_elbow_flexor'\]: invalid parameter F_max = -1: must be finite and > 0",
+        ),
         ({"activation": "fast"}, "activation = 'fast': must be one of"),
         ({"variant": "2014"}, "variant = '2014': must be one of"),
     ],
@@ -592,6 +595,14 @@ def test_convert_muscles_and_overrides_select_and_change() -> None:
 def test_convert_names_what_it_cannot_use(kwargs: dict[str, Any], message: str) -> None:
     with pytest.raises(hill.HillError, match=message):
         hm.convert(hm.planar_arms_xml(6), **kwargs)
+
+
+def test_an_invalid_override_keeps_the_parameter_error_as_its_cause() -> None:
+    with pytest.raises(hill.HillError) as info:
+        hm.convert(hm.planar_arms_xml(6), overrides={"a0_shoulder_extensor": {"q_0": 2.0}})
+    assert str(info.value).startswith("convert: overrides['a0_shoulder_extensor']: invalid parameter q_0 = 2")
+    assert isinstance(info.value.__cause__, hill.HillError)
+    assert str(info.value).endswith(str(info.value.__cause__))
 
 
 def test_convert_rejects_unsuitable_muscles_by_name() -> None:
