@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import os
 import re
 import shutil
@@ -175,3 +176,25 @@ def test_examples_write_their_figures(tmp_path: Path, script: str, png: str) -> 
     assert result.returncode == 0, result.stdout + result.stderr
     assert (tmp_path / "env" / png).stat().st_size > 10_000
 
+
+def _requirement_names(requirements: list[str]) -> set[str]:
+    return {re.split(r"[\s<>=!~;\[]", r, maxsplit=1)[0].lower() for r in requirements}
+
+
+def test_the_optimal_extra_installs_what_the_optimal_control_example_imports() -> None:
+    tomllib = pytest.importorskip("tomllib")
+    script = ROOT / "examples" / "optimal_elbow.py"
+    if not script.exists():
+        pytest.skip(f"{script} not found")
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    extras = project["optional-dependencies"]
+    provided = _requirement_names(project["dependencies"]) | _requirement_names(extras["plot"]) | {"hill"}
+    imported = set()
+    for node in ast.walk(ast.parse(script.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            imported |= {alias.name.split(".")[0] for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            imported.add(node.module.split(".")[0])
+    third_party = {name for name in imported if name not in sys.stdlib_module_names} - provided
+    assert {"scipy", "casadi"} <= third_party
+    assert third_party <= _requirement_names(extras["optimal"]), extras["optimal"]
