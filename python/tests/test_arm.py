@@ -238,7 +238,7 @@ def test_arm_model_repr_and_pickle() -> None:
     np.testing.assert_array_equal(back.rhs(0.0, arm.y0), arm.rhs(0.0, arm.y0))
 
 
-# --- element work (issue 13, item 1) -------------------------------------------------------
+# --- element work ----------------------------------------------------------------------------
 
 WORK_KEYS = {"w_ce", "w_mtc", "d_sde", "de_see", "de_pee", "residual"}
 INERTIA = 0.05  # kg m^2, arm-scenario.md

@@ -1,4 +1,4 @@
-"""The Python front end's own contract (issue 10 items 11-15, issue 11 item 5's outputs=).
+"""The Python front end's own contract.
 
 threads=None and the 1..1024 range, TOML text vs files, the Branch / Flag enums,
 errors="nan", rejected masked / longdouble input, bounded memory for broadcast
@@ -166,7 +166,7 @@ def test_broadcast_inputs_are_not_materialised() -> None:
     assert peak < out.f_mtc.nbytes + 16 * 2**20, peak
 
 
-# --- issue 11 item 2/5: only the outputs asked for -------------------------------
+# --- only the outputs asked for -------------------------------
 
 
 def test_outputs_returns_only_the_requested_columns() -> None:

@@ -183,8 +183,8 @@ def _radau_summary(counted: _Counted, exact: bool) -> tuple[float, float, int, i
 def test_radau_with_the_exact_jacobian_reproduces_simulate_arm() -> None:
     """Radau with jac=model.jac: simulate_arm's summary, and no rhs calls spent on Jacobians.
 
-    Issue 14 also asks for fewer Jacobian evaluations (njev) than without jac. That does
-    not hold, and cannot be made to hold honestly (found for issue 14 item 4):
+    One might also expect fewer Jacobian evaluations (njev) than without jac. That does
+    not hold, and cannot be made to hold honestly:
     - model.jac is the derivative of model.rhs at the states Radau asks for: it matches
       central differences to ~1e-9 of the row scale there (asserted below), except at
       t = 0, where both muscles rest exactly at the branch switch dl_CE/dt = 0 and the
