@@ -7,7 +7,8 @@ The elbow-arm scenario with both models (the look of the paper's Fig. 5).
 Usage: ``python examples/fig5_arm.py [OUTPUT_DIR]``
 (or set ``HILL_EXAMPLES_OUT``; default: the current directory). Writes fig5_arm.png and
 prints the side-by-side table next to the paper's numbers (its unpublished arm
-geometry differs, so equality is not expected; arm-scenario.md).
+geometry differs, so equality is not expected;
+docs/reference/arm-scenario.md#arm-results-of-the-paper).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 The site elbow in MuJoCo
 ========================
 
-The site elbow (elbow-sites.md) in MuJoCo driven by hill.mujoco.MuscleSet, against
+The site elbow (docs/reference/site-elbow.md#site-elbow-in-mujoco) in MuJoCo driven by hill.mujoco.MuscleSet, against
 hill.simulate_arm on the same geometry.
 
 Usage: ``python examples/mujoco_elbow.py [OUTPUT_DIR]``

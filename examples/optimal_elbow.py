@@ -15,7 +15,7 @@ What only derivatives make possible: the cost ::
 
     J(u) = 1/T * integral_0^T (phi(t) - phi_des)^2 dt        (rad^2)
 
-of the elbow-arm scenario (arm-scenario.md; activities u = (q_flex, q_ext), constant over
+of the elbow-arm scenario (docs/reference/arm-scenario.md; activities u = (q_flex, q_ext), constant over
 the run, no activation dynamics) is minimised by IPOPT (bundled with CasADi) with bounds
 Q_MIN <= q <= 1 and a limited-memory Hessian. J is a casadi.Callback whose Jacobian
 (has_jacobian / get_jacobian) is a second Callback returning hill's exact gradient,

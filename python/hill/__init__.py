@@ -6,7 +6,8 @@ hill-core; this package translates NumPy arrays to it and back.
 
 Main entry points:
 
-- ``Params``: one muscle's parameters by model.md's code names (F_max, l_CEopt, ...).
+- ``Params``: one muscle's parameters by their code names (F_max, l_CEopt, ...;
+  docs/reference/model.md#muscle-parameters).
 - ``evaluate(params, l_ce, l_mtc, dot_l_mtc, q)``: every element force and dl_CE/dt,
   broadcasting over arrays (an ``MtcResult``).
 - ``equilibrium_l_ce(params, l_mtc, q)``: the initial condition of section 2.6.

@@ -172,7 +172,7 @@ def simulate_arm(
     work: bool = False,
     **overrides: Any,
 ) -> ArmResult:
-    """Simulate the paper's elbow-arm scenario (arm-scenario.md, section 3).
+    """Simulate the paper's elbow-arm scenario (the paper's section 3, docs/reference/arm-scenario.md).
 
     Two antagonistic muscles move the forearm (Eq. 20) from 45 deg toward 135 deg;
     hill-core integrates the arm and both CE lengths with Dormand-Prince 5(4) and records
@@ -306,7 +306,7 @@ def sweep_arm(
         The varied parameters: a dict of equal-length arrays, a list of dicts with the
         same keys, or the path of a grid file as ``hill sweep --grid`` reads it
         (``.toml``: the cartesian product of its axes, ``.csv``: one row per run). Names
-        are the arm-scenario.md fields (``I``, ``q_flex``, ``q_ext``, ``phi0_deg``,
+        are the fields of docs/reference/arm-scenario.md#arm-field-names (``I``, ``q_flex``, ``q_ext``, ``phi0_deg``,
         ``t_end``, ``flex_lmtc[0]``, ...) and muscle parameters as
         ``"flexor.<code name>"`` / ``"extensor.<code name>"`` (e.g. ``"flexor.F_max"``;
         the deprecated ``v_*`` exponent names still work).

@@ -187,11 +187,12 @@ def evaluate(
     jacobian: bool = False,
     out: OutArrays | None = None,
 ) -> MtcResult:
-    """Evaluate the muscle-tendon complex at every broadcast state (model.md steps 1-10).
+    """Evaluate the muscle-tendon complex at every broadcast state.
 
     Solves the force balance of the contractile, parallel elastic, serial elastic and
     serial damping elements (Eq. 1) for the CE velocity (Eq. 16-19) and returns it with
-    every element force. The inputs broadcast like NumPy arrays.
+    every element force, in the ten steps of docs/reference/model.md#evaluation-order. The
+    inputs broadcast like NumPy arrays.
 
     Parameters
     ----------

@@ -41,7 +41,7 @@ Activation: TypeAlias = Literal["none", "first-order", "hatze", "umberger", "mil
 #: Activation dynamics of a driven muscle (simulate_driven).
 DrivenActivation: TypeAlias = Literal["none", "first-order", "umberger"]
 
-#: A metabolic energy model (energy.md).
+#: A metabolic energy model (docs/reference/energy.md#metabolic-energy-expenditure).
 EnergyModel: TypeAlias = Literal["haeufle2020", "umberger2003"]
 
 #: How simulate_driven hands the piecewise-linear inputs to the integrator.
@@ -56,6 +56,7 @@ Muscle: TypeAlias = Literal["flexor", "extensor"]
 #: An output of evaluate (MtcResult.FIELDS).
 OutputName: TypeAlias = Literal["dot_l_ce", "f_mtc", "f_see", "f_pee", "f_isom", "f_ce", "f_sde", "branch", "flags"]
 
-#: What the ``scenario`` argument takes: None (arm-scenario.md defaults), an
+#: What the ``scenario`` argument takes: None (the defaults of
+#: docs/reference/arm-scenario.md#arm-inputs-and-initial-state), an
 #: ArmScenario, a dict of ArmScenario keywords or the path of a TOML parameter file.
 ScenarioLike: TypeAlias = "ArmScenario | Mapping[str, Any] | str | os.PathLike[str] | None"

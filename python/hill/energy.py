@@ -2,7 +2,7 @@
 
 One muscle driven by a sampled MTC length and stimulation, with activation
 dynamics, the mechanical power and work of every element and the metabolic
-energy model (energy.md): ``haeufle2020`` (the authors' Simulink wiring, the
+energy model (docs/reference/energy.md#metabolic-energy-expenditure): ``haeufle2020`` (the authors' Simulink wiring, the
 default) or ``umberger2003`` (the same heat terms in Umberger's units). All of
 it runs in hill-core; this module only shapes arguments and results.
 """
@@ -213,7 +213,8 @@ def simulate_driven(
     umberger_c1, umberger_c2 : float, optional
         Umberger/He rates (1/s); by default from the fast-twitch fraction ``FT``.
     energy : {"haeufle2020", "umberger2003"} or None, default "haeufle2020"
-        The metabolic energy model (energy.md); ``None``: no heat (work is still computed).
+        The metabolic energy model (docs/reference/energy.md#metabolic-energy-expenditure);
+        ``None``: no heat (work is still computed).
     energy_params : dict of str to float, optional
         ``FT``, ``rho`` (kg/m^3), ``tension`` (N/m^2), ``v_max_ST`` (l_CEopt/s) shape the
         defaults (``mass = rho F_max / tension l_CEopt``); ``h_AM``, ``S``, ``alpha_ST``,
@@ -294,7 +295,7 @@ def simulate_plantarflexion(
 ) -> PlantarflexionResult:
     """Run the plantarflexion experiment of Haeufle et al. (2020) on the shipped data.
 
-    The GM of energy.md (2014 variant, Umberger activation) driven for 60 s by the
+    The GM of docs/reference/plantarflexion.md#gm-muscle (2014 variant, Umberger activation) driven for 60 s by the
     measured ankle angle and EMG (4 kHz); output every 10 ms. About a second of
     computation.
 

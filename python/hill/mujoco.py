@@ -475,10 +475,11 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
 
 
 def site_elbow_xml(a_e: float = 0.2655, *, timestep: float = 1e-4, integrator: str = "RK4") -> str:
-    """Return the MJCF of the site elbow (elbow-sites.md) with Haeufle-ready actuators.
+    """Return the MJCF of the site elbow with Haeufle-ready actuators.
 
-    The upper arm is the world (along -x), the forearm a body on a hinge about +z at the
-    origin (1 kg at the hinge, I = 0.05 kg m^2), gravity off; spatial tendons ``flexor``
+    The geometry of docs/reference/site-elbow.md#site-elbow-in-mujoco: the upper arm is the
+    world (along -x), the forearm a body on a hinge about +z at the origin (1 kg at the
+    hinge, I = 0.05 kg m^2), gravity off; spatial tendons ``flexor``
     ((-0.25, 0, 0) to the forearm's (0.03, 0, 0)) and ``extensor`` ((-a_e, 0, 0) to
     (-0.025, 0, 0)), each with a gain-1 bias-free ``general`` actuator of the same name.
     ``qpos[0]`` is the elbow angle phi (rad).

@@ -95,7 +95,8 @@ def test_the_summary_lists_the_flags_the_muscles_met() -> None:
 
 
 def test_series_are_the_muscle_model_at_the_states(run: hill.ArmResult) -> None:
-    # arm-scenario.md: l_MTC(phi) polynomials, dl_MTC/dt = (dl_MTC/dphi) dphi/dt, r = -dl_MTC/dphi.
+    # docs/reference/arm-scenario.md#arm-mechanics: l_MTC(phi) polynomials,
+    # dl_MTC/dt = (dl_MTC/dphi) dphi/dt, r = -dl_MTC/dphi.
     s = hill.ArmScenario()
     for prefix, params, c in (
         ("flexor", s.flexor, s.flex_lmtc),
@@ -184,7 +185,7 @@ def test_solve_ivp_reproduces_simulate_arm(model: str) -> None:
 
 
 def test_the_2014_model_is_faster_than_the_previous_one() -> None:
-    # arm-scenario.md: what must hold with this scenario too.
+    # docs/reference/arm-scenario.md#arm-results-of-the-paper: what must hold with this scenario too.
     new, old = hill.simulate_arm("haeufle2014"), hill.simulate_arm("previous")
     assert new.summary["t_reach_s"] is not None
     t_old = old.summary["t_reach_s"]
@@ -241,7 +242,7 @@ def test_arm_model_repr_and_pickle() -> None:
 # --- element work ----------------------------------------------------------------------------
 
 WORK_KEYS = {"w_ce", "w_mtc", "d_sde", "de_see", "de_pee", "residual"}
-INERTIA = 0.05  # kg m^2, arm-scenario.md
+INERTIA = 0.05  # kg m^2, docs/reference/arm-scenario.md#arm-mechanics
 
 
 @pytest.mark.parametrize("model", hill.VARIANTS)

@@ -1,6 +1,7 @@
 """Driven simulations against an independent SciPy integration of the same equations.
 
-The reference below re-implements, from model.md and energy.md (not through hill),
+The reference below re-implements, from docs/reference/model.md#evaluation-order and
+docs/reference/energy.md#heat-rate-and-work-rate (not through hill),
 the 2014 MTC (Eq. 2-19), the Umberger/He activation and the haeufle2020 heat and
 work rates, and integrates them with scipy.integrate.solve_ivp interval by interval
 of the piecewise-linear synthetic inputs.
@@ -16,7 +17,7 @@ from scipy.integrate import solve_ivp
 
 import hill
 
-# The GM of energy.md ("muscle_param_GM_exp").
+# The GM of docs/reference/plantarflexion.md#gm-muscle ("muscle_param_GM_exp").
 FT = 0.45
 L_OPT = 0.0574
 PCSA = 379.89e-6 / L_OPT * math.cos(math.radians(27.0))

@@ -196,8 +196,9 @@ def test_previous_model_is_always_concentric() -> None:
 
 
 def test_continuity_at_zero_velocity() -> None:
-    # model.md: both branches give F_CE = q F_isom F_max at dl_CE/dt = 0; at the static
-    # equilibrium with dl_MTC/dt = 0 the state is isometric for both models.
+    # docs/reference/model.md#reference-checks: both branches give F_CE = q F_isom F_max at
+    # dl_CE/dt = 0; at the static equilibrium with dl_MTC/dt = 0 the state is isometric for
+    # both models.
     q = np.array([0.05, 0.3, 0.66, 1.0])
     l_ce = hill.equilibrium_l_ce(FLEXOR, 0.27, q)
     for model in hill.VARIANTS:

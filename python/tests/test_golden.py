@@ -49,8 +49,9 @@ def test_mtc_reference_every_row_scalar(mtc_reference: dict[str, np.ndarray]) ->
 
 
 def test_mtc_reference_branch_follows_the_velocity_sign(mtc_reference: dict[str, np.ndarray]) -> None:
-    # model.md step 7: the eccentric branch is taken exactly when the concentric root is > 0;
-    # the authors' code then keeps the eccentric root, whose sign is that of the velocity.
+    # docs/reference/model.md#evaluation-order step 7: the eccentric branch is taken exactly when
+    # the concentric root is > 0; the authors' code then keeps the eccentric root, whose sign is
+    # that of the velocity.
     g = mtc_reference
     for muscle, params in MUSCLES.items():
         rows = g["muscle"] == muscle
@@ -79,12 +80,12 @@ def test_equilibrium_reference_every_row_scalar(equilibrium_reference: dict[str,
 
 
 def test_model_md_reference_values() -> None:
-    # model.md, "Reference checks": flexor at l_MTC = 0.264 m.
+    # docs/reference/model.md#reference-checks: flexor at l_MTC = 0.264 m.
     flexor = hill.Params.flexor_2014()
     l_ce = hill.equilibrium_l_ce(flexor, 0.264, [0.01, 0.5, 1.0])
     np.testing.assert_allclose(l_ce, [0.0893969762, 0.0840122266, 0.0806196902], rtol=0, atol=1e-10)
     out = hill.evaluate(flexor, l_ce[1], 0.264, 0.0, 0.5)
     assert abs(float(out.f_mtc) - 699.66) < 0.005
     assert abs(float(out.dot_l_ce)) < 1e-9
-    # d_SE,max = D_SE F_max A_rel0 / (l_CEopt B_rel0) = 514.49 N s/m (model.md).
+    # d_SE,max = D_SE F_max A_rel0 / (l_CEopt B_rel0) = 514.49 N s/m (docs/reference/model.md#derived-constants).
     assert abs(flexor.derived["d_SEmax"] - 514.49) < 0.005

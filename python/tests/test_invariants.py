@@ -1,4 +1,5 @@
-"""Property tests of model.md's invariants over random valid states (hypothesis)."""
+"""Property tests of the model's invariants (docs/reference/model.md#reference-checks) over random valid
+states (hypothesis)."""
 
 from __future__ import annotations
 

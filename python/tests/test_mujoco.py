@@ -64,7 +64,8 @@ def test_reset_starts_at_the_static_equilibrium() -> None:
     muscles = _set(model, "haeufle2014")
     data.qpos[0] = math.radians(45)
     muscles.reset(data, q=[0.66, 0.12])
-    # elbow-sites.md's closed form for the lengths; the equilibrium from hill itself.
+    # The closed form of docs/reference/site-elbow.md#path-lengths-and-lever-arms for the lengths;
+    # the equilibrium from hill itself.
     phi = math.radians(45)
     l_flex = math.sqrt(0.25**2 + 0.03**2 + 2 * 0.25 * 0.03 * math.cos(phi))
     l_ext = math.sqrt(0.2655**2 + 0.025**2 - 2 * 0.2655 * 0.025 * math.cos(phi))

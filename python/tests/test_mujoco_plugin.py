@@ -30,7 +30,7 @@ import hill.mujoco as hm  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 FLEX, EXT = hill.Params.flexor_2014(), hill.Params.extensor_2014()
-A_E = 0.2655  # elbow-sites.md: the extensor origin
+A_E = 0.2655  # docs/reference/site-elbow.md#frame-and-attachment-points: the extensor origin
 INERTIA = 0.05  # kg m^2
 PHI0 = math.radians(45.0)
 MAPPED = ("F_max", "l_CEopt", "l_SEE0", "DeltaF_SEE0")
@@ -43,7 +43,7 @@ def _row(p: hill.Params) -> str:
 def site_elbow(
     variant: str = "haeufle2014", *, integrator: str = "RK4", timestep: float = 1e-4, activation: str = "none"
 ) -> str:
-    """The site elbow of elbow-sites.md with hand-written hill.muscle actuators."""
+    """The site elbow (docs/reference/site-elbow.md#site-elbow-in-mujoco) with hand-written hill.muscle actuators."""
     xml = hm.site_elbow_xml(timestep=timestep, integrator=integrator)
     actdim = 1 if activation == "none" else 2
     lo = FLEX.q_0 if activation == "none" else 0.0
@@ -64,7 +64,10 @@ def site_elbow(
 
 
 def site_lengths(phi: float) -> list[tuple[float, float]]:
-    """elbow-sites.md: l^2 = a^2 + c^2 + 2ac cos(phi), dl/dphi = -ac sin(phi)/l (flexor, extensor)."""
+    """l^2 = a^2 + c^2 + 2ac cos(phi), dl/dphi = -ac sin(phi)/l (flexor, extensor).
+
+    docs/reference/site-elbow.md#path-lengths-and-lever-arms.
+    """
     out = []
     for a, c in ((0.25, 0.03), (A_E, -0.025)):
         length = math.sqrt(a * a + c * c + 2 * a * c * math.cos(phi))
@@ -394,7 +397,8 @@ def test_generated_models_run_under_the_plugin(n: int) -> None:
     s = hm.state(model, data)
     assert s["actuator"].tolist() == list(range(n))
     assert np.all(np.isfinite(data.qpos)) and np.mean(s["f_mtc"] > 0) > 0.9
-    # A slack tendon's damper can push a little: kept, and flagged (mujoco-mapping.md).
+    # A slack tendon's damper can push a little: kept, and flagged
+    # (docs/reference/mujoco-mapping.md#mujoco-sign-convention).
     pushing = s["f_mtc"] < 0
     assert np.all(s["flags"][pushing] & hill.FLAG_NEGATIVE_FORCE)
     _, offsets = zip(*(hm.muscle_params(source, i) for i in range(n)), strict=True)

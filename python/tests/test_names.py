@@ -123,7 +123,8 @@ def test_variants_is_the_core_list_and_models_its_deprecated_alias() -> None:
         hill.MODELZ  # type: ignore[attr-defined]  # noqa: B018
 
 
-# model.md: nu_CE,des = 1.5, nu_CE,asc = 3.0, nu_PEE = 2.5; nu_SEE = DeltaU_SEE,nll / DeltaU_SEE,l.
+# docs/reference/model.md#muscle-parameters: nu_CE,des = 1.5, nu_CE,asc = 3.0, nu_PEE = 2.5;
+# nu_SEE = DeltaU_SEE,nll / DeltaU_SEE,l.
 NU = {"nu_CElimb_des": 1.5, "nu_CElimb_asc": 3.0, "nu_PEE": 2.5}
 OLD = {"v_CElimb_des": "nu_CElimb_des", "v_CElimb_asc": "nu_CElimb_asc", "v_PEE": "nu_PEE"}
 

@@ -11,7 +11,7 @@ import pytest
 import hill
 from hill import ArmScenario, Params
 
-# model.md, "Parameter set of the 2014 publication".
+# docs/reference/model.md#muscle-parameters: the parameter set of the 2014 publication.
 FLEXOR = {
     "F_max": 1420.0, "l_CEopt": 0.092, "DeltaW_limb_des": 0.35, "DeltaW_limb_asc": 0.35,
     "nu_CElimb_des": 1.5, "nu_CElimb_asc": 3.0, "A_rel0": 0.25, "B_rel0": 2.25,

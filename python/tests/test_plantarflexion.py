@@ -1,9 +1,10 @@
 """The plantarflexion experiment of Haeufle et al. (2020), full 60 s on the release build.
 
-Checks of issue 13 and of what energy.md states about the experiment: insensitive to
-the solver tolerance (1e-6 vs 1e-8: E(60 s) within 0.1 %) and to the sample handling,
-no flags, the tendon never slack, 0.58 <= l_CE/l_CE,opt < 1 (only the short-CE heat
-branch), peaks F_MTU ~ 150 N and a ~ 0.3, and the energy balance of the element works.
+Checks of what docs/reference/plantarflexion.md#plantarflexion-simulation states about the
+experiment: insensitive to the solver tolerance (1e-6 vs 1e-8: E(60 s) within 0.1 %) and to
+the sample handling, no flags, the tendon never slack, 0.58 <= l_CE/l_CE,opt < 1 (only the
+short-CE heat branch), peaks F_MTU ~ 150 N and a ~ 0.3, and the energy balance of the
+element works.
 """
 
 from __future__ import annotations
@@ -51,7 +52,8 @@ def test_comparison_table_has_the_measurement_times() -> None:
     assert c["t"].size == 11
     np.testing.assert_allclose(c["t"], 1.96 + 5.0 * np.arange(11), atol=1e-9)
     assert c["measured"][0] == 0.0 and c["measured_rel"][0] == 0.0 and c["predicted_rel"][0] == 0.0
-    # energy.md: the measured energy reaches about 155-168 J/kg at 47-52 s.
+    # docs/reference/plantarflexion.md#comparison-with-the-measurements: the measured energy
+    # reaches about 155-168 J/kg at 47-52 s.
     assert 150.0 < c["measured"][-2] < 170.0
     # Predicted values are E(t) of the run at those times (t on the 10 ms output grid).
     r = run()
@@ -60,7 +62,8 @@ def test_comparison_table_has_the_measurement_times() -> None:
 
 def test_variant_difference_is_exposed() -> None:
     h, u = run("haeufle2020"), run("umberger2003")
-    # energy.md: items 1-2 alone change the predicted energy by about 3x; umberger2003 also
-    # has the larger alpha_ST, so its heat is at least that much larger.
+    # docs/reference/energy.md#how-haeufle2020-differs-from-umberger-2003: items 1-2 alone change
+    # the predicted energy by about 3x; umberger2003 also has the larger alpha_ST, so its heat is
+    # at least that much larger.
     assert 2.5 < u.heat[-1] / h.heat[-1] < 5.0
     np.testing.assert_allclose(u.work, h.work, rtol=1e-9, atol=1e-12)
