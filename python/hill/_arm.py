@@ -192,7 +192,7 @@ def simulate_arm(
     t_eval : array_like, optional
         Non-decreasing sample times within [0, t_end] (dense output); ``None`` samples
         t = 0 and every accepted step.
-    activation : {"none", "first-order", "hatze", "umberger"}, optional
+    activation : {"none", "first-order", "hatze", "umberger", "millard"}, optional
         Activation dynamics; ``None`` keeps the scenario's (default "none").
     scenario : ArmScenario, dict, str or os.PathLike, optional
         The scenario: ``None`` (defaults), an ``ArmScenario``, a dict of ``ArmScenario``

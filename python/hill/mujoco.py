@@ -150,7 +150,7 @@ class MuscleSet:
         ``{actuator name: hill.Params}``; the set's order is this mapping's order.
     variant : {"haeufle2014", "previous"}, default "haeufle2014"
         The model variant.
-    activation : {"none", "first-order", "hatze", "umberger"}, optional
+    activation : {"none", "first-order", "hatze", "umberger", "millard"}, optional
         ``None`` / ``"none"``: ``q`` is the activity; otherwise ``q`` is the stimulation
         ``u`` of these activation dynamics.
     tau_act : float, default 0.01

@@ -161,6 +161,19 @@ def test_every_public_mujoco_function_has_an_example() -> None:
     assert not missing, missing
 
 
+def test_the_activation_options_list_every_activation_model() -> None:
+    """Each documented activation option is the set hill._hill accepts (hill.ACTIVATIONS)."""
+    allowed = "{" + ", ".join(f'"{a}"' for a in hill.ACTIVATIONS) + "}"
+    assert "millard" in allowed and "umberger" in allowed
+    documented: list[Any] = [hill.ArmScenario, hill.ArmModel, hill.simulate_arm]
+    try:
+        documented.append(_module("hill.mujoco").MuscleSet)
+    except pytest.skip.Exception:
+        pass
+    for obj in documented:
+        assert allowed in " ".join((obj.__doc__ or "").split()), obj.__name__
+
+
 @pytest.mark.parametrize("name", sorted(EXAMPLES))
 def test_docstring_examples_run(name: str) -> None:
     test = EXAMPLES[name]

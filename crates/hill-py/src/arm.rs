@@ -30,7 +30,7 @@ use crate::scenario::{ArmScenario, apply_changes, resolve};
 /// scenario : ArmScenario, dict, str or os.PathLike, optional
 ///     The scenario: ``None`` (arm-scenario.md defaults), an ``ArmScenario``, a dict of
 ///     ``ArmScenario`` keywords or the path of a TOML parameter file.
-/// activation : {"none", "first-order", "hatze", "umberger"}, optional
+/// activation : {"none", "first-order", "hatze", "umberger", "millard"}, optional
 ///     Activation dynamics; ``None`` keeps the scenario's.
 /// **overrides
 ///     ``ArmScenario`` keywords applied on top (``I``, ``q_flex``, ..., ``flexor``).

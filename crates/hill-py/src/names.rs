@@ -27,7 +27,7 @@ pub fn variant(name: &str) -> PyResult<ModelVariant> {
     })
 }
 
-/// Parse an activation model (`none`, `first-order`, `hatze`, `umberger`).
+/// Parse an activation model (`none`, `first-order`, `hatze`, `umberger`, `millard`).
 ///
 /// # Errors
 /// `HillError` for an unknown name, listing [`ActivationModel::ALL`].

@@ -33,8 +33,10 @@ fn keys() -> Vec<&'static str> {
 ///     ``phi0_deg``, ``phi_des_deg``, ``reach_tol_deg`` (deg), ``t_end`` (s),
 ///     ``flex_lmtc``, ``ext_lmtc`` (1 to 3 polynomial coefficients of l_MTC(phi) in m,
 ///     phi in rad, missing ones 0), ``activation`` ({"none", "first-order", "hatze",
-///     "umberger"}), ``tau_act`` (s), ``hatze_m``, ``hatze_c``, ``hatze_eta``,
-///     ``hatze_k``, ``hatze_q0``, ``hatze_nu``, ``umberger_c1``, ``umberger_c2``,
+///     "umberger", "millard"}), ``tau_act`` (s, the activation time constant of
+///     "first-order" and "millard"), ``tau_deact`` (s, the deactivation time constant of
+///     "millard"), ``hatze_m``, ``hatze_c``, ``hatze_eta``, ``hatze_k``, ``hatze_q0``,
+///     ``hatze_nu``, ``umberger_c1``, ``umberger_c2``,
 ///     ``geometry`` ({"polynomials", "sites"}, elbow-sites.md) and ``a_e`` (m, the site
 ///     elbow's extensor origin).
 ///
@@ -422,7 +424,7 @@ impl ArmScenario {
         let [a, b, c] = self.s.arm.ext_lmtc;
         (a, b, c)
     }
-    /// activation: activation dynamics, "none", "first-order", "hatze" or "umberger".
+    /// activation: activation dynamics, "none", "first-order", "hatze", "umberger" or "millard".
     #[getter]
     fn activation(&self) -> &'static str {
         self.s.arm.activation.name()
