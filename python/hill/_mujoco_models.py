@@ -57,7 +57,10 @@ def _muscle(arm: int, slot: int, scale: float) -> _Muscle:
     path = []
     if joints[0] == "shoulder":
         m.world.append(_site(f"{tag}_origin", -0.08 * scale, y))
-        path += [f'<site site="{tag}_origin"/>', f'<geom geom="a{arm}_shoulder_wrap" sidesite="a{arm}_shoulder_{wrap}"/>']
+        path += [
+            f'<site site="{tag}_origin"/>',
+            f'<geom geom="a{arm}_shoulder_wrap" sidesite="a{arm}_shoulder_{wrap}"/>',
+        ]
     if joints == ("shoulder",):
         m.upper.append(_site(f"{tag}_insertion", 0.12 * scale, 0.5 * y))
     else:
@@ -80,8 +83,44 @@ def planar_arms_xml(
     gravity: bool = False,
     lengthrange: str = "compiler",
 ) -> str:
-    """Return the MJCF of ``ceil(n_muscles / 6)`` planar two-link arms with ``n_muscles``
-    MuJoCo muscles (see the module docstring); ``qpos`` holds (shoulder, elbow) per arm."""
+    """Return the MJCF of planar two-link arms with MuJoCo muscles.
+
+    ``ceil(n_muscles / 6)`` arms side by side, each with up to six ``<muscle>`` actuators
+    on wrapping spatial tendons (see the module docstring); ``qpos`` holds (shoulder,
+    elbow) per arm (rad).
+
+    Parameters
+    ----------
+    n_muscles : int, default 6
+        The number of muscles (>= 1).
+    timestep : float, default 1e-3
+        MuJoCo's time step (s).
+    integrator : str, default "Euler"
+        MuJoCo's integrator name.
+    gravity : bool, default False
+        Gravity along -y (9.81 m/s^2) if true, none otherwise.
+    lengthrange : {"compiler", "sampled"}, default "compiler"
+        ``"compiler"``: MuJoCo's compiler computes each muscle's ``lengthrange`` (slow for
+        many muscles); ``"sampled"``: written into the MJCF from the tendon lengths over a
+        grid of joint angles.
+
+    Returns
+    -------
+    str
+        The MJCF text, for ``mujoco.MjModel.from_xml_string`` or ``hill.mujoco.convert``.
+
+    Raises
+    ------
+    ValueError
+        ``n_muscles < 1`` or an unknown ``lengthrange``.
+
+    Examples
+    --------
+    >>> import mujoco, hill.mujoco
+    >>> model = mujoco.MjModel.from_xml_string(hill.mujoco.planar_arms_xml(8, lengthrange="sampled"))
+    >>> model.nu, model.nq                            # two arms: 6 + 2 muscles, 2 joints each
+    (8, 4)
+    """
     if n_muscles < 1:
         raise ValueError(f"n_muscles = {n_muscles}: must be >= 1")
     if lengthrange not in ("compiler", "sampled"):
@@ -110,7 +149,9 @@ def _with_sampled_lengthranges(xml: str) -> str:
     for i in range(model.nu):
         name = model.actuator(i).name
         t = int(model.actuator_trnid[i, 0])
-        xml = xml.replace(f'<muscle name="{name}" ', f'<muscle name="{name}" lengthrange="{float(lo[t])!r} {float(hi[t])!r}" ', 1)
+        xml = xml.replace(
+            f'<muscle name="{name}" ', f'<muscle name="{name}" lengthrange="{float(lo[t])!r} {float(hi[t])!r}" ', 1
+        )
     return xml
 
 

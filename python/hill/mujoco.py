@@ -46,8 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _hill
 from ._errors import HillError
 from ._hill import Params
-from ._types import Activation, Variant
-from ._mujoco_convert import _peak_force, convert, muscle_params
+from ._mujoco_convert import convert, muscle_params
 from ._mujoco_models import planar_arms_xml
 from ._mujoco_plugin import (
     LIMIT_CE_HALVED,
@@ -62,6 +61,7 @@ from ._mujoco_plugin import (
     plugin_library,
     state,
 )
+from ._types import Activation, Variant
 
 __all__ = [
     "LIMIT_CE_HALVED",
@@ -150,7 +150,7 @@ class MuscleSet:
         ``{actuator name: hill.Params}``; the set's order is this mapping's order.
     variant : {"haeufle2014", "previous"}, default "haeufle2014"
         The model variant.
-    activation : {"none", "first-order", "hatze", "umberger"}, optional
+    activation : {"none", "first-order", "hatze", "umberger", "millard"}, optional
         ``None`` / ``"none"``: ``q`` is the activity; otherwise ``q`` is the stimulation
         ``u`` of these activation dynamics.
     tau_act : float, default 0.01
@@ -431,7 +431,8 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
         F_max = F0,   l_CEopt = L0,   l_SEE0 = LT,   DeltaF_SEE0 = 0.4 F0
 
     (``DeltaF_SEE0/F_max = 0.4`` as in both 2014 presets); every dimensionless parameter
-    keeps ``base``'s value.
+    keeps ``base``'s value. This is ``muscle_params`` for muscles whose ``LT`` is positive
+    (those need no ``l_MTC`` offset).
 
     Parameters
     ----------
@@ -450,7 +451,8 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
     Raises
     ------
     HillError
-        An unknown actuator, one that is not a ``<muscle>``, or an empty length range.
+        An unknown actuator, one that is not a muscle (gaintype muscle), ``force = 0``, an
+        empty length range, or ``LT <= 0`` (a muscle that needs an offset).
 
     Examples
     --------
@@ -462,28 +464,22 @@ def params_from_muscle_actuator(model: Any, actuator: str | int, base: Params | 
     >>> p.F_max, p.DeltaF_SEE0                         # F0 and 0.4 F0
     (1000.0, 400.0)
     """
-    aid = actuator if isinstance(actuator, int) else mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, actuator)
-    if aid < 0 or aid >= model.nu:
-        raise HillError(f"actuator {actuator!r} not found in the model")
-    if model.actuator_gaintype[aid] != mujoco.mjtGain.mjGAIN_MUSCLE:
-        raise HillError(f"actuator {actuator!r} is not a MuJoCo <muscle> (gaintype muscle)")
-    g = model.actuator_gainprm[aid]
-    r0, r1 = float(g[0]), float(g[1])
-    f0 = _peak_force(model, aid)  # force if > 0, scale/acc0 if < 0; force = 0 is an error
-    lmin, lmax = (float(v) for v in model.actuator_lengthrange[aid])
-    if not lmax > lmin:
-        raise HillError(f"actuator {actuator!r}: lengthrange {lmin, lmax} is empty (compile with lengthrange computed)")
-    l0 = (lmax - lmin) / (r1 - r0)
-    lt = lmin - r0 * l0
-    base = base or Params.flexor_2014()
-    return base.replace(F_max=f0, l_CEopt=l0, l_SEE0=lt, DeltaF_SEE0=0.4 * f0)
+    params, offset = muscle_params(model, actuator, base)
+    if offset != 0.0:
+        raise HillError(
+            f"actuator {actuator!r}: its tendon length LT = {params.l_SEE0 - offset!r} m is not positive, so "
+            "the muscle needs an l_MTC offset, which a Params cannot carry: use hill.mujoco.muscle_params "
+            "(parameters and offset) or hill.mujoco.convert"
+        )
+    return params
 
 
 def site_elbow_xml(a_e: float = 0.2655, *, timestep: float = 1e-4, integrator: str = "RK4") -> str:
-    """Return the MJCF of the site elbow (elbow-sites.md) with Haeufle-ready actuators.
+    """Return the MJCF of the site elbow with Haeufle-ready actuators.
 
-    The upper arm is the world (along -x), the forearm a body on a hinge about +z at the
-    origin (1 kg at the hinge, I = 0.05 kg m^2), gravity off; spatial tendons ``flexor``
+    The geometry of docs/reference/site-elbow.md#site-elbow-in-mujoco: the upper arm is the
+    world (along -x), the forearm a body on a hinge about +z at the origin (1 kg at the
+    hinge, I = 0.05 kg m^2), gravity off; spatial tendons ``flexor``
     ((-0.25, 0, 0) to the forearm's (0.03, 0, 0)) and ``extensor`` ((-a_e, 0, 0) to
     (-0.025, 0, 0)), each with a gain-1 bias-free ``general`` actuator of the same name.
     ``qpos[0]`` is the elbow angle phi (rad).

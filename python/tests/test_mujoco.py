@@ -64,7 +64,8 @@ def test_reset_starts_at_the_static_equilibrium() -> None:
     muscles = _set(model, "haeufle2014")
     data.qpos[0] = math.radians(45)
     muscles.reset(data, q=[0.66, 0.12])
-    # elbow-sites.md's closed form for the lengths; the equilibrium from hill itself.
+    # The closed form of docs/reference/site-elbow.md#path-lengths-and-lever-arms for the lengths;
+    # the equilibrium from hill itself.
     phi = math.radians(45)
     l_flex = math.sqrt(0.25**2 + 0.03**2 + 2 * 0.25 * 0.03 * math.cos(phi))
     l_ext = math.sqrt(0.2655**2 + 0.025**2 - 2 * 0.2655 * 0.025 * math.cos(phi))
@@ -144,7 +145,7 @@ def test_mujoco_examples_write_their_figures(tmp_path: object, script: str, png:
     out = Path(str(tmp_path)) / "out"
     env = {**os.environ, "MPLBACKEND": "Agg"}
     result = subprocess.run(
-        [sys.executable, str(root / "examples" / script), str(out)],
+        [sys.executable, "-W", "error::DeprecationWarning", str(root / "examples" / script), str(out)],
         capture_output=True,
         text=True,
         env=env,
