@@ -23,6 +23,7 @@ done > "$out/plantarflexion.txt" 2>&1
 for model in haeufle2014 previous; do "$target/release/examples/elbow" --model "$model"; done > "$out/rapier.txt"
 .venv/bin/python benches/python_bench.py > "$out/python.txt" 2>&1
 .venv/bin/python benches/mujoco_overhead.py 2000 > "$out/mujoco.txt" 2>&1
+.venv/bin/python benches/mujoco_accuracy.py > "$out/mujoco_accuracy.txt" 2>&1   # not timed: errors per Euler step
 .venv/bin/python benches/sweep_bench.py > "$out/sweep.txt" 2>&1
 uptime | tee -a "$out/uptime.txt"
 echo "results in $out/"
