@@ -1,18 +1,22 @@
 """Speed of the Python package against pure NumPy / pure Python (run by hand, not a test).
 
-    python benches/python_bench.py [--n 1000000] [--repeat 5]
+    python benches/python_bench.py [--n 1000000] [--repeat 5] [--parts evaluate small arm]
 
-1. hill.evaluate on n random flexor states vs a vectorised NumPy implementation of
-   model.md's equations written below (checked to agree to 1e-9 first), vs a numba
-   @njit loop of the same equations (written below from the paper / model.md; numba
-   is a bench-only dependency: `pip install numba`, skipped if missing), and vs the
-   Rust batch alone (hill._hill._bench_batch: timed inside Rust, no Python), all
-   with one thread, once with every output and once with outputs=(dot_l_ce, f_mtc).
-3. small batches: the cost of one hill.evaluate call for 2 and 64 states
+1. hill.evaluate on n random flexor states (concentric and eccentric mixed) vs a
+   vectorised NumPy implementation of the ten steps of docs/reference/model.md
+   ("Evaluation order"), written below and checked to agree to 1e-9 first; vs a numba
+   @njit loop of the same steps in the same order (numba is a bench-only dependency:
+   `pip install numba`, skipped if missing), checked against hill.evaluate to 1e-12
+   first; and vs the Rust batch alone (hill._hill._bench_batch: timed inside Rust, no
+   Python); all with one thread, once with every output and once with
+   outputs=(dot_l_ce, f_mtc), hill.evaluate with new output columns per call and with
+   out= columns reused (as the numba loop reuses its output arrays).
+2. small batches: the cost of one hill.evaluate call for 2 and 64 states
    (contiguous float64, outputs=(dot_l_ce, f_mtc); and with a broadcast float q),
    and of one ArmModel.rhs call.
-2. hill.simulate_arm vs scipy.integrate.solve_ivp (RK45, same rtol/atol) driving a
-   pure-Python right-hand side of the arm (arm-scenario.md, written below), and
+3. hill.simulate_arm vs scipy.integrate.solve_ivp (RK45, same rtol/atol) driving a
+   pure-Python right-hand side of the arm (docs/reference/arm-scenario.md, "Arm
+   mechanics", written below), and
    driving hill.ArmModel.rhs.
 
 Medians of `repeat` runs; ratios are "how many times faster than the baseline".
@@ -36,12 +40,12 @@ from scipy.integrate import solve_ivp
 import hill
 
 # ---------------------------------------------------------------------------
-# model.md in NumPy (vectorised) and in plain Python (scalar)
+# docs/reference/model.md in NumPy (vectorised) and in plain Python (scalar)
 # ---------------------------------------------------------------------------
 
 
 class Constants:
-    """Primary and derived constants of one muscle (model.md, "Derived")."""
+    """Primary and derived constants of one muscle (docs/reference/model.md, "Derived constants")."""
 
     def __init__(self, p: hill.Params) -> None:
         self.F_max, self.l_opt = p.F_max, p.l_CEopt
@@ -62,7 +66,7 @@ class Constants:
 
 
 def numpy_mtc(c: Constants, l_ce: Any, l_mtc: Any, dot_l_mtc: Any, q: Any, eccentric: bool = True) -> dict[str, Any]:
-    """model.md steps 1-10, vectorised."""
+    """Steps 1-10 of docs/reference/model.md ("Evaluation order"), vectorised."""
     desc = l_ce >= c.l_opt
     dW = np.where(desc, c.dW_des, c.dW_asc)
     nu = np.where(desc, c.nu_des, c.nu_asc)
@@ -88,7 +92,8 @@ def numpy_mtc(c: Constants, l_ce: Any, l_mtc: Any, dot_l_mtc: Any, q: Any, eccen
         disc = c1 * c1 - 4 * c2 * c0
         s = sign * np.sqrt(np.maximum(disc, 0.0))
         with np.errstate(divide="ignore", invalid="ignore"):
-            # (-C1 + s) / (2 C2) in the cancellation-free form where it matters (model.md Eq. 19).
+            # (-C1 + s) / (2 C2) in the cancellation-free form where it matters (Eq. 19;
+            # docs/reference/model.md, "Cancellation-free root").
             r = np.where(-c1 * s < 0, 2 * c0 / (-c1 - s), (-c1 + s) / (2 * c2))
         return np.where(disc < 0, 0.0, r)
 
@@ -110,7 +115,7 @@ def numpy_mtc(c: Constants, l_ce: Any, l_mtc: Any, dot_l_mtc: Any, q: Any, eccen
 def python_mtc(
     c: Constants, l_ce: float, l_mtc: float, dot_l_mtc: float, q: float, eccentric: bool
 ) -> tuple[float, float]:
-    """model.md steps 1-10 for one state in plain Python: (F_MTC, dl_CE/dt)."""
+    """Steps 1-10 of docs/reference/model.md for one state in plain Python: (F_MTC, dl_CE/dt)."""
     if l_ce >= c.l_opt:
         f_isom = math.exp(-(abs((l_ce / c.l_opt - 1.0) / c.dW_des) ** c.nu_des))
         L_A = f_isom
@@ -153,7 +158,7 @@ def python_mtc(
 
 
 def python_arm_rhs(model: str) -> Callable[[float, np.ndarray], list[float]]:
-    """The arm of arm-scenario.md (Eq. 20) as a pure-Python solve_ivp right-hand side."""
+    """The arm of docs/reference/arm-scenario.md (Eq. 20) as a pure-Python solve_ivp right-hand side."""
     s = hill.ArmScenario()
     flex, ext = Constants(s.flexor), Constants(s.extensor)
     cf, ce = s.flex_lmtc, s.ext_lmtc
@@ -172,7 +177,7 @@ def python_arm_rhs(model: str) -> Callable[[float, np.ndarray], list[float]]:
 
 
 # ---------------------------------------------------------------------------
-# model.md as a numba @njit loop (what a Python user would write; bench only)
+# docs/reference/model.md as a numba @njit loop (what a Python user would write; bench only)
 # ---------------------------------------------------------------------------
 
 
@@ -258,8 +263,9 @@ def states(n: int, p: hill.Params, seed: int = 1) -> tuple[np.ndarray, ...]:
     return l_ce, l_mtc, dot, q
 
 
-def max_rel_err(a: np.ndarray, b: np.ndarray, floor: float) -> float:
-    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), floor / 1e-9)))
+def max_rel_err(a: np.ndarray, b: np.ndarray, scale: float) -> float:
+    """max |a - b| / max(|b|, scale): relative error, against `scale` where |b| is smaller."""
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), scale)))
 
 
 def bench_evaluate(n: int, repeat: int) -> None:
@@ -270,35 +276,41 @@ def bench_evaluate(n: int, repeat: int) -> None:
     for model in hill.VARIANTS:
         ours = hill.evaluate(p, *cols, variant=model)
         ref = numpy_mtc(c, *cols, eccentric=model == "haeufle2014")
-        worst = max(max_rel_err(getattr(ours, k), ref[k], 1e-12 if k in ("dot_l_ce", "f_isom") else 1e-9) for k in ref)
+        worst = max(max_rel_err(getattr(ours, k), ref[k], 1e-3 if k in ("dot_l_ce", "f_isom") else 1.0) for k in ref)
         assert worst <= 1.0e-9, f"NumPy reference disagrees with hill.evaluate ({model}): {worst:.3g}"
         print(f"   {model}: NumPy reference agrees, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
     model = "haeufle2014"
     two = ("dot_l_ce", "f_mtc")
+    eccentric = float(np.mean(hill.evaluate(p, *cols, outputs="branch").branch == hill.BRANCH_ECCENTRIC))
+    print(f"   states on the eccentric branch: {eccentric:.1%}")
     kernel = numba_kernel(c)
-    rows = [("pure NumPy (model.md vectorised)", median_time(lambda: numpy_mtc(c, *cols), repeat))]
+    rows = [("pure NumPy, vectorised", median_time(lambda: numpy_mtc(c, *cols), repeat))]
+    dot_out, f_out = np.empty(n), np.empty(n)
     if kernel is not None:
-        dot_out, f_out = np.empty(n), np.empty(n)
         kernel(*cols, dot_out, f_out)  # compile
         ours = hill.evaluate(p, *cols, outputs=two)
-        worst = max(max_rel_err(dot_out, ours.dot_l_ce, 1e-12), max_rel_err(f_out, ours.f_mtc, 1e-9))
-        assert worst <= 1.0e-9, f"numba loop disagrees with hill.evaluate: {worst:.3g}"
-        print(f"   numba loop agrees with hill.evaluate, worst error / bound (1e-9 rel) = {worst / 1e-9:.3f}")
+        # Relative to the scales l_CEopt B_rel0 (m/s) and F_max (N) near zero.
+        worst = max(max_rel_err(dot_out, ours.dot_l_ce, c.l_opt * c.B0), max_rel_err(f_out, ours.f_mtc, c.F_max))
+        assert worst <= 1.0e-12, f"numba loop disagrees with hill.evaluate: {worst:.3g}"
+        print(f"   numba loop agrees with hill.evaluate on every state: worst relative error {worst:.2g} (bound 1e-12)")
         t_numba = median_time(lambda: kernel(*cols, dot_out, f_out), repeat)
-        rows.append(("numba @njit loop (2 outputs)", t_numba))
+        rows.append(("numba @njit loop, 2 outputs, reused", t_numba))
 
     def rust(fresh: bool, **kw: object) -> float:
         return statistics.median(
             hill._hill._bench_batch(p, *cols, variant=model, threads=1, repeat=repeat, fresh=fresh, **kw)
         )
 
-    t_hill2 = median_time(lambda: hill.evaluate(p, *cols, variant=model, threads=1, outputs=two), repeat)
+    two_outputs = functools.partial(hill.evaluate, p, *cols, variant=model, threads=1, outputs=two)
+    t_hill2 = median_time(two_outputs, repeat)
+    t_hill2_out = median_time(functools.partial(two_outputs, out=(dot_out, f_out)), repeat)
     t_rust2, t_rust2_new = rust(False, outputs=two), rust(True, outputs=two)
     t_hill = median_time(lambda: hill.evaluate(p, *cols, variant=model, threads=1), repeat)
     t_rust, t_rust_new = rust(False), rust(True)
     t_hill_t2 = median_time(lambda: hill.evaluate(p, *cols, variant=model, threads=2, outputs=two), repeat)
     rows += [
-        ("hill.evaluate, 2 outputs", t_hill2),
+        ("hill.evaluate, 2 outputs, new columns", t_hill2),
+        ("hill.evaluate, 2 outputs, out= reused", t_hill2_out),
         ("Rust batch alone, 2 outputs", t_rust2),
         ("Rust alone, 2 outputs, new columns", t_rust2_new),
         ("hill.evaluate, all outputs", t_hill),
@@ -308,9 +320,10 @@ def bench_evaluate(n: int, repeat: int) -> None:
     ]
     t_numpy = rows[0][1]
     for name, t in rows:
-        print(f"   {name:<36} {fmt(t)}  {t / n * 1e9:6.1f} ns/state  x{t_numpy / t:6.1f} vs NumPy")
+        print(f"   {name:<38} {fmt(t)}  {t / n * 1e9:6.1f} ns/state  x{t_numpy / t:6.1f} vs NumPy")
     if kernel is not None:
-        print(f"   hill.evaluate (2 outputs) vs numba: x{t_numba / t_hill2:.2f} faster (goal >= 6)")
+        print(f"   hill.evaluate (2 outputs, threads=1) vs the numba loop: x{t_numba / t_hill2:.2f} with new "
+              f"columns, x{t_numba / t_hill2_out:.2f} with out= reused (goal >= 7)")  # fmt: skip
     print(f"   hill.evaluate / Rust batch alone: {t_hill2 / t_rust2:.2f} (2 outputs), "
           f"{t_hill / t_rust:.2f} (all; goal <= 1.15); with new output columns in Rust too (the same "
           f"work): {t_hill2 / t_rust2_new:.2f} / {t_hill / t_rust_new:.2f}")  # fmt: skip
@@ -371,12 +384,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--parts", nargs="+", choices=("evaluate", "small", "arm"), default=("evaluate", "small", "arm"))
     args = ap.parse_args()
     print(f"hill {hill.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
           f"{os.cpu_count()} CPUs, {platform.machine()}")  # fmt: skip
-    bench_evaluate(args.n, args.repeat)
-    bench_small(args.repeat)
-    bench_arm(args.repeat)
+    if "evaluate" in args.parts:
+        bench_evaluate(args.n, args.repeat)
+    if "small" in args.parts:
+        bench_small(args.repeat)
+    if "arm" in args.parts:
+        bench_arm(args.repeat)
 
 
 if __name__ == "__main__":
