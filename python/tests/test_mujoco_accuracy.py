@@ -8,8 +8,8 @@ own error. The tests assert what the model does, with margins: first-order conve
 for dt <= 1 ms, no safeguard (``limits``) at dt <= 1 ms, nothing failing at 5 ms. The
 goals "within 1° at 2 ms, within 0.1° at 0.1 ms, first order from 5 ms" do not hold on
 this arm (about 20° at 2 ms and 0.76° at 0.1 ms; with 8 bank sub-steps per engine step
-the 2 ms error falls to 3.7°, so the bank's one step per engine step dominates); they are
-strict xfails, which fail the run once the goals hold.
+the 2 ms error falls to 3.7° and the 0.1 ms one to 0.025°, so the bank's one step per
+engine step dominates); they are strict xfails, which fail the run once the goals hold.
 """
 
 from __future__ import annotations
@@ -69,6 +69,13 @@ def _euler(model: Any, dt: float) -> tuple[np.ndarray, int]:
     return qpos, limits
 
 
+def _arm(substeps: int = 1) -> Any:
+    spec = hm.convert(hm.planar_arms_xml(6, gravity=True), activation="none")
+    for plugin in spec.plugins:
+        plugin.config = {**plugin.config, "substeps": str(substeps)}
+    return spec.compile()
+
+
 def _max_error_deg(qpos: np.ndarray, dt: float, reference: np.ndarray, dt_ref: float) -> float:
     """max |qpos - reference| over the run and both joints (degrees)."""
     at = round(dt / dt_ref) * np.arange(1, len(qpos) + 1) - 1
@@ -77,7 +84,7 @@ def _max_error_deg(qpos: np.ndarray, dt: float, reference: np.ndarray, dt_ref: f
 
 @pytest.fixture(scope="module")
 def runs() -> dict[str, Any]:
-    model = hm.convert(hm.planar_arms_xml(6, gravity=True), activation="none").compile()
+    model = _arm()
     reference = _rollout(model, REFERENCE, mujoco.mjtIntegrator.mjINT_RK4)
     coarse = _rollout(model, 2 * REFERENCE, mujoco.mjtIntegrator.mjINT_RK4)
     change = _max_error_deg(coarse, 2 * REFERENCE, reference, REFERENCE)
@@ -86,6 +93,13 @@ def runs() -> dict[str, Any]:
         qpos, limits = _euler(model, dt)
         out[dt] = {"qpos": qpos, "limits": limits, "error": _max_error_deg(qpos, dt, reference, REFERENCE)}
     print("\nmax |angle - reference| (deg):", {f"{dt * 1e3:g} ms": round(out[dt]["error"], 4) for dt in STEPS})
+    # The same arm with 8 bank sub-steps per engine step, against the same continuous limit.
+    sub = _arm(substeps=8)
+    out["substeps=8"] = {
+        dt: _max_error_deg(_rollout(sub, dt, mujoco.mjtIntegrator.mjINT_EULER), dt, reference, REFERENCE)
+        for dt in (2e-3, 1e-4)
+    }
+    print("with substeps=8:", {f"{dt * 1e3:g} ms": round(e, 4) for dt, e in out["substeps=8"].items()})
     return out
 
 
@@ -113,6 +127,13 @@ def test_errors_shrink_at_least_linearly_from_1_ms(runs: dict[str, Any]) -> None
         e0, e1 = runs[dt0]["error"], runs[dt1]["error"]
         assert e1 / e0 <= 1.1 * dt1 / dt0, (dt0, e0, dt1, e1)
     assert runs[1e-4]["error"] <= 1.0  # observed 0.76°
+
+
+def test_bank_substeps_bring_the_0_1_ms_error_within_0_1_degree(runs: dict[str, Any]) -> None:
+    errors = runs["substeps=8"]
+    assert errors[1e-4] <= 0.1  # observed 0.025°
+    assert errors[2e-3] <= 5.0  # observed 3.7°, against about 20° with one sub-step
+    assert errors[2e-3] <= 0.3 * runs[2e-3]["error"]
 
 
 @pytest.mark.xfail(strict=True, reason="about 20° at 2 ms and 0.76° at 0.1 ms on this arm (goal 1° and 0.1°)")
