@@ -250,6 +250,13 @@ def median_time(fn: Callable[[], object], repeat: int) -> float:
     return statistics.median(timeit.repeat(fn, number=1, repeat=repeat))
 
 
+def paired_ratio(slow: Callable[[], object], fast: Callable[[], object], repeat: int) -> float:
+    """Median over `repeat` rounds of time(slow) / time(fast), the two run back to back in
+    each round (so that a load change on a shared machine hits both)."""
+    slow(), fast()  # warm up
+    return statistics.median(timeit.timeit(slow, number=1) / timeit.timeit(fast, number=1) for _ in range(repeat))
+
+
 def fmt(t: float) -> str:
     return f"{t * 1e3:9.2f} ms" if t < 10 else f"{t:9.2f} s "
 
@@ -322,8 +329,12 @@ def bench_evaluate(n: int, repeat: int) -> None:
     for name, t in rows:
         print(f"   {name:<38} {fmt(t)}  {t / n * 1e9:6.1f} ns/state  x{t_numpy / t:6.1f} vs NumPy")
     if kernel is not None:
+        numba_call = functools.partial(kernel, *cols, dot_out, f_out)
+        fresh = paired_ratio(numba_call, two_outputs, 2 * repeat)
+        reuse = paired_ratio(numba_call, functools.partial(two_outputs, out=(dot_out, f_out)), 2 * repeat)
         print(f"   hill.evaluate (2 outputs, threads=1) vs the numba loop: x{t_numba / t_hill2:.2f} with new "
-              f"columns, x{t_numba / t_hill2_out:.2f} with out= reused (goal >= 7)")  # fmt: skip
+              f"columns, x{t_numba / t_hill2_out:.2f} with out= reused (goal >= 7); run back to back, "
+              f"median of {2 * repeat} ratios: x{fresh:.2f} / x{reuse:.2f}")  # fmt: skip
     print(f"   hill.evaluate / Rust batch alone: {t_hill2 / t_rust2:.2f} (2 outputs), "
           f"{t_hill / t_rust:.2f} (all; goal <= 1.15); with new output columns in Rust too (the same "
           f"work): {t_hill2 / t_rust2_new:.2f} / {t_hill / t_rust_new:.2f}")  # fmt: skip
