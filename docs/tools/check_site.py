@@ -6,11 +6,13 @@ Usage: python docs/tools/check_site.py SITE_DIR [--chromium /usr/bin/chromium] [
    site resolves to a file that exists, and a #fragment to an element of that page with
    that id (or a named anchor). No page loads a resource from outside the site.
 2. Browser: the site is served on 127.0.0.1 and Debian's Chromium (driven by
-   playwright, never a downloaded browser) opens every page reached from the home page
-   plus every other HTML file of the build. A page fails on a console error, an
-   uncaught exception, a failed request or an HTTP status >= 400, a request to any
-   other host (blocked), an image that did not load, or math that MathJax did not
-   render.
+   playwright, never a downloaded browser) opens every Sphinx page reached from the home
+   page plus every other Sphinx HTML file of the build. Of the rustdoc output (rust/,
+   some 500 pages) it opens only rust/index.html and each crate's index page; the rest
+   of rustdoc's pages are checked by step 1 alone (every reference they make resolves
+   to a file). A page fails on a console error, an uncaught exception, a failed request
+   or an HTTP status >= 400, a request to any other host (blocked), an image that did
+   not load, or math that MathJax did not render.
 3. The site's search finds "eccentric"; the screenshots of the home page and of a
    gallery page are not blank.
 
@@ -35,6 +37,7 @@ from typing import Any
 from urllib.parse import unquote, urljoin, urlsplit
 
 SEARCH_TERM = "eccentric"
+RUSTDOC_DIR = "rust"  # where scripts/docs copies cargo doc's output
 GALLERY_PAGE = "gallery/fig5_arm.html"
 MIN_COLOURS = 64  # a blank page or a lone error message has far fewer
 MIN_CONTENT = 0.03  # fraction of pixels that are not the background colour
@@ -174,6 +177,18 @@ def _script_anchor(target: Path, fragment: str) -> bool:
 
 
 # -- 2. Browser -------------------------------------------------------------------------
+
+
+def opened_in_browser(relative: str) -> bool:
+    """Whether the browser pass opens this page (a path relative to the site, with /).
+
+    Every Sphinx page; of rustdoc's pages only rust/index.html and rust/<crate>/index.html.
+    """
+    parts = relative.split("/")
+    if parts[0] != RUSTDOC_DIR:
+        return True
+    crate_index = len(parts) == 3 and parts[1] not in ("src", "static.files") and parts[2] == "index.html"
+    return parts[1:] == ["index.html"] or crate_index
 
 
 class _Handler(http.server.SimpleHTTPRequestHandler):
@@ -346,7 +361,7 @@ async def _check_in_browser(
                     failures.extend(f"{url[len(origin) :]}: {p}" for p in problems)
                     for link in links if crawl else ():
                         target = page_url(origin, link)
-                        if target and target not in seen:
+                        if target and target not in seen and opened_in_browser(target[len(origin) :]):
                             seen.add(target)
                             queue.put_nowait((target, True))
                     queue.task_done()
@@ -356,15 +371,17 @@ async def _check_in_browser(
             reached = len(seen)
             for path in html_files:
                 url = urljoin(origin, path.relative_to(site).as_posix())
-                if url not in seen:
+                if url not in seen and opened_in_browser(path.relative_to(site).as_posix()):
                     seen.add(url)
                     queue.put_nowait((url, False))
             await queue.join()
+            files_only = sum(not opened_in_browser(p.relative_to(site).as_posix()) for p in html_files)
             for w in workers:
                 w.cancel()
             print(
                 f"browser: {opened} pages opened ({reached} reached from the home page, "
-                f"{opened - reached} more files of the build)"
+                f"{opened - reached} more files of the build); "
+                f"{files_only} rustdoc pages checked as files only"
             )
 
             page = await context.new_page()
