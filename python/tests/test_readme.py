@@ -75,7 +75,7 @@ def _help_options(help_text: str) -> dict[str, set[str]]:
     options: dict[str, set[str]] = {}
     current = None
     for line in help_text.splitlines():
-        option = re.match(r"\s+(?:(-\w), )?(--[\w-]+)", line)
+        option = re.match(r"  (?:(-\w), |    )(--[\w-]+)", line)  # clap's option lines, not their help
         if option:
             current = option.group(2)
             options[current] = set()
