@@ -59,6 +59,7 @@ pub mod arm;
 pub mod bank;
 pub mod batch;
 pub mod contraction;
+#[cfg(feature = "alloc")]
 pub mod cosim;
 pub mod driven;
 pub mod elements;

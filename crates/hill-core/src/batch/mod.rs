@@ -20,6 +20,7 @@ mod simd;
 pub use columns::Columns;
 pub use columns::{BatchError, Inputs};
 pub use dispatch::Level;
+#[cfg(feature = "alloc")]
 pub(crate) use dispatch::{LaneOp, dispatch};
 pub use jacobian::{
     Partials, Row, evaluate_with_jacobian, evaluate_with_jacobian_at, evaluate_with_jacobian_each,
