@@ -5,7 +5,7 @@ use std::io;
 use std::path::PathBuf;
 
 use hill_core::HillError;
-use hill_core::arm::ArmError;
+use hill_core::arm::SimulationError;
 use hill_core::dopri5::InvalidTolerance;
 use hill_io::{GridFileError, ParamsFileError};
 
@@ -50,7 +50,7 @@ pub enum CliError {
     /// The model rejected a value (the core's message).
     Model(HillError),
     /// An arm simulation failed.
-    Arm(ArmError),
+    Arm(SimulationError),
     /// A result came out non-finite.
     NonFinite(String),
 }
@@ -59,7 +59,7 @@ impl CliError {
     /// Return the process exit code: 2 for bad input, 1 for a failed computation.
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Arm(ArmError::Setup(_)) => 2,
+            CliError::Arm(SimulationError::Setup(_)) => 2,
             CliError::Arm(_) | CliError::NonFinite(_) => 1,
             _ => 2,
         }
@@ -146,8 +146,8 @@ impl From<InvalidTolerance> for CliError {
     }
 }
 
-impl From<ArmError> for CliError {
-    fn from(e: ArmError) -> Self {
+impl From<SimulationError> for CliError {
+    fn from(e: SimulationError) -> Self {
         CliError::Arm(e)
     }
 }

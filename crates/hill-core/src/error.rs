@@ -214,3 +214,82 @@ impl From<hill_ode::InvalidTolerance> for HillError {
         HillError::InvalidParameter { name: e.name, value: e.value, allowed: e.allowed }
     }
 }
+
+/// Why an integrated run failed: the arm scenario ([`crate::arm`]), a driven muscle
+/// ([`crate::driven`]) or a sweep of either.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum SimulationError {
+    /// A parameter, tolerance or sample time is invalid (nothing was integrated).
+    Setup(HillError),
+    /// The muscle model rejected a state during the integration.
+    Model {
+        /// Time (s).
+        t: f64,
+        /// The model's error.
+        error: HillError,
+    },
+    /// The integrator failed (step size underflow, step budget, non-finite derivative).
+    Integration {
+        /// Time (s).
+        t: f64,
+        /// What went wrong.
+        reason: &'static str,
+    },
+}
+
+impl core::fmt::Display for SimulationError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            SimulationError::Setup(e) => write!(f, "{e}"),
+            SimulationError::Model { t, error } => {
+                write!(f, "muscle model failed at t = {} s: {error}", Num(*t))
+            }
+            SimulationError::Integration { t, reason } => {
+                write!(f, "integration failed at t = {} s: {reason}", Num(*t))
+            }
+        }
+    }
+}
+
+impl core::error::Error for SimulationError {}
+
+impl From<HillError> for SimulationError {
+    fn from(e: HillError) -> Self {
+        SimulationError::Setup(e)
+    }
+}
+
+impl SimulationError {
+    /// Translate an integrator failure (time in s).
+    pub(crate) fn from_solve(e: hill_ode::SolveError<HillError>) -> Self {
+        match e {
+            hill_ode::SolveError::System { t, error } => SimulationError::Model { t, error },
+            hill_ode::SolveError::InvalidOption { name, value, allowed }
+            | hill_ode::SolveError::InvalidTime { name, value, allowed } => {
+                SimulationError::Setup(HillError::InvalidParameter { name, value, allowed })
+            }
+            hill_ode::SolveError::StepSizeUnderflow { t, .. } => {
+                SimulationError::Integration { t, reason: "step size underflow" }
+            }
+            hill_ode::SolveError::StepBudgetExhausted { t, .. } => {
+                SimulationError::Integration { t, reason: "step budget exhausted" }
+            }
+            hill_ode::SolveError::NonFiniteState { t, .. } => {
+                SimulationError::Integration { t, reason: "non-finite state" }
+            }
+            hill_ode::SolveError::NonFiniteDerivative { t, .. } => {
+                SimulationError::Integration { t, reason: "non-finite derivative" }
+            }
+            hill_ode::SolveError::NonFiniteEvent { t, .. } => SimulationError::Integration {
+                t,
+                reason: "non-finite event function (muscle model failed)",
+            },
+            // `SolveError` is non-exhaustive: a future runtime failure of the integrator.
+            other => SimulationError::Integration {
+                t: other.t().unwrap_or(0.0),
+                reason: "integrator failed",
+            },
+        }
+    }
+}

@@ -85,7 +85,7 @@ pub use contraction::{Branch, Flags, ModelVariant, MtcInput, MtcOutput};
 pub use elements::{
     force_length, force_velocity, parallel_elastic, serial_damping, serial_elastic,
 };
-pub use error::{Allowed, HillError, Num};
+pub use error::{Allowed, HillError, Num, SimulationError};
 pub use params::{Muscle, MuscleParams};
 
 /// The README's Rust example, compiled and run as a doctest.

@@ -4,7 +4,7 @@
 
 use alloc::vec::Vec;
 
-use crate::arm::{ArmError, ArmScenario, SampleTimes, Summary, Tolerances};
+use crate::arm::{ArmScenario, SampleTimes, SimulationError, Summary, Tolerances};
 use crate::contraction::ModelVariant;
 use crate::params::MuscleParams;
 
@@ -70,7 +70,7 @@ pub fn run_one(
     s: &ArmScenario,
     variant: ModelVariant,
     tol: Tolerances,
-) -> Result<Summary, ArmError> {
+) -> Result<Summary, SimulationError> {
     s.model(variant)?.simulate(tol, SampleTimes::None, &mut |_| {})
 }
 
@@ -79,7 +79,7 @@ pub fn sweep(
     runs: &[ArmScenario],
     variant: ModelVariant,
     tol: Tolerances,
-) -> Vec<Result<Summary, ArmError>> {
+) -> Vec<Result<Summary, SimulationError>> {
     runs.iter().map(|s| run_one(s, variant, tol)).collect()
 }
 
@@ -90,7 +90,7 @@ pub fn sweep_parallel(
     variant: ModelVariant,
     tol: Tolerances,
     threads: usize,
-) -> Vec<Result<Summary, ArmError>> {
+) -> Vec<Result<Summary, SimulationError>> {
     use rayon::prelude::*;
     crate::parallel::install(threads, || {
         runs.par_iter().map(|s| run_one(s, variant, tol)).collect()

@@ -1,6 +1,6 @@
 //! The elbow-arm scenario: the properties arm-scenario.md says must hold.
 
-use hill_core::arm::{ArmError, Sample, SampleTimes};
+use hill_core::arm::{Sample, SampleTimes, SimulationError};
 use hill_core::{
     ActivationModel, ArmScenario, Branch, HillError, ModelVariant, Summary, Tolerances,
 };
@@ -122,7 +122,7 @@ fn invalid_scenarios_are_rejected_before_integrating() {
     assert_eq!(err.to_string(), "invalid input t_eval = 0.2: must be in [0.5, 1]");
     let err = model.run(Tolerances { rtol: -1.0, atol: 1e-9 }, None).unwrap_err();
     assert!(
-        matches!(err, ArmError::Setup(HillError::InvalidParameter { name: "rtol", .. })),
+        matches!(err, SimulationError::Setup(HillError::InvalidParameter { name: "rtol", .. })),
         "{err:?}"
     );
 }
@@ -134,7 +134,7 @@ fn a_muscle_failure_mid_run_reports_its_time() {
     s.arm.flex_lmtc = [0.45, -0.2, 0.0];
     let err =
         s.model(ModelVariant::Haeufle2014).unwrap().run(Tolerances::default(), None).unwrap_err();
-    let ArmError::Model { t, error } = err else { panic!("{err:?}") };
+    let SimulationError::Model { t, error } = err else { panic!("{err:?}") };
     assert!(t > 0.0 && t < 1.0);
     assert!(matches!(error, HillError::InvalidInput { .. }));
     // Stage states left the domain first (recoverable: retried at quarter steps) until

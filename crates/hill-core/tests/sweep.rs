@@ -1,6 +1,6 @@
 //! Sweeps equal the same runs done one by one.
 
-use hill_core::arm::ArmError;
+use hill_core::arm::SimulationError;
 use hill_core::sweep::{self, UnknownParameter};
 use hill_core::{ArmScenario, HillError, ModelVariant, Tolerances};
 
@@ -25,7 +25,7 @@ fn sweep_rows_equal_single_runs_in_input_order() {
     for (s, row) in runs.iter().zip(&rows) {
         let single = match s.model(ModelVariant::Haeufle2014) {
             Ok(m) => m.run(Tolerances::default(), None).map(|r| r.summary),
-            Err(e) => Err(ArmError::Setup(e)),
+            Err(e) => Err(SimulationError::Setup(e)),
         };
         assert_eq!(row, &single);
     }

@@ -8,7 +8,7 @@
 use core::fmt::Display;
 use std::ffi::CString;
 
-use hill_core::arm::ArmError;
+use hill_core::arm::SimulationError;
 use hill_io::{GridFileError, ParamsFileError};
 use pyo3::exceptions::{PyDeprecationWarning, PyFileNotFoundError, PyOSError};
 use pyo3::prelude::*;
@@ -54,14 +54,14 @@ pub fn state_error(index: usize, reason: impl Display, scalar: bool) -> PyErr {
 
 /// Translate an arm-simulation error: set-up problems are `HillError`s, everything that
 /// happened while integrating is an `IntegrationError` with the time as attribute `t`.
-pub fn arm_error(e: &ArmError) -> PyErr {
+pub fn arm_error(e: &SimulationError) -> PyErr {
     arm_error_with(e, e)
 }
 
 /// As [`arm_error`], with `message` instead of the error's own text.
-pub fn arm_error_with(e: &ArmError, message: impl Display) -> PyErr {
+pub fn arm_error_with(e: &SimulationError, message: impl Display) -> PyErr {
     match *e {
-        ArmError::Model { t, .. } | ArmError::Integration { t, .. } => {
+        SimulationError::Model { t, .. } | SimulationError::Integration { t, .. } => {
             integration_error(message, t)
         }
         _ => hill_error(message),

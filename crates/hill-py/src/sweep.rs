@@ -129,7 +129,7 @@ pub fn read_grid(py: Python<'_>, path: PathBuf) -> PyResult<(Vec<String>, Column
 fn summary_columns<'py>(
     py: Python<'py>,
     model: &str,
-    rows: &[Result<hill_core::Summary, hill_core::arm::ArmError>],
+    rows: &[Result<hill_core::Summary, hill_core::arm::SimulationError>],
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("model", PyList::new(py, vec![model; rows.len()])?)?;

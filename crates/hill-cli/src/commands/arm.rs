@@ -5,7 +5,9 @@
 
 use std::io::Write;
 
-use hill_core::arm::{ArmError, Metric, MuscleSample, PAPER, Run, Sample, SampleTimes, Summary};
+use hill_core::arm::{
+    Metric, MuscleSample, PAPER, Run, Sample, SampleTimes, SimulationError, Summary,
+};
 use hill_core::energy::MechanicalWork;
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
 use serde::Serialize;
@@ -121,7 +123,7 @@ fn simulate(
     grid: Option<&[f64]>,
     keep: bool,
 ) -> Result<Run, CliError> {
-    let model = s.model(v).map_err(ArmError::Setup)?;
+    let model = s.model(v).map_err(SimulationError::Setup)?;
     if keep {
         return Ok(model.run(tol, grid)?);
     }

@@ -3,7 +3,7 @@
 //! Gauss–Legendre quadrature on the dense output, stored energies in closed form) and
 //! laid out here as named fields for the table, CSV and JSON.
 
-use hill_core::arm::{ArmError, Run, SampleTimes};
+use hill_core::arm::{Run, SampleTimes, SimulationError};
 use hill_core::energy::MechanicalWork;
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
 
@@ -39,7 +39,7 @@ pub fn simulate(
     grid: Option<&[f64]>,
     keep: bool,
 ) -> Result<(Run, [MechanicalWork; 2]), CliError> {
-    let model = s.model(v).map_err(ArmError::Setup)?;
+    let model = s.model(v).map_err(SimulationError::Setup)?;
     let (run, work) = if keep {
         model.run_with_work(tol, grid)?
     } else {

@@ -14,7 +14,7 @@ use std::num::NonZeroUsize;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use hill_core::arm::{ArmError, Metric, Summary};
+use hill_core::arm::{Metric, SimulationError, Summary};
 use hill_core::{ArmScenario, ModelVariant, Tolerances};
 use hill_io::{Grid, load_grid};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
@@ -117,7 +117,7 @@ fn run_all(
     base: &ArmScenario,
     tol: Tolerances,
     threads: usize,
-    emit: &mut dyn FnMut(Job, Result<Summary, ArmError>) -> Result<(), CliError>,
+    emit: &mut dyn FnMut(Job, Result<Summary, SimulationError>) -> Result<(), CliError>,
 ) -> Result<(), CliError> {
     let n = jobs.len();
     let chunk = CHUNK_PER_THREAD * threads.max(1);
@@ -137,7 +137,7 @@ fn run_all(
     while all.peek().is_some() {
         batch.clear();
         batch.extend(all.by_ref().take(chunk));
-        let mut results: Vec<Option<Result<Summary, ArmError>>> = vec![None; batch.len()];
+        let mut results: Vec<Option<Result<Summary, SimulationError>>> = vec![None; batch.len()];
         for &variant in &ModelVariant::ALL {
             let (index, scenarios): (Vec<usize>, Vec<ArmScenario>) = batch
                 .iter()
@@ -173,7 +173,7 @@ fn run_all(
 type Outcome = Result<Summary, String>;
 
 /// Return the summary if every metric is finite, otherwise the message.
-fn outcome(result: Result<Summary, ArmError>) -> Outcome {
+fn outcome(result: Result<Summary, SimulationError>) -> Outcome {
     let s = result.map_err(|e| e.to_string())?;
     let non_finite = s.metrics().into_iter().find_map(|(name, m)| match m {
         Metric::Real(x) if !x.is_finite() => Some(format!("{name} is {x}")),
@@ -245,7 +245,7 @@ impl Rows {
         out: &mut dyn Write,
         grid: &Grid,
         job: Job,
-        result: Result<Summary, ArmError>,
+        result: Result<Summary, SimulationError>,
     ) -> Result<(), CliError> {
         let outcome = outcome(result);
         match self {

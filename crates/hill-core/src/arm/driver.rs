@@ -15,8 +15,9 @@ use crate::numeric::roots::{self, Bracket};
 use super::DEG;
 use super::motion::{ArmModel, MuscleSample};
 use super::params::state;
-use super::summary::{ArmError, Summary};
+use super::summary::Summary;
 use super::work::WorkQuadrature;
+use crate::error::SimulationError;
 
 /// When the observer of [`ArmModel::simulate`] is called.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,14 +56,14 @@ impl ArmModel {
     /// reaches it at `t = 0`.
     ///
     /// # Errors
-    /// [`ArmError::Setup`] for bad tolerances or sample times, otherwise the integration's
+    /// [`SimulationError::Setup`] for bad tolerances or sample times, otherwise the integration's
     /// error with the time at which it happened.
     pub fn simulate(
         &self,
         tol: Tolerances,
         times: SampleTimes<'_>,
         observer: &mut dyn FnMut(&Sample),
-    ) -> Result<Summary, ArmError> {
+    ) -> Result<Summary, SimulationError> {
         self.simulate_observed(tol, times, observer, None)
     }
 
@@ -73,7 +74,7 @@ impl ArmModel {
         times: SampleTimes<'_>,
         observer: &mut dyn FnMut(&Sample),
         ledger: Option<&mut WorkQuadrature<'_>>,
-    ) -> Result<Summary, ArmError> {
+    ) -> Result<Summary, SimulationError> {
         if let SampleTimes::At(t_eval) = times {
             self.check_times(t_eval)?;
         }
@@ -112,7 +113,7 @@ impl ArmModel {
         times: SampleTimes<'_>,
         observer: &mut dyn FnMut(&Sample),
         mut ledger: Option<&mut WorkQuadrature<'_>>,
-    ) -> Result<Summary, ArmError> {
+    ) -> Result<Summary, SimulationError> {
         let mut y0 = SVector::<f64, N>::zeros();
         self.initial_state(y0.as_mut_slice())?;
         let options = Options::new(tol.rtol, tol.atol);
@@ -141,9 +142,9 @@ impl ArmModel {
                     }
                 }
             })
-            .map_err(ArmError::from_solve)?;
+            .map_err(SimulationError::from_solve)?;
         if let Some(e) = sampler.error {
-            return Err(ArmError::Model { t: e.0, error: e.1 });
+            return Err(SimulationError::Model { t: e.0, error: e.1 });
         }
         let [flexor_flags, extensor_flags] = ode.flags.get();
         Ok(Summary {
@@ -304,7 +305,7 @@ impl ArmModel {
     ///
     /// # Errors
     /// As [`ArmModel::simulate`].
-    pub fn run(&self, tol: Tolerances, t_eval: Option<&[f64]>) -> Result<Run, ArmError> {
+    pub fn run(&self, tol: Tolerances, t_eval: Option<&[f64]>) -> Result<Run, SimulationError> {
         let mut samples = alloc::vec::Vec::new();
         let times = t_eval.map_or(SampleTimes::Steps, SampleTimes::At);
         let summary = self.simulate(tol, times, &mut |s| samples.push(*s))?;

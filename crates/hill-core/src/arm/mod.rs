@@ -14,12 +14,17 @@ mod summary;
 mod work;
 
 pub use crate::dopri5::Tolerances;
+pub use crate::error::SimulationError;
 #[cfg(feature = "alloc")]
 pub use driver::Run;
 pub use driver::{Sample, SampleTimes};
 pub use motion::{ArmModel, MuscleSample};
 pub use params::{ArmParams, ArmScenario, Geometry, sites, state};
-pub use summary::{ArmError, Metric, PAPER, Summary};
+pub use summary::{Metric, PAPER, Summary};
+
+/// The old name of [`SimulationError`] (it is not specific to the arm).
+#[deprecated(since = "0.1.1", note = "renamed `hill_core::SimulationError`")]
+pub type ArmError = SimulationError;
 
 /// Degrees per radian.
 const DEG: f64 = 180.0 / core::f64::consts::PI;

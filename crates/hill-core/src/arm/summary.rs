@@ -1,10 +1,8 @@
 //! What a run reports (arm-scenario.md "What a run reports"): the [`Summary`] (reach
 //! time, peak angular velocity and angle, final angle, work counters) with its metrics
-//! for tables, the paper's figures ([`PAPER`]) and why a run failed ([`ArmError`]).
+//! for tables, the paper's figures ([`PAPER`]) and why a run failed ([`SimulationError`]).
 
 use crate::contraction::{Flags, ModelVariant};
-use crate::dopri5::SolveError;
-use crate::error::HillError;
 
 /// The summary of one run (arm-scenario.md "What a run reports").
 ///
@@ -106,80 +104,3 @@ impl Summary {
 /// The paper's figures for the side-by-side table (section 3): `(model, t_reach (s), ω_max (°/s))`.
 pub const PAPER: [(ModelVariant, f64, f64); 2] =
     [(ModelVariant::Haeufle2014, 0.29, 868.0), (ModelVariant::Previous, 0.5, 572.0)];
-
-/// Why a run failed.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub enum ArmError {
-    /// A parameter, tolerance or sample time is invalid (nothing was integrated).
-    Setup(HillError),
-    /// The muscle model rejected a state during the integration.
-    Model {
-        /// Time (s).
-        t: f64,
-        /// The model's error.
-        error: HillError,
-    },
-    /// The integrator failed (step size underflow, step budget, non-finite derivative).
-    Integration {
-        /// Time (s).
-        t: f64,
-        /// What went wrong.
-        reason: &'static str,
-    },
-}
-
-impl core::fmt::Display for ArmError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            ArmError::Setup(e) => write!(f, "{e}"),
-            ArmError::Model { t, error } => {
-                write!(f, "muscle model failed at t = {} s: {error}", crate::error::Num(*t))
-            }
-            ArmError::Integration { t, reason } => {
-                write!(f, "integration failed at t = {} s: {reason}", crate::error::Num(*t))
-            }
-        }
-    }
-}
-
-impl core::error::Error for ArmError {}
-
-impl From<HillError> for ArmError {
-    fn from(e: HillError) -> Self {
-        ArmError::Setup(e)
-    }
-}
-
-impl ArmError {
-    /// Translate an integrator failure (time in s).
-    pub(crate) fn from_solve(e: SolveError<HillError>) -> Self {
-        match e {
-            SolveError::System { t, error } => ArmError::Model { t, error },
-            SolveError::InvalidOption { name, value, allowed }
-            | SolveError::InvalidTime { name, value, allowed } => {
-                ArmError::Setup(HillError::InvalidParameter { name, value, allowed })
-            }
-            SolveError::StepSizeUnderflow { t, .. } => {
-                ArmError::Integration { t, reason: "step size underflow" }
-            }
-            SolveError::StepBudgetExhausted { t, .. } => {
-                ArmError::Integration { t, reason: "step budget exhausted" }
-            }
-            SolveError::NonFiniteState { t, .. } => {
-                ArmError::Integration { t, reason: "non-finite state" }
-            }
-            SolveError::NonFiniteDerivative { t, .. } => {
-                ArmError::Integration { t, reason: "non-finite derivative" }
-            }
-            SolveError::NonFiniteEvent { t, .. } => ArmError::Integration {
-                t,
-                reason: "non-finite event function (muscle model failed)",
-            },
-            // `SolveError` is non-exhaustive: a future runtime failure of the integrator.
-            other => {
-                ArmError::Integration { t: other.t().unwrap_or(0.0), reason: "integrator failed" }
-            }
-        }
-    }
-}

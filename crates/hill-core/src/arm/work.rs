@@ -13,7 +13,8 @@ use super::Sample;
 use super::driver::SampleTimes;
 use super::motion::{ArmModel, MuscleSample};
 use super::params::state;
-use super::summary::{ArmError, Summary};
+use super::summary::Summary;
+use crate::error::SimulationError;
 
 /// The work ledger of both muscles, filled step by step.
 pub(super) struct WorkQuadrature<'a> {
@@ -91,14 +92,14 @@ impl ArmModel {
         tol: Tolerances,
         times: SampleTimes<'_>,
         observer: &mut dyn FnMut(&Sample),
-    ) -> Result<(Summary, [MechanicalWork; 2]), ArmError> {
+    ) -> Result<(Summary, [MechanicalWork; 2]), SimulationError> {
         let mut y0 = [0.0; 6];
         let y0 = &mut y0[..self.dim()];
         self.initial_state(y0)?;
         let mut ledger = WorkQuadrature::new(self, y0)?;
         let summary = self.simulate_observed(tol, times, observer, Some(&mut ledger))?;
         if let Some((t, error)) = ledger.error {
-            return Err(ArmError::Model { t, error });
+            return Err(SimulationError::Model { t, error });
         }
         Ok((summary, ledger.work))
     }
@@ -115,7 +116,7 @@ impl ArmModel {
         &self,
         tol: Tolerances,
         t_eval: Option<&[f64]>,
-    ) -> Result<(super::Run, [MechanicalWork; 2]), ArmError> {
+    ) -> Result<(super::Run, [MechanicalWork; 2]), SimulationError> {
         let mut samples = alloc::vec::Vec::new();
         let times = t_eval.map_or(SampleTimes::Steps, SampleTimes::At);
         let (summary, work) = self.simulate_with_work(tol, times, &mut |s| samples.push(*s))?;

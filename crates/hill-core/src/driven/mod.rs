@@ -31,18 +31,19 @@ use core::cell::Cell;
 use nalgebra::SVector;
 
 use crate::activation::{FirstOrder, Umberger};
-use crate::arm::{ArmError, Tolerances};
+use crate::arm::Tolerances;
 use crate::contraction::{Flags, ModelVariant, MtcInput, MtcOutput};
 use crate::dopri5::{Options, Stepper};
 use crate::energy::{
     ElementPowers, EnergyParams, EnergyTotals, HeatRates, MechanicalWork, MetabolicState,
 };
+use crate::error::SimulationError;
 use crate::error::{Allowed, HillError};
 use crate::params::Muscle;
 use system::{Continuous, Segment};
 
-/// Errors of a driven simulation (the same cases as the arm scenario's).
-pub type DrivenError = ArmError;
+/// Errors of a driven simulation: [`SimulationError`] (kept as a name for existing code).
+pub type DrivenError = SimulationError;
 
 /// Number of state components.
 pub const DIM: usize = 7;
@@ -454,7 +455,7 @@ impl DrivenModel {
     /// so [`MechanicalWork::residual`] is the energy balance so far.
     ///
     /// # Errors
-    /// [`ArmError::Setup`] for bad inputs, parameters or tolerances; the integration's
+    /// [`SimulationError::Setup`] for bad inputs, parameters or tolerances; the integration's
     /// errors with the time at which they happened.
     pub fn simulate(
         &self,
@@ -482,19 +483,19 @@ impl DrivenModel {
             s.work.set_end(&self.muscle, s.l_ce, s.l_mtc);
             Ok(s)
         };
-        let model_err = |t: f64| move |error| ArmError::Model { t, error };
+        let model_err = |t: f64| move |error| SimulationError::Model { t, error };
         let mut last = emit(inputs.t[0], 0, &y0).map_err(model_err(inputs.t[0]))?;
         observer(&last);
         let stats = match handling {
             SampleHandling::Intervals => {
                 let sys = Segment::new(self, inputs, 0).system(self, a0, &monitor);
-                let mut st =
-                    Stepper::new(sys, inputs.t[0], y0, &options).map_err(ArmError::from_solve)?;
+                let mut st = Stepper::new(sys, inputs.t[0], y0, &options)
+                    .map_err(SimulationError::from_solve)?;
                 for k in 0..n - 1 {
                     if k > 0 {
                         st.system_mut().segment = Segment::new(self, inputs, k);
                     }
-                    st.advance_to(inputs.t[k + 1]).map_err(ArmError::from_solve)?;
+                    st.advance_to(inputs.t[k + 1]).map_err(SimulationError::from_solve)?;
                     if (k + 1) % every == 0 || k + 1 == n - 1 {
                         last = emit(inputs.t[k + 1], k, st.y()).map_err(model_err(st.t()))?;
                         observer(&last);
@@ -505,12 +506,12 @@ impl DrivenModel {
             SampleHandling::Continuous => {
                 let sys =
                     Continuous { model: self, inputs, a0, monitor: &monitor, hint: Cell::new(0) };
-                let mut st =
-                    Stepper::new(sys, inputs.t[0], y0, &options).map_err(ArmError::from_solve)?;
+                let mut st = Stepper::new(sys, inputs.t[0], y0, &options)
+                    .map_err(SimulationError::from_solve)?;
                 let mut k = 0;
                 while k < n - 1 {
                     let next = (k + every).min(n - 1);
-                    st.advance_to(inputs.t[next]).map_err(ArmError::from_solve)?;
+                    st.advance_to(inputs.t[next]).map_err(SimulationError::from_solve)?;
                     last = emit(inputs.t[next], next - 1, st.y()).map_err(model_err(st.t()))?;
                     observer(&last);
                     k = next;
