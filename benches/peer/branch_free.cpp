@@ -1,5 +1,5 @@
 // Branch-free C++ peer of the Haeufle et al. (2014) MTC model: the "hardware limit"
-// reference of the performance issue. Written from model.md (the model description the crate follows)
+// reference of the performance issue. Written from docs/reference/model.md#evaluation-order
 // (steps 1-10, flexor set, the authors' conventions) and the paper's Eq. 1-19.
 //
 // Every branch of the model is computed and selected with a ternary on doubles, so that
@@ -31,7 +31,8 @@ extern "C" double exp(double) noexcept;
 
 namespace {
 
-// Flexor parameter set of the 2014 publication (model.md table), SI units.
+// Flexor parameter set of the 2014 publication (docs/reference/model.md#muscle-parameters), SI
+// units.
 struct Flexor {
     double f_max = 1420.0, l_ce_opt = 0.092;
     double dw_des = 0.35, dw_asc = 0.35;   // nu_CE,des = 1.5, nu_CE,asc = 3.0 (hard-coded)
@@ -41,7 +42,7 @@ struct Flexor {
     double d_se = 0.3, r_se = 0.01, q_0 = 0.001;
 };
 
-// Derived constants, exactly as coded by the authors (model.md "Derived").
+// Derived constants, exactly as coded by the authors (docs/reference/model.md#derived-constants).
 struct Consts {
     double f_max, inv_f_max, l_ce_opt, inv_l_ce_opt, inv_w_des, inv_w_asc;
     double a_rel0, b_rel0, s_e, f_e;

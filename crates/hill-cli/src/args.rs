@@ -60,7 +60,8 @@ pub enum Command {
     Drive(DriveArgs),
     /// Run the plantarflexion experiment of Haeufle et al. (2020) on the shipped data.
     ///
-    /// The GM muscle of energy.md driven for 60 s by the measured ankle angle and EMG,
+    /// The gastrocnemius medialis of the plantarflexion reference
+    /// (docs/reference/plantarflexion.md) driven for 60 s by the measured ankle angle and EMG,
     /// compared with the ³¹P-MRS energies (raw and relative to 1.96 s).
     Plantarflexion(PlantarflexionArgs),
 }
@@ -507,9 +508,9 @@ impl From<Activation> for ActivationModel {
 /// How the arm scenario defines the muscles' lengths.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum GeometryChoice {
-    /// arm-scenario.md: l_MTC polynomials in the elbow angle (the paper's arm).
+    /// l_MTC polynomials in the elbow angle: the paper's arm (docs/reference/arm-scenario.md).
     Polynomials,
-    /// elbow-sites.md: straight paths between attachment points (as in MuJoCo, rapier).
+    /// Straight paths between attachment points (MuJoCo, rapier; docs/reference/site-elbow.md).
     Sites,
 }
 

@@ -1,9 +1,9 @@
 //! The `hill` binary run as a process: every subcommand, format and error path.
 //!
-//! Expected values come from model.md (reference values, derived constants), the golden
-//! files computed by the authors' code, arm-scenario.md (properties of the scenario) and
-//! invariants such as the force balance `F_SEE + F_SDE = F_CE + F_PEE` (Eq. 1: true only at
-//! the right `l̇_CE`, since `F_CE` and `F_SDE` are formed from it) — never from this
+//! Expected values come from docs/reference/model.md (reference values, derived constants), the
+//! golden files computed by the authors' code, docs/reference/arm-scenario.md (properties of the
+//! scenario) and invariants such as the force balance `F_SEE + F_SDE = F_CE + F_PEE` (Eq. 1: true
+//! only at the right `l̇_CE`, since `F_CE` and `F_SDE` are formed from it) — never from this
 //! program's own output.
 
 mod common;
@@ -164,7 +164,8 @@ fn arm_json_2014_model_reaches_the_target_sooner_and_faster() {
         (runs[0]["model"].as_str(), runs[1]["model"].as_str()),
         (Some("haeufle2014"), Some("previous"))
     );
-    // arm-scenario.md: the 2014 model reaches 135° sooner and with a higher ω_max.
+    // docs/reference/arm-scenario.md#arm-results-of-the-paper: the 2014 model reaches 135° sooner
+    // and with a higher ω_max.
     let t = |i: usize| runs[i]["t_reach_s"].as_f64().unwrap_or(f64::INFINITY);
     let w = |i: usize| runs[i]["omega_max_deg_s"].as_f64().unwrap();
     assert!(t(0) < t(1), "t_reach {} vs {}", t(0), t(1));
@@ -240,7 +241,8 @@ fn arm_series_has_every_column_and_satisfies_the_force_balance() {
 
 #[test]
 fn arm_initial_ce_lengths_are_the_static_equilibrium() {
-    // arm-scenario.md: l_CE(0) from the equilibrium at l_MTC(45°) with each muscle's q.
+    // docs/reference/arm-scenario.md#arm-inputs-and-initial-state: l_CE(0) from the equilibrium at
+    // l_MTC(45°) with each muscle's q.
     let v = json(&ok(&["arm", "--format", "json", "--series", "--model", "previous"]));
     let s = &v["runs"][0]["series"];
     let phi = std::f64::consts::FRAC_PI_4;
@@ -257,7 +259,7 @@ fn arm_initial_ce_lengths_are_the_static_equilibrium() {
 
 #[test]
 fn arm_flexor_forces_of_both_models_agree_at_first() {
-    // arm-scenario.md: within 1 % over the first 20 ms.
+    // docs/reference/arm-scenario.md#arm-results-of-the-paper: within 1 % over the first 20 ms.
     let v = json(&ok(&["arm", "--format", "json", "--series", "--dt", "0.001", "--t-end", "0.02"]));
     let f = |i: usize| nums(&v["runs"][i]["series"]["flexor_f_mtc"]);
     let (a, b) = (f(0), f(1));
@@ -451,7 +453,7 @@ fn binary_input_is_escaped_in_error_messages() {
 #[test]
 fn params_name_the_exponents_nu_and_read_the_old_names() {
     let text = ok_with(&["params", "--preset", "flexor"], None);
-    // model.md: nu_CE,des = 1.5, nu_CE,asc = 3, nu_PEE = 2.5.
+    // docs/reference/model.md#muscle-parameters: nu_CE,des = 1.5, nu_CE,asc = 3, nu_PEE = 2.5.
     for line in ["nu_CElimb_des = 1.5", "nu_CElimb_asc = 3.0", "nu_PEE = 2.5"] {
         assert!(text.lines().any(|l| l.starts_with(line)), "{line}: {text}");
     }
@@ -528,7 +530,8 @@ fn eval_matches_the_authors_code() {
         }
         let f = |k: usize| -> f64 { got[k].parse().unwrap() };
         assert!(balanced(f(7), f(11), f(10), f(8)), "force balance: {line}");
-        // model.md step 7: the eccentric branch exactly when the concentric root is > 0.
+        // docs/reference/model.md#evaluation-order step 7: the eccentric branch exactly when the
+        // concentric root is > 0.
         let golden_velocity: f64 = expected[6].parse().unwrap();
         let branch = if golden_velocity > 0.0 { "eccentric" } else { "concentric" };
         assert_eq!(got[12], branch, "{line}");
@@ -579,7 +582,8 @@ fn eval_json_from_a_file_with_the_previous_model() {
 
 #[test]
 fn eval_isometric_state_of_model_md() {
-    // model.md: flexor at l_MTC = 0.264 m, q = 0.5, l_CE = 0.0840122266 m: F_MTC = 699.66 N.
+    // docs/reference/model.md#reference-checks: flexor at l_MTC = 0.264 m, q = 0.5, l_CE =
+    // 0.0840122266 m: F_MTC = 699.66 N.
     let input = "l_CE,l_MTC,dot_l_MTC,q\n0.0840122266,0.264,0,0.5\n";
     let out = ok_with(&["eval", "--input", "-"], Some(input));
     let row: Vec<&str> = out.lines().nth(1).unwrap().split(',').collect();
@@ -630,7 +634,8 @@ fn equilibrium_matches_the_golden_file() {
 
 #[test]
 fn equilibrium_errors_exit_2() {
-    // model.md: a slack tendon (l_MTC ≤ l_SEE,0 = 0.172 m) has no root.
+    // docs/reference/model.md#initial-condition: a slack tendon (l_MTC ≤ l_SEE,0 = 0.172 m) has no
+    // root.
     let e = fails(&["equilibrium", "--l-mtc", "0.17", "--q", "0.5"], None, 2);
     assert!(e.contains("no static equilibrium"), "{e}");
     let e = fails(&["equilibrium", "--l-mtc", "0.264", "--q", "1.5"], None, 2);
@@ -665,7 +670,8 @@ fn curve_force_length_and_pee() {
     }
     let (h, rows) = curve(&["--curve", "pee", "--muscle", "extensor"]);
     assert_eq!(h, ["l_CE", "F_PEE"]);
-    // model.md Eq. 12: F_PEE(l_CE = (1 + ΔW_des) l_CE,opt) = 𝓕_PEE F_max = 2 · 1550 N.
+    // docs/reference/model.md Eq. 12: F_PEE(l_CE = (1 + ΔW_des) l_CE,opt) = 𝓕_PEE F_max = 2 · 1550
+    // N.
     let k_pee = 2.0 * 1550.0 / (0.093f64 * (0.35 + 1.0 - 0.9)).powf(2.5);
     for r in &rows {
         let expected =
@@ -706,7 +712,8 @@ fn curve_force_velocity_of_both_models() {
 fn curve_see_and_sde_follow_the_derived_constants() {
     let (h, rows) = curve(&["--curve", "see"]);
     assert_eq!(h, ["l_SEE", "F_SEE"]);
-    // model.md: l_SEE,nll = 1.0425 · 0.172 m, K_SEE,l = 568 / (0.017 · 0.172) N/m.
+    // docs/reference/model.md#derived-constants: l_SEE,nll = 1.0425 · 0.172 m, K_SEE,l = 568 /
+    // (0.017 · 0.172) N/m.
     let (nll, k_l) = (1.0425 * 0.172, 568.0 / (0.017 * 0.172));
     for r in &rows {
         if r[0] <= 0.172 {
@@ -717,7 +724,8 @@ fn curve_see_and_sde_follow_the_derived_constants() {
     }
     let (h, rows) = curve(&["--curve", "sde", "--points", "3"]);
     assert_eq!(h, ["F_MTC", "d_SE"]);
-    // model.md: d_SE,max = 514.49 N·s/m; R_SE = 0.01 of it at zero force.
+    // docs/reference/model.md#derived-constants: d_SE,max = 514.49 N·s/m; R_SE = 0.01 of it at zero
+    // force.
     assert_eq!(rows.len(), 3);
     assert!((rows[2][1] - 514.49).abs() < 0.005 && (rows[0][1] - 5.1449).abs() < 5e-5, "{rows:?}");
 }
@@ -1216,7 +1224,8 @@ fn eval_jacobian_columns_match_central_differences_of_eval() {
 
 #[test]
 fn arm_runs_the_site_geometry_from_flags_and_from_a_parameter_file() {
-    // elbow-sites.md: with the default a_e the arm settles near its static equilibrium at ~135°.
+    // docs/reference/site-elbow.md#forearm-and-muscles: with the default a_e the arm settles near
+    // its static equilibrium at ~135°.
     let v = json(&ok(&["arm", "--format", "json", "--geometry", "sites"]));
     for run in v["runs"].as_array().unwrap() {
         let end = run["phi_end_deg"].as_f64().unwrap();

@@ -1,8 +1,8 @@
 //! `hill drive` and `hill plantarflexion` run as processes (issue 13).
 //!
-//! Expected values are invariants (E = H + |W|, the energy balance of the element works,
-//! the documented columns) and energy.md's statements about the experiment — not this
-//! program's own output.
+//! Expected values are invariants (E = H + |W|, the energy balance of the element works, the
+//! documented columns) and the statements of docs/reference/plantarflexion.md about the experiment
+//! — not this program's own output.
 
 mod common;
 
@@ -168,7 +168,8 @@ fn plantarflexion_prints_and_plots_the_comparison() {
     assert!(err.contains("rtol"), "{err}");
 }
 
-/// The measured energies of energy.md's experiment: (t (s), E (J/kg)) from the shipped file.
+/// The measured energies of the experiment (docs/reference/plantarflexion.md#plantarflexion-data):
+/// (t (s), E (J/kg)) from the shipped file.
 fn measured() -> Vec<(f64, f64)> {
     let path =
         concat!(env!("CARGO_MANIFEST_DIR"), "/../hill-io/data/plantarflexion/energy_measured.csv");
@@ -208,7 +209,8 @@ fn plantarflexion_table_compares_at_the_measurement_times_and_json_balances_for_
         let s = &v["summary"];
         let f = |k: &str| s[k].as_f64().unwrap();
         assert_eq!(s["energy_model"], variant);
-        // E = H + |W| (energy.md), no flags, the tendon taut throughout (energy.md).
+        // E = H + |W| (docs/reference/energy.md#metabolic-quantities), no flags, the tendon taut
+        // throughout (docs/reference/plantarflexion.md#plantarflexion-simulation).
         assert!(
             (f("energy_J_kg") - (f("heat_J_kg") + f("work_J_kg").abs())).abs()
                 <= 1e-9 * f("energy_J_kg")
@@ -259,7 +261,7 @@ fn arm_work_obeys_the_energy_balance_for_both_models() {
             }
             // Independent of the muscle model: the MTCs' work on the arm is its kinetic
             // energy at the end (I φ̈ = Σ r F_MTC, no other torque; at rest at t = 0),
-            // I = 0.05 kg m² (arm-scenario.md).
+            // I = 0.05 kg m² (docs/reference/arm-scenario.md#arm-field-names).
             let omega = run["series"]["omega_deg_s"].as_array().unwrap();
             assert_eq!(omega[0].as_f64().unwrap(), 0.0);
             let w_end = omega.last().unwrap().as_f64().unwrap().to_radians();

@@ -1,8 +1,8 @@
-//! Files and formats of the `hill` binary (issue 10, items 7–10): RFC 4180 CSV in and out
-//! (quoting, CRLF, byte order mark, comments), outputs that read back, JSON with every
-//! field, numbers in shortest round-trip form, plot file names, `hill sweep --model both`
-//! and negative option values. Expected values come from model.md, the paper's figures,
-//! or invariants (an output read back gives the same output).
+//! Files and formats of the `hill` binary: RFC 4180 CSV in and out (quoting, CRLF, byte order
+//! mark, comments), outputs that read back, JSON with every field, numbers in shortest round-trip
+//! form, plot file names, `hill sweep --model both` and negative option values.
+//! Expected values come from docs/reference/model.md, the paper's figures, or invariants (an output
+//! read back gives the same output).
 
 mod common;
 
@@ -24,7 +24,8 @@ fn temp_dir(test: &str) -> PathBuf {
     common::temp_dir("formats", test)
 }
 
-/// model.md: the flexor at l_MTC = 0.264 m, q = 0.5 in its static equilibrium, F_MTC = 699.66 N.
+/// docs/reference/model.md#reference-checks: the flexor at l_MTC = 0.264 m, q = 0.5 in its static
+/// equilibrium, F_MTC = 699.66 N.
 const ISOMETRIC: &str = "0.0840122266,0.264,0,0.5";
 
 #[test]

@@ -1,7 +1,7 @@
-//! Activation dynamics: stimulation `u` → activity `q` (arm-scenario.md, "Optional
-//! activation dynamics"): none (`q = u`), first order (`q̇ = (u − q)/τ`) or Hatze's
-//! (1977) `γ̇ = m (u − γ)` with a length-dependent `q(γ, l_CE)`; the activity enters
-//! Eq. 3–11 and 13.
+//! Activation dynamics: stimulation `u` → activity `q`
+//! (docs/reference/model.md#activation-dynamics): none (`q = u`), first order (`q̇ = (u − q)/τ`) or
+//! Hatze's (1977) `γ̇ = m (u − γ)` with a length-dependent `q(γ, l_CE)`; the activity enters Eq.
+//! 3–11 and 13.
 
 use crate::error::{Allowed, HillError};
 use crate::numeric::math;
@@ -113,7 +113,7 @@ pub struct Hatze {
 }
 
 impl Hatze {
-    /// The constants of arm-scenario.md.
+    /// The constants of docs/reference/arm-scenario.md#arm-field-names.
     pub const KISTEMAKER_2006: Hatze =
         Hatze { m: 11.25, c: 1.373e-4, eta: 5.27e4, k: 2.9, q0: 0.005, nu: 3.0 };
 
@@ -180,7 +180,8 @@ impl Hatze {
     }
 }
 
-/// First-order activation of Umberger et al. (2003) after He et al. (1991) (energy.md):
+/// First-order activation of Umberger et al. (2003) after He et al. (1991)
+/// (docs/reference/energy.md#umberger-activation):
 ///
 /// ```text
 /// ȧ = (u − a)(c₁ u + c₂)
@@ -533,7 +534,8 @@ mod tests {
 
     #[test]
     fn hatze_steady_state_matches_the_scenario_text() {
-        // arm-scenario.md: at l_CE = l_CE,opt, u = 0.66 → q ≈ 0.991, u = 0.12 → q ≈ 0.398.
+        // docs/reference/model.md#activation-dynamics: at l_CE = l_CE,opt, u = 0.66 → q ≈ 0.991, u
+        // = 0.12 → q ≈ 0.398.
         let h = Hatze::KISTEMAKER_2006;
         // The text quotes three digits (0.3987 is written 0.398), hence a bound of 1e-3.
         assert!((h.activity(0.66, 1.0).unwrap() - 0.991).abs() < 1e-3);
@@ -585,7 +587,8 @@ mod tests {
     }
     #[test]
     fn umberger_constants_of_energy_md() {
-        // energy.md: FT = 0.45 gives c₂ = 1/0.0648 = 15.432 1/s, c₁ = 1/0.05885 − c₂ = 1.5603 1/s.
+        // docs/reference/energy.md#umberger-activation: FT = 0.45 gives c₂ = 1/0.0648 = 15.432 1/s,
+        // c₁ = 1/0.05885 − c₂ = 1.5603 1/s.
         let m = Umberger::from_fast_twitch(0.45);
         assert!((m.c2 - 15.432).abs() < 1e-3);
         assert!((m.c1 - 1.5603).abs() < 1e-4);

@@ -37,7 +37,7 @@ impl Muscle {
     /// use hill_core::MuscleParams;
     /// let m = MuscleParams::flexor_2014().validate()?;
     /// let l_ce = m.equilibrium_l_ce(0.264, 1.0)?;
-    /// assert!((l_ce - 0.0806196902).abs() < 1e-10);   // model.md reference value
+    /// assert!((l_ce - 0.0806196902).abs() < 1e-10);   // docs/reference/model.md#reference-checks
     /// assert!(m.equilibrium_l_ce(0.17, 0.5).is_err());  // slack tendon
     /// # Ok::<(), hill_core::HillError>(())
     /// ```

@@ -13,7 +13,8 @@ pub use hill_ode::{Allowed, Num};
 pub enum HillError {
     /// A muscle, activation or scenario parameter is non-finite or physically impossible.
     InvalidParameter {
-        /// Parameter name as in model.md's "code name" column (e.g. `F_max`).
+        /// Parameter name as in the "code name" column of docs/reference/model.md#muscle-parameters
+        /// (e.g. `F_max`).
         name: &'static str,
         /// The rejected value.
         value: f64,
@@ -71,8 +72,8 @@ pub enum HillError {
         /// Force imbalance at `hi` (N).
         f_hi: f64,
     },
-    /// The initial fixed point of Hatze activation and static equilibrium,
-    /// `q(l_CE) ↔ l_CE(q)`, did not converge (arm-scenario.md, initial state).
+    /// The initial fixed point of Hatze activation and static equilibrium, `q(l_CE) ↔ l_CE(q)`, did
+    /// not converge (docs/reference/arm-scenario.md#arm-inputs-and-initial-state).
     ActivationNotConverged {
         /// MTC length (m).
         l_mtc: f64,

@@ -1,4 +1,4 @@
-//! Muscle parameters (model.md, "Parameter set of the 2014 publication") and the
+//! Muscle parameters (docs/reference/model.md#muscle-parameters) and the
 //! validated [`Muscle`] with its derived constants.
 
 use crate::constants::Consts;
@@ -6,8 +6,8 @@ use crate::error::{Allowed, HillError};
 
 /// Primary parameters of one muscle–tendon complex (SI units).
 ///
-/// Field names follow the paper's symbols; [`MuscleParams::NAMES`] lists the
-/// code names of model.md (`F_max`, `l_CEopt`, …) used by files and front ends.
+/// Field names follow the paper's symbols; [`MuscleParams::NAMES`] lists the code names of
+/// docs/reference/model.md#muscle-parameters (`F_max`, `l_CEopt`, …) used by files and front ends.
 /// Build a [`Muscle`] with [`MuscleParams::validate`] before evaluating.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MuscleParams {
@@ -54,7 +54,8 @@ pub struct MuscleParams {
 }
 
 impl MuscleParams {
-    /// Code names (model.md) of every field, in declaration order; `q_0` is the activity floor.
+    /// Code names (docs/reference/model.md#muscle-parameters) of every field, in declaration order;
+    /// `q_0` is the activity floor.
     ///
     /// The exponents carry the paper's symbol ν: `nu_CElimb_des`, `nu_CElimb_asc`, `nu_PEE`.
     pub const NAMES: [&'static str; 20] = [
@@ -90,7 +91,8 @@ impl MuscleParams {
         Self::elbow(1420.0, 0.092, 0.172, 568.0)
     }
 
-    /// Return the Kistemaker et al. (2006) elbow extensor set (model.md).
+    /// Return the Kistemaker et al. (2006) elbow extensor set
+    /// (docs/reference/model.md#muscle-parameters).
     pub const fn extensor_2014() -> Self {
         Self::elbow(1550.0, 0.093, 0.187, 620.0)
     }
@@ -198,7 +200,8 @@ impl MuscleParams {
     }
 }
 
-/// A validated muscle: primary parameters plus the derived constants of model.md.
+/// A validated muscle: primary parameters plus the derived constants of
+/// docs/reference/model.md#derived-constants.
 ///
 /// Built only by [`MuscleParams::validate`], so every evaluation can rely on
 /// physically meaningful parameters.

@@ -1,10 +1,12 @@
 //! `serde` support (feature `serde`): the public data types as their files and front ends
 //! name them.
 //!
-//! - [`MuscleParams`] is a map with the model.md code names ([`MuscleParams::NAMES`]:
-//!   `F_max`, `l_CEopt`, …) — the keys of a `[flexor]` section of a parameter file;
-//! - [`ArmParams`] is a map with the arm-scenario.md names ([`ArmParams::KEYS`]: `I`,
-//!   `q_flex`, `flex_lmtc` as an array of 3, `activation` as a name, `hatze_m`, …);
+//! - [`MuscleParams`] is a map with the code names of docs/reference/model.md#muscle-parameters
+//!   ([`MuscleParams::NAMES`]: `F_max`, `l_CEopt`, …) — the keys of a `[flexor]` section of a
+//!   parameter file;
+//! - [`ArmParams`] is a map with the names of docs/reference/arm-scenario.md#arm-field-names
+//!   ([`ArmParams::KEYS`]: `I`, `q_flex`, `flex_lmtc` as an array of 3, `activation` as a name,
+//!   `hatze_m`, …);
 //! - [`ArmScenario`] is `{"flexor": …, "extensor": …, "arm": …}`;
 //! - [`ModelVariant`], [`ActivationModel`] and [`Branch`] are their names (`haeufle2014`,
 //!   `first-order`, `eccentric`), [`Flags`] a list of flag names (`[]` when none);
@@ -136,7 +138,8 @@ impl Visitor<'_> for FlagName {
 }
 
 impl Serialize for MuscleParams {
-    /// Serialize as a map of the model.md code names ([`MuscleParams::NAMES`]).
+    /// Serialize as a map of the code names of docs/reference/model.md#muscle-parameters
+    /// ([`MuscleParams::NAMES`]).
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut map = s.serialize_map(Some(MuscleParams::NAMES.len()))?;
         for name in MuscleParams::NAMES {
@@ -187,7 +190,8 @@ fn complete<E: de::Error>(seen: &[bool], names: &'static [&'static str]) -> Resu
 }
 
 impl Serialize for ArmParams {
-    /// Serialize as a map of the arm-scenario.md names ([`ArmParams::KEYS`]).
+    /// Serialize as a map of the names of docs/reference/arm-scenario.md#arm-field-names
+    /// ([`ArmParams::KEYS`]).
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut map = s.serialize_map(Some(ArmParams::KEYS.len()))?;
         for key in ArmParams::KEYS {

@@ -1,4 +1,4 @@
-//! The elbow-arm scenario: the properties arm-scenario.md says must hold.
+//! The elbow-arm scenario: the properties docs/reference/arm-scenario.md says must hold.
 
 use hill_core::arm::{ArmError, Sample, SampleTimes};
 use hill_core::{

@@ -1,6 +1,6 @@
 //! The arm's exact Jacobians against central differences of its right-hand side, along
 //! simulated runs, for every activation model, both model variants and both geometries
-//! (the paper's polynomials and elbow-sites.md's straight lines).
+//! (the paper's polynomials and the straight lines of docs/reference/site-elbow.md).
 
 use hill_core::arm::Geometry;
 use hill_core::{ActivationModel, ArmModel, ArmScenario, HillError, ModelVariant, Tolerances};

@@ -1,7 +1,7 @@
 //! The elbow-arm runs pinned to SciPy: `tests/data/scipy_reference/arm.csv` holds the arm of
-//! arm-scenario.md integrated by `solve_ivp(RK45, rtol = 1e-10, atol = 1e-12)` on an
-//! independent Python implementation of model.md (`arm_model.py`, itself checked against
-//! the golden rows). Both the states at fixed times and the summary metrics must agree.
+//! docs/reference/arm-scenario.md integrated by `solve_ivp(RK45, rtol = 1e-10, atol = 1e-12)` on an
+//! independent Python implementation of docs/reference/model.md (`arm_model.py`, itself checked
+//! against the golden rows). Both the states at fixed times and the summary metrics must agree.
 
 use hill_core::arm::SampleTimes;
 use hill_core::{ArmScenario, ModelVariant, Summary, Tolerances};

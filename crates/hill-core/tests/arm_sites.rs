@@ -1,5 +1,5 @@
-//! The site elbow (elbow-sites.md, `geometry = "sites"`): lengths and lever arms from the
-//! attachment points, and the run it drives.
+//! The site elbow (docs/reference/site-elbow.md, `geometry = "sites"`): lengths and lever arms from
+//! the attachment points, and the run it drives.
 
 use approx::assert_relative_eq;
 use hill_core::arm::{Geometry, SampleTimes, Tolerances, sites};
@@ -25,7 +25,8 @@ fn lengths_and_lever_arms_follow_the_attachment_points() {
         let phi = f64::to_radians(deg);
         let y = [phi, 0.0, 0.05, 0.05];
         let [f, e] = model.muscle_samples(&y).unwrap();
-        // elbow-sites.md's closed forms, and the points' distance computed independently.
+        // The closed forms of docs/reference/site-elbow.md#path-lengths-and-lever-arms, and the
+        // points' distance computed independently.
         let l_flex = (0.25f64.powi(2) + 0.03f64.powi(2) + 2.0 * 0.25 * 0.03 * phi.cos()).sqrt();
         let l_ext =
             (0.2655f64.powi(2) + 0.025f64.powi(2) - 2.0 * 0.2655 * 0.025 * phi.cos()).sqrt();
@@ -58,7 +59,8 @@ fn polynomials_stay_the_default_and_a_e_is_checked() {
 
 #[test]
 fn the_site_elbow_swings_up_and_settles_near_135_degrees() {
-    // elbow-sites.md: a_e = 0.2655 m puts the static equilibrium near 135°.
+    // docs/reference/site-elbow.md#forearm-and-muscles: a_e = 0.2655 m puts the static equilibrium
+    // near 135°.
     for variant in ModelVariant::ALL {
         let model = scenario(0.2655).model(variant).unwrap();
         let mut last = None;

@@ -1,6 +1,7 @@
-//! Heat-rate cases of energy.md against hand-derived values, and the model's invariants.
+//! Heat-rate cases of docs/reference/energy.md#heat-rate-and-work-rate against hand-derived values,
+//! and the model's invariants.
 //!
-//! The expected numbers below are worked out by hand from the formulas of energy.md
+//! The expected numbers below are worked out by hand from the formulas of docs/reference/energy.md
 //! with the GM's constants (FT = 0.45), written as the arithmetic that produced them.
 
 use hill_core::energy::metabolic::{EnergyModel, EnergyParams, EnergyTotals, MetabolicState};
@@ -150,8 +151,8 @@ proptest! {
 
 #[test]
 fn spec_mass_from_f_max_matches_the_gm_volume() {
-    // energy.md: m = ρ · volume · cos(27°) = 0.35869 kg for the GM; F_max = 0.25e6 · PCSA, so
-    // ρ · (F_max / tension) · l_CE,opt is the same mass.
+    // docs/reference/plantarflexion.md#gm-muscle: m = ρ · volume · cos(27°) = 0.35869 kg for the
+    // GM; F_max = 0.25e6 · PCSA, so ρ · (F_max / tension) · l_CE,opt is the same mass.
     let gm = hill_core::driven::plantarflexion::gm_params();
     let p = hill_core::energy::EnergySpec::default().params(gm.f_max, gm.l_ce_opt).unwrap();
     assert!((p.mass - 0.35869).abs() < 5e-6, "{}", p.mass);

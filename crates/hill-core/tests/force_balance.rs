@@ -1,7 +1,7 @@
 //! Eq. 1, `F_SEE + F_SDE = F_CE + F_PEE`, checked with every term recomputed here.
 //!
 //! `F_CE` comes from Eq. 3 (concentric, Eq. 4–7) or Eq. 8 (eccentric, Eq. 10–11) written
-//! out below from the paper and model.md at the velocity `l̇_CE` the crate returned;
+//! out below from the paper and docs/reference/model.md at the velocity `l̇_CE` the crate returned;
 //! `F_PEE` (Eq. 12), `F_SEE` (Eq. 14), `F_isom` (Eq. 2) and `F_SDE` (Eq. 13) likewise.
 //! Nothing of the crate's own force computation is reused, so a wrong root, a wrong
 //! branch's parameters or a wrong element force breaks the balance.
@@ -9,7 +9,7 @@
 use hill_core::{Branch, Flags, ModelVariant, MtcInput, MuscleParams};
 use proptest::prelude::*;
 
-/// The element forces of model.md at `(l_CE, l_MTC, l̇_MTC, q)` and CE velocity `v`.
+/// The element forces of docs/reference/model.md at `(l_CE, l_MTC, l̇_MTC, q)` and CE velocity `v`.
 struct Terms {
     f_ce: f64,
     f_pee: f64,
@@ -103,7 +103,7 @@ proptest! {
                                   ("F_MTC", out.f_mtc, t.f_ce + t.f_pee)] {
             prop_assert!((got - want).abs() <= 1e-9 * scale, "{name}: {got} vs {want} at {input:?}");
         }
-        // The branch rule of model.md step 7.
+        // The branch rule of docs/reference/model.md#evaluation-order step 7.
         if variant == ModelVariant::Previous {
             prop_assert_eq!(out.branch, Branch::Concentric);
         }

@@ -153,6 +153,6 @@ fn reference_values_of_model_md() {
         .unwrap();
     assert!((out.f_mtc - 699.66).abs() < 0.005, "F_MTC = {}", out.f_mtc);
     assert!(out.flags.is_empty(), "a taut tendon at equilibrium meets no flag: {}", out.flags);
-    // model.md: d_SE,max = 514.49 N s/m for the flexor.
+    // docs/reference/model.md#derived-constants: d_SE,max = 514.49 N s/m for the flexor.
     assert!((m.d_se_max() - 514.49).abs() < 0.005);
 }

@@ -1,4 +1,4 @@
-//! Invariants of model.md over the physiological domain, for both variants.
+//! Invariants of docs/reference/model.md over the physiological domain, for both variants.
 
 use approx::assert_relative_eq;
 use hill_core::{

@@ -1,7 +1,7 @@
-//! The analytic Jacobian of one evaluation and the residual form against independent
-//! references: a forward-mode dual number (4 tangent directions) run through a separate,
-//! textbook copy of the evaluation written from model.md; one-sided differences at the
-//! non-smooth points; central differences for the residual.
+//! The analytic Jacobian of one evaluation and the residual form against independent references: a
+//! forward-mode dual number (4 tangent directions) run through a separate, textbook copy of the
+//! evaluation written from docs/reference/model.md; one-sided differences at the non-smooth points;
+//! central differences for the residual.
 
 use hill_core::{Branch, HillError, ModelVariant, MtcInput, MuscleParams};
 use hill_core::{KINK_TOLERANCE, Kinks, ResidualInput};
@@ -94,10 +94,11 @@ struct Reference {
     branch: Branch,
 }
 
-/// model.md's "Evaluation order", steps 1–10, in dual numbers, from the primary parameters.
+/// docs/reference/model.md#evaluation-order, steps 1–10, in dual numbers, from the primary
+/// parameters.
 fn reference(p: &MuscleParams, variant: ModelVariant, x: [f64; 4]) -> Reference {
     let [l_ce, l_mtc, dl_mtc, q] = [0, 1, 2, 3].map(|i| D::var(x[i], i));
-    // Derived constants (model.md, "Derived").
+    // Derived constants (docs/reference/model.md#derived-constants).
     let l_pee0 = p.l_pee0_rel * p.l_ce_opt;
     let k_pee =
         p.f_pee * p.f_max / (p.l_ce_opt * (p.delta_w_des + 1.0 - p.l_pee0_rel)).powf(p.nu_pee);

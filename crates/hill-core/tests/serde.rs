@@ -1,5 +1,6 @@
 //! The `serde` feature: the data types serialize with the names of the parameter file,
-//! arm-scenario.md and the CLI, flags and models as names, and read back exactly.
+//! docs/reference/arm-scenario.md#arm-field-names and the CLI, flags and models as names, and read
+//! back exactly.
 
 use hill_core::arm::Summary;
 use hill_core::{
@@ -11,11 +12,12 @@ use serde_json::{Value, json};
 fn muscle_parameters_use_the_code_names_in_order() {
     let v = serde_json::to_value(MuscleParams::flexor_2014()).unwrap();
     let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
-    // serde_json's map is sorted; the names are those of model.md, every one once.
+    // serde_json's map is sorted; the names are those of docs/reference/model.md#muscle-parameters,
+    // every one once.
     let mut names = MuscleParams::NAMES.to_vec();
     names.sort_unstable();
     assert_eq!(keys, names);
-    // model.md, "Parameter set of the 2014 publication": the flexor.
+    // docs/reference/model.md#muscle-parameters: the flexor.
     assert_eq!(v["F_max"], 1420.0);
     assert_eq!(v["l_CEopt"], 0.092);
     assert_eq!(v["l_SEE0"], 0.172);
@@ -36,7 +38,7 @@ fn a_scenario_reads_back_exactly() {
     let v: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["arm"]["activation"], "first-order");
     assert_eq!(v["arm"]["geometry"], "sites");
-    assert_eq!(v["arm"]["I"], 0.05, "arm-scenario.md: I = 0.05 kg m²");
+    assert_eq!(v["arm"]["I"], 0.05, "I = 0.05 kg m² (docs/reference/arm-scenario.md)");
     assert_eq!(v["arm"]["hatze_k"], 2.9);
     assert_eq!(v["arm"]["flex_lmtc"][1].as_f64().unwrap(), -0.1 / 3.0);
 }
@@ -76,7 +78,8 @@ fn flags_models_and_branches_are_names() {
 
 #[test]
 fn mtc_values_use_the_cli_column_names() {
-    // model.md: the flexor at l_MTC = 0.264 m, q = 0.5 in its static equilibrium.
+    // docs/reference/model.md#reference-checks: the flexor at l_MTC = 0.264 m, q = 0.5 in its
+    // static equilibrium.
     let m = MuscleParams::flexor_2014().validate().unwrap();
     let input = MtcInput { l_ce: 0.0840122266, l_mtc: 0.264, dot_l_mtc: 0.0, q: 0.5 };
     let out = m.evaluate(ModelVariant::Haeufle2014, &input).unwrap();

@@ -1,8 +1,9 @@
-//! The parameter file of a driven muscle (`hill drive --params`): a `[muscle]` section
-//! with the keys of `[flexor]` (model.md code names) and an `[energy]` section
-//! ([`crate::ENERGY_KEYS`]): the energy model, the values its defaults are built from
+//! The parameter file of a driven muscle (`hill drive --params`): a `[muscle]` section with the
+//! keys of `[flexor]` (code names of docs/reference/model.md#muscle-parameters) and an `[energy]`
+//! section ([`crate::ENERGY_KEYS`]): the energy model, the values its defaults are built from
 //! (`FT`, `rho`, `tension`, `v_max_ST`) and single-value overrides (`h_AM`, `S`, …, `mass`).
-//! Missing keys keep the GM of the plantarflexion experiment and energy.md's defaults.
+//! Missing keys keep the GM of the plantarflexion experiment and the defaults of
+//! docs/reference/energy.md#energy-parameters.
 //!
 //! ```
 //! let f = hill_io::parse_driven_params("[muscle]\nF_max = 1000\n[energy]\nmodel = \"umberger2003\"\nS = 1.5\n")?;

@@ -30,7 +30,8 @@ pub const MUSCLE_KEYS: [(&str, &str); 20] = [
     ("q_0", "q_0 (1): lowest activity"),
 ];
 
-/// Keys of `[arm]` (arm-scenario.md names) with their descriptions, in file order.
+/// Keys of `[arm]` (names of docs/reference/arm-scenario.md#arm-field-names) with their
+/// descriptions, in file order.
 ///
 /// `flex_lmtc` and `ext_lmtc` are arrays of 3 numbers, `activation` and `geometry` are strings;
 /// every other key is a number.
@@ -58,7 +59,10 @@ pub const ARM_KEYS: [(&str, &str); 22] = [
     ("hatze_nu", "ν (1): Hatze exponent"),
     ("umberger_c1", "c₁ (1/s): Umberger/He activation, stimulation-dependent rate"),
     ("umberger_c2", "c₂ (1/s): Umberger/He activation, deactivation rate"),
-    ("geometry", "l_MTC(φ): \"polynomials\" (flex_lmtc, ext_lmtc) or \"sites\" (elbow-sites.md)"),
+    (
+        "geometry",
+        "l_MTC(φ): \"polynomials\" (flex_lmtc, ext_lmtc) or \"sites\" (docs/reference/site-elbow.md)",
+    ),
     ("a_e", "a_e (m): extensor origin behind the hinge (geometry = \"sites\")"),
 ];
 

@@ -7,12 +7,12 @@
 //! keeps the value of the scenario the file is applied to:
 //!
 //! ```toml
-//! [flexor]            # MuscleParams::NAMES (model.md code names), e.g. F_max, l_CEopt, q_0
+//! [flexor]            # MuscleParams::NAMES (docs/reference/model.md), e.g. F_max, q_0
 //! F_max = 1500
 //!
 //! [extensor]          # the same keys
 //!
-//! [arm]               # arm-scenario.md names
+//! [arm]               # docs/reference/arm-scenario.md names
 //! q_flex = 0.7
 //! flex_lmtc = [0.286, -0.014, -0.00396]
 //! activation = "first-order"

@@ -204,7 +204,8 @@ fn exponents_are_written_as_nu_and_the_old_v_keys_still_read() {
         assert!(text.lines().any(|l| l.starts_with(&format!("{key} = "))), "{key}");
     }
     assert!(!text.contains("v_CElimb") && !text.lines().any(|l| l.starts_with("v_PEE")));
-    // model.md's exponents are 1.5, 3.0 and 2.5; the deprecated spellings set the same fields.
+    // The exponents of docs/reference/model.md#muscle-parameters are 1.5, 3.0 and 2.5; the
+    // deprecated spellings set the same fields.
     let old = parse("[flexor]\nv_CElimb_des = 1.6\nv_CElimb_asc = 3.1\nv_PEE = 2.6\n").unwrap();
     let new = parse("[flexor]\nnu_CElimb_des = 1.6\nnu_CElimb_asc = 3.1\nnu_PEE = 2.6\n").unwrap();
     assert_eq!(old, new);

@@ -1,6 +1,7 @@
-//! The plantarflexion experiment of Haeufle et al. (2020) on the shipped data (energy.md):
-//! insensitive to the solver tolerance and to the sample handling, no flags, a taut
-//! tendon, only the `l_CE < l_CE,opt` heat branch, and the mechanical energy balance.
+//! The plantarflexion experiment of Haeufle et al. (2020) on the shipped data
+//! (docs/reference/plantarflexion.md): insensitive to the solver tolerance and to the sample
+//! handling, no flags, a taut tendon, only the `l_CE < l_CE,opt` heat branch, and the mechanical
+//! energy balance.
 //!
 //! `cargo test` builds without optimisation, where the full 60 s take minutes per run, so
 //! these tests use the first 6 s (two contraction cycles beyond the first measurement).
@@ -51,7 +52,8 @@ fn experiment_stays_where_energy_md_says() {
         // 0.58 ≤ l_CE/l_CE,opt < 1: only the short-CE heat branch is used.
         let (lo, hi) = s.l_ce_rel_range;
         assert!(lo >= 0.58 && hi < 1.0, "{lo} {hi}");
-        // Forces and activations of a submaximal task (energy.md: peaks ≈ 150 N, ≈ 0.3 over 60 s).
+        // Forces and activations of a submaximal task (docs/reference/plantarflexion.md: peaks ≈
+        // 150 N, ≈ 0.3 over 60 s).
         let f_max = r.samples.iter().map(|x| x.mtc.f_mtc).fold(0.0, f64::max);
         let a_max = r.samples.iter().map(|x| x.a).fold(0.0, f64::max);
         assert!(f_max < 160.0 && a_max < 0.32 && f_max > 50.0, "{f_max} {a_max}");
@@ -73,8 +75,9 @@ fn experiment_stays_where_energy_md_says() {
 
 #[test]
 fn umberger_units_raise_the_energy_about_threefold() {
-    // energy.md: items 1–2 (h_AM, f_FT) together change the energy by a factor of about 3; the
-    // umberger2003 variant also has the larger α_ST, so the factor is at least that.
+    // docs/reference/energy.md#how-haeufle2020-differs-from-umberger-2003: items 1–2 (h_AM, f_FT)
+    // together change the energy by a factor of about 3; the umberger2003 variant also has the
+    // larger α_ST, so the factor is at least that.
     let h = run(EnergyModel::Haeufle2020, 1e-6, SampleHandling::Intervals).summary.last;
     let u = run(EnergyModel::Umberger2003, 1e-6, SampleHandling::Intervals).summary.last;
     assert!(u.energy > h.energy);

@@ -15,7 +15,8 @@ use crate::errors::{arm_error, deprecated, hill_error};
 use crate::names::variant;
 use crate::scenario::{ArmScenario, apply_changes, resolve};
 
-/// The elbow arm's equations of motion for one model variant (arm-scenario.md, Eq. 20).
+/// The elbow arm's equations of motion for one model variant
+/// (docs/reference/arm-scenario.md#arm-mechanics, Eq. 20).
 ///
 /// The state is ``y = [phi (rad), dphi/dt (rad/s), l_CE_flex (m), l_CE_ext (m)]``, plus
 /// both activation states with activation dynamics on. ``rhs(t, y)`` is usable as
@@ -28,8 +29,8 @@ use crate::scenario::{ArmScenario, apply_changes, resolve};
 ///     The model variant: concentric and eccentric hyperbolas (2014), or the concentric
 ///     one for every velocity (Guenther et al. 2007).
 /// scenario : ArmScenario, dict, str or os.PathLike, optional
-///     The scenario: ``None`` (arm-scenario.md defaults), an ``ArmScenario``, a dict of
-///     ``ArmScenario`` keywords or the path of a TOML parameter file.
+///     The scenario: ``None`` (the defaults of docs/reference/arm-scenario.md#arm-field-names), an
+///     ``ArmScenario``, a dict of ``ArmScenario`` keywords or the path of a TOML parameter file.
 /// activation : {"none", "first-order", "hatze", "umberger"}, optional
 ///     Activation dynamics; ``None`` keeps the scenario's.
 /// **overrides

@@ -11,11 +11,11 @@ use crate::errors::{deprecated, file_error, hill_error};
 
 /// Muscle parameters of the Haeufle et al. (2014) model, validated on construction.
 ///
-/// One muscle-tendon complex by model.md's code names (``F_max``, ``l_CEopt``, ...,
-/// ``R_SE``, ``q_0``; see ``Params.NAMES``). Every name left out keeps the 2014 flexor
-/// value, so ``Params() == Params.flexor_2014()``; start from the extensor with
-/// ``Params.extensor_2014().replace(...)``. Instances are immutable, hashable, picklable
-/// and compare equal when every parameter is equal.
+/// One muscle-tendon complex by the code names of docs/reference/model.md#muscle-parameters
+/// (``F_max``, ``l_CEopt``, ..., ``R_SE``, ``q_0``; see ``Params.NAMES``). Every name left out
+/// keeps the 2014 flexor value, so ``Params() == Params.flexor_2014()``; start from the extensor
+/// with ``Params.extensor_2014().replace(...)``. Instances are immutable, hashable, picklable and
+/// compare equal when every parameter is equal.
 ///
 /// Parameters
 /// ----------
@@ -41,7 +41,7 @@ use crate::errors::{deprecated, file_error, hill_error};
 /// --------
 /// >>> import hill
 /// >>> p = hill.Params.flexor_2014()
-/// >>> p.F_max, p.l_CEopt, p.nu_PEE        # model.md, the 2014 flexor
+/// >>> p.F_max, p.l_CEopt, p.nu_PEE        # the 2014 flexor
 /// (1420.0, 0.092, 2.5)
 /// >>> stronger = p.replace(F_max=1600.0)
 /// >>> stronger == hill.Params(F_max=1600.0), stronger.l_SEE0 == p.l_SEE0
@@ -159,7 +159,8 @@ impl Params {
         Params::new_checked(p)
     }
 
-    /// Return the elbow flexor set of the 2014 publication (model.md).
+    /// Return the elbow flexor set of the 2014 publication
+    /// (docs/reference/model.md#muscle-parameters).
     ///
     /// Returns
     /// -------
@@ -177,7 +178,8 @@ impl Params {
         Params::new_checked(MuscleParams::flexor_2014())
     }
 
-    /// Return the Kistemaker et al. (2006) elbow extensor set (model.md).
+    /// Return the Kistemaker et al. (2006) elbow extensor set
+    /// (docs/reference/model.md#muscle-parameters).
     ///
     /// Returns
     /// -------
@@ -349,7 +351,7 @@ impl Params {
         Ok(d)
     }
 
-    /// The derived constants of model.md (SI units), as a dict.
+    /// The derived constants of docs/reference/model.md#derived-constants (SI units), as a dict.
     ///
     /// Keys: ``l_PEE0`` (m), ``K_PEE`` (N/m^nu_PEE), ``d_SEmax`` (N s/m), ``l_SEEnll``
     /// (m), ``nu_SEE`` (1), ``KSEEnl`` (N/m^nu_SEE), ``KSEEl`` (N/m); ``v_SEE`` is the old
@@ -384,7 +386,8 @@ impl Params {
         self.muscle.nu_see()
     }
 
-    /// The code names of every parameter (model.md), in declaration order.
+    /// The code names of every parameter (docs/reference/model.md#muscle-parameters), in
+    /// declaration order.
     #[classattr]
     #[allow(non_snake_case)]
     fn NAMES<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {

@@ -1,4 +1,4 @@
-//! `hill.ArmScenario`: the elbow-arm scenario's parameters (arm-scenario.md).
+//! `hill.ArmScenario`: the elbow-arm scenario's parameters (docs/reference/arm-scenario.md).
 
 use std::path::PathBuf;
 
@@ -12,16 +12,16 @@ use crate::names::{activation, geometry};
 use crate::params::{Params, apply_muscle_changes, extract_number, py_float, unknown_keyword};
 
 /// Keyword names accepted by `ArmScenario(...)`, `replace`, `ArmModel` and `simulate_arm`:
-/// the two muscles and the arm-scenario.md field names of the core.
+/// the two muscles and the field names of docs/reference/arm-scenario.md#arm-field-names.
 fn keys() -> Vec<&'static str> {
     ["flexor", "extensor"].into_iter().chain(ArmParams::KEYS).collect()
 }
 
 /// The elbow-arm scenario of the paper (section 3): both muscles and the arm.
 ///
-/// Starts from the defaults of arm-scenario.md (2014 flexor and extensor sets,
-/// ``I = 0.05 kg m^2``, ``q_flex = 0.66``, ``q_ext = 0.12``, ``phi0_deg = 45``, ...) and
-/// applies the keywords. Everything is validated. Instances are immutable, hashable and
+/// Starts from the defaults of docs/reference/arm-scenario.md#arm-field-names (2014 flexor and
+/// extensor sets, ``I = 0.05 kg m^2``, ``q_flex = 0.66``, ``q_ext = 0.12``, ``phi0_deg = 45``, ...)
+/// and applies the keywords. Everything is validated. Instances are immutable, hashable and
 /// picklable; ``ArmScenario.KEYS`` lists the keywords.
 ///
 /// Parameters
@@ -29,14 +29,13 @@ fn keys() -> Vec<&'static str> {
 /// flexor, extensor : Params or dict of str to float, optional
 ///     A muscle's parameters, or changes (by code name) to its 2014 set.
 /// **arm
-///     The arm-scenario.md fields: ``I`` (kg m^2), ``q_flex``, ``q_ext`` (1),
-///     ``phi0_deg``, ``phi_des_deg``, ``reach_tol_deg`` (deg), ``t_end`` (s),
-///     ``flex_lmtc``, ``ext_lmtc`` (1 to 3 polynomial coefficients of l_MTC(phi) in m,
-///     phi in rad, missing ones 0), ``activation`` ({"none", "first-order", "hatze",
-///     "umberger"}), ``tau_act`` (s), ``hatze_m``, ``hatze_c``, ``hatze_eta``,
-///     ``hatze_k``, ``hatze_q0``, ``hatze_nu``, ``umberger_c1``, ``umberger_c2``,
-///     ``geometry`` ({"polynomials", "sites"}, elbow-sites.md) and ``a_e`` (m, the site
-///     elbow's extensor origin).
+///     The fields of docs/reference/arm-scenario.md#arm-field-names: ``I`` (kg m^2), ``q_flex``,
+///     ``q_ext`` (1), ``phi0_deg``, ``phi_des_deg``, ``reach_tol_deg`` (deg), ``t_end`` (s),
+///     ``flex_lmtc``, ``ext_lmtc`` (1 to 3 polynomial coefficients of l_MTC(phi) in m, phi in rad,
+///     missing ones 0), ``activation`` ({"none", "first-order", "hatze", "umberger"}), ``tau_act``
+///     (s), ``hatze_m``, ``hatze_c``, ``hatze_eta``, ``hatze_k``, ``hatze_q0``, ``hatze_nu``,
+///     ``umberger_c1``, ``umberger_c2``, ``geometry`` ({"polynomials", "sites"},
+///     docs/reference/site-elbow.md) and ``a_e`` (m, the site elbow's extensor origin).
 ///
 /// Raises
 /// ------
@@ -54,7 +53,7 @@ fn keys() -> Vec<&'static str> {
 /// --------
 /// >>> import hill
 /// >>> s = hill.ArmScenario(q_flex=0.8, extensor={"F_max": 1600.0})
-/// >>> s.q_flex, s.extensor.F_max, s.I          # I from arm-scenario.md
+/// >>> s.q_flex, s.extensor.F_max, s.I          # I of the arm-scenario reference
 /// (0.8, 1600.0, 0.05)
 /// >>> s == hill.ArmScenario.from_toml(s.to_toml())
 /// True
@@ -427,7 +426,8 @@ impl ArmScenario {
     fn activation(&self) -> &'static str {
         self.s.arm.activation.name()
     }
-    /// geometry: how l_MTC(phi) is defined, "polynomials" or "sites" (elbow-sites.md).
+    /// geometry: how l_MTC(phi) is defined, "polynomials" or "sites"
+    /// (docs/reference/site-elbow.md).
     #[getter]
     fn geometry(&self) -> &'static str {
         self.s.arm.geometry.name()

@@ -1,4 +1,4 @@
-//! The site elbow (elbow-sites.md) in rapier with Haeufle muscles.
+//! The site elbow (docs/reference/site-elbow.md) in rapier with Haeufle muscles.
 //!
 //! ```text
 //! cargo run --release -p hill-rapier --example elbow -- [--a-e 0.2655] \

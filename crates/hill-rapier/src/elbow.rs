@@ -1,4 +1,4 @@
-//! The site elbow of `elbow-sites.md` built in rapier: a fixed upper arm along −x, a
+//! The site elbow of `docs/reference/site-elbow.md` built in rapier: a fixed upper arm along −x, a
 //! forearm on a revolute joint about +z at the origin (mass 1 kg with its centre at the
 //! hinge, `I = 0.05 kg·m²` about it, gravity off, no damping or limits), a flexor from
 //! (−0.25, 0, 0) to the forearm's (0.03, 0, 0) and an extensor from (−a_e, 0, 0) to the
@@ -9,7 +9,7 @@ use rapier3d_f64::prelude::*;
 
 use crate::{Attachment, Error, MuscleSet};
 
-/// The elbow's settings (defaults from `elbow-sites.md`).
+/// The elbow's settings (defaults from `docs/reference/site-elbow.md#forearm-and-muscles`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElbowConfig {
     /// Extensor origin distance `a_e` (m) behind the hinge on the upper arm.

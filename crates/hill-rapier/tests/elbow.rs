@@ -1,6 +1,6 @@
-//! The rapier elbow against hill-core's site-geometry arm (elbow-sites.md), both models:
-//! the time φ first reaches 130° within 1 ms, the peak φ̇ within 0.5 %, φ(0.5 s) within 0.2°.
-//! The reference integrates the same equations as one ODE with Dormand–Prince at rtol 1e-9.
+//! The rapier elbow against hill-core's site-geometry arm (docs/reference/site-elbow.md), both
+//! models: the time φ first reaches 130° within 1 ms, the peak φ̇ within 0.5 %, φ(0.5 s) within
+//! 0.2°. The reference integrates the same equations as one ODE with Dormand–Prince at rtol 1e-9.
 
 use hill_core::arm::{Geometry, SampleTimes, Tolerances};
 use hill_core::{ArmScenario, ModelVariant};
@@ -35,7 +35,7 @@ fn rapier(variant: ModelVariant) -> Figures {
     let t_130 = a.t + (130.0 - a.phi_deg) / (b.phi_deg - a.phi_deg) * (b.t - a.t);
     let omega_max = samples.iter().map(|s| s.omega_deg_s).fold(f64::NEG_INFINITY, f64::max);
     let half = samples.iter().find(|s| (s.t - 0.5).abs() < 1e-9).unwrap();
-    // elbow-sites.md: both muscles pull (F_MTC >= 0) throughout.
+    // docs/reference/site-elbow.md#site-elbow-in-rapier: both muscles pull (F_MTC >= 0) throughout.
     assert!(samples.iter().all(|s| s.flexor_f_mtc >= 0.0 && s.extensor_f_mtc >= 0.0));
     Figures { t_130, omega_max, phi_half: half.phi_deg }
 }

@@ -1,6 +1,7 @@
 //! `hill plantarflexion`: the in-vivo validation of Haeufle et al. (2020) — the GM of
-//! energy.md driven by the shipped ankle angle and EMG for 60 s, its predicted energy
-//! against the ³¹P-MRS measurements, and the figure (energy with ±10 % bars; a(t), F_MTC(t)).
+//! docs/reference/plantarflexion.md#gm-muscle driven by the shipped ankle angle and EMG for 60 s,
+//! its predicted energy against the ³¹P-MRS measurements, and the figure (energy with ±10 % bars;
+//! a(t), F_MTC(t)).
 
 use std::fmt::Write as _;
 use std::io::Write;

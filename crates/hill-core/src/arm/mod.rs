@@ -1,10 +1,10 @@
-//! The elbow-arm scenario of the paper's section 3 (arm-scenario.md): one flexor and one
-//! extensor MTC drive a single-joint elbow, Eq. 20. `params` holds the scenario's numbers
-//! and names, `motion` the equations of motion, `driver` the integration with event
-//! location and sampling, `summary` what a run reports and how it fails, `jacobian` the exact `∂f/∂y` of the
-//! right-hand side (for implicit solvers) and `∂f/∂u` of the stimulations, `work` the muscles' mechanical
-//! work along a run. The solver
-//! tolerances are the integrator's [`Tolerances`] (re-exported from `hill_ode`).
+//! The elbow-arm scenario of the paper's section 3 (docs/reference/arm-scenario.md): one flexor and
+//! one extensor MTC drive a single-joint elbow, Eq. 20. `params` holds the scenario's numbers and
+//! names, `motion` the equations of motion, `driver` the integration with event location and
+//! sampling, `summary` what a run reports and how it fails, `jacobian` the exact `∂f/∂y` of the
+//! right-hand side (for implicit solvers) and `∂f/∂u` of the stimulations, `work` the muscles'
+//! mechanical work along a run. The solver tolerances are the integrator's [`Tolerances`]
+//! (re-exported from `hill_ode`).
 
 mod driver;
 mod jacobian;

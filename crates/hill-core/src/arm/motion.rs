@@ -17,10 +17,11 @@ use super::params::{ArmParams, ArmScenario, Geometry, sites, state};
 /// A muscle's path: `l_MTC` as a function of the elbow angle φ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Path {
-    /// arm-scenario.md: `l_MTC = c0 + c1 φ + c2 φ²` (m, φ in rad).
+    /// docs/reference/arm-scenario.md#arm-mechanics: `l_MTC = c0 + c1 φ + c2 φ²` (m, φ in rad).
     Polynomial([f64; 3]),
-    /// elbow-sites.md: a straight line from the upper-arm point `(−a, 0, 0)` to the
-    /// forearm point `(c, 0, 0)` rotated by φ about z: `l² = a² + c² + 2ac cos φ` (m).
+    /// docs/reference/site-elbow.md#path-lengths-and-lever-arms: a straight line from the upper-arm
+    /// point `(−a, 0, 0)` to the forearm point `(c, 0, 0)` rotated by φ about z: `l² = a² + c² +
+    /// 2ac cos φ` (m).
     Line { a: f64, c: f64 },
 }
 

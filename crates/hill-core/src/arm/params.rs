@@ -1,14 +1,15 @@
-//! The arm scenario's configuration (arm-scenario.md "Field names"): the arm's numbers
-//! ([`ArmParams`]: inertia, stimulations, muscle paths, initial and target angle, end
-//! time, activation dynamics), the full [`ArmScenario`] with both muscles' parameters,
-//! and the index of each component of the state vector ([`state`]).
+//! The arm scenario's configuration (docs/reference/arm-scenario.md#arm-field-names): the arm's
+//! numbers ([`ArmParams`]: inertia, stimulations, muscle paths, initial and target angle, end time,
+//! activation dynamics), the full [`ArmScenario`] with both muscles' parameters, and the index of
+//! each component of the state vector ([`state`]).
 
 use crate::activation::{
     ActivationDynamics, ActivationModel, FirstOrder, Hatze, Millard, Umberger,
 };
 use crate::params::MuscleParams;
 
-/// The scenario's numbers (arm-scenario.md "Field names"); every one a default that may be overridden.
+/// The scenario's numbers (docs/reference/arm-scenario.md#arm-field-names); every one a default
+/// that may be overridden.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmParams {
     /// `I` (kg·m²): forearm and hand inertia about the elbow.
@@ -38,24 +39,25 @@ pub struct ArmParams {
     pub tau_deact: f64,
     /// Hatze constants `hatze_m`, `hatze_c`, `hatze_eta`, `hatze_k`, `hatze_q0`, `hatze_nu`.
     pub hatze: Hatze,
-    /// Umberger/He constants `umberger_c1`, `umberger_c2` (1/s); default: energy.md's
-    /// values for 45 % fast-twitch fibres.
+    /// Umberger/He constants `umberger_c1`, `umberger_c2` (1/s); default:
+    /// docs/reference/energy.md#umberger-activation's values for 45 % fast-twitch fibres.
     pub umberger: Umberger,
     /// `geometry`: how `l_MTC(φ)` is defined ([`Geometry::Polynomials`] by default).
     pub geometry: Geometry,
     /// `a_e` (m): distance of the extensor origin behind the hinge on the upper arm,
-    /// used by [`Geometry::Sites`] (elbow-sites.md).
+    /// used by [`Geometry::Sites`] (docs/reference/site-elbow.md).
     pub a_e: f64,
 }
 
 /// How the scenario defines the muscles' lengths `l_MTC(φ)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Geometry {
-    /// arm-scenario.md: the polynomials `flex_lmtc`, `ext_lmtc` (the paper's arm).
+    /// docs/reference/arm-scenario.md#arm-mechanics: the polynomials `flex_lmtc`, `ext_lmtc` (the
+    /// paper's arm).
     #[default]
     Polynomials,
-    /// elbow-sites.md: straight lines between attachment points ([`sites`]), the elbow
-    /// a multibody engine can express (MuJoCo sites, rapier body points).
+    /// docs/reference/site-elbow.md: straight lines between attachment points ([`sites`]), the
+    /// elbow a multibody engine can express (MuJoCo sites, rapier body points).
     Sites,
 }
 
@@ -77,8 +79,9 @@ impl Geometry {
     }
 }
 
-/// The attachment points of elbow-sites.md along the x axis of their body (m): the
-/// upper arm lies along −x, the forearm along +x at φ = 0, the hinge at the origin.
+/// The attachment points of docs/reference/site-elbow.md#frame-and-attachment-points along the x
+/// axis of their body (m): the upper arm lies along −x, the forearm along +x at φ = 0, the hinge at
+/// the origin.
 pub mod sites {
     /// Flexor origin on the upper arm: `(−FLEXOR_ORIGIN, 0, 0)` (m).
     pub const FLEXOR_ORIGIN: f64 = 0.25;
@@ -114,9 +117,9 @@ impl Default for ArmParams {
 }
 
 impl ArmParams {
-    /// The arm-scenario.md field names, in its order: as keys of the `[arm]` section of
-    /// a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are 3-element
-    /// polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
+    /// The field names of docs/reference/arm-scenario.md#arm-field-names, in its order: as keys of
+    /// the `[arm]` section of a parameter file and as Python keywords (`flex_lmtc`/`ext_lmtc` are
+    /// 3-element polynomials, `activation` an [`ActivationModel`] name, the rest scalars).
     pub const KEYS: [&'static str; 22] = [
         "I",
         "q_flex",

@@ -1,4 +1,4 @@
-//! What a run reports (arm-scenario.md "What a run reports"): the [`Summary`] (reach
+//! What a run reports (docs/reference/arm-scenario.md#arm-outputs): the [`Summary`] (reach
 //! time, peak angular velocity and angle, final angle, work counters) with its metrics
 //! for tables, the paper's figures ([`PAPER`]) and why a run failed ([`ArmError`]).
 
@@ -6,7 +6,7 @@ use crate::contraction::{Flags, ModelVariant};
 use crate::dopri5::SolveError;
 use crate::error::HillError;
 
-/// The summary of one run (arm-scenario.md "What a run reports").
+/// The summary of one run (docs/reference/arm-scenario.md#arm-outputs).
 ///
 /// With the `serde` feature it serializes with its field names (the [`Summary::KEYS`],
 /// `model` as its name, a never-reached `t_reach_s` as `null`).

@@ -1,4 +1,4 @@
-//! Contraction dynamics (paper section 2.5; model.md "Evaluation order"): the force
+//! Contraction dynamics (paper section 2.5; docs/reference/model.md#evaluation-order): the force
 //! balance of Eq. 1 at the MTC, `F_CE(l̇_CE) + F_PEE = F_SEE + F_SDE(l̇_CE)`, is a
 //! quadratic in the CE velocity (Eq. 16–18) whose root (Eq. 19) gives `l̇_CE` on the
 //! concentric (Eq. 3) or eccentric (Eq. 8) hyperbola. This module holds the types of one

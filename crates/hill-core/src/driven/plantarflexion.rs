@@ -1,5 +1,5 @@
-//! The plantarflexion experiment of Haeufle et al. (2020) (energy.md, "The plantarflexion
-//! scenario"): the gastrocnemius medialis (GM) with the authors' `muscle_param_GM_exp`
+//! The plantarflexion experiment of Haeufle et al. (2020) (docs/reference/plantarflexion.md): the
+//! gastrocnemius medialis (GM) with the authors' `muscle_param_GM_exp`
 //! values, driven by the measured ankle angle and EMG for 60 s.
 //!
 //! ```text
@@ -80,7 +80,7 @@ pub fn gm_mass() -> f64 {
     muscle_mass(RHO, VOLUME, pennation())
 }
 
-/// Return the GM's energy parameters for `model` (energy.md, "Parameter values").
+/// Return the GM's energy parameters for `model` (docs/reference/energy.md#energy-parameters).
 pub fn gm_energy(model: EnergyModel) -> EnergyParams {
     match model {
         EnergyModel::Haeufle2020 => EnergyParams::haeufle2020(FT, gm_mass()),

@@ -1,4 +1,5 @@
-//! Metabolic energy expenditure: heat rates, work rate and totals (energy.md; issue 13, item 2).
+//! Metabolic energy expenditure: heat rates, work rate and totals
+//! (docs/reference/energy.md#metabolic-energy-expenditure).
 //!
 //! The heat model of Umberger, Gerritsen & Martin (2003) as the authors wired it in
 //! their Simulink library for Haeufle et al. (2020) (`haeufle2020`, the default), and
@@ -17,18 +18,19 @@
 //! ```
 //!
 //! The first two terms of each case are the activation–maintenance heat, the rest the
-//! shortening–lengthening heat. Where `haeufle2020` departs from Umberger's paper
-//! (fast-twitch fraction used as a fraction in `h_AM`, `f_FT = FT/100`, the whole
-//! muscle's `V_max` in `α_ST`, `a_ref = a(0)`, `|W|`) is kept as the authors ran it;
-//! `umberger2003` takes Umberger's `h_AM`, `f_FT = FT`, `α_ST = 100/v_max,ST`,
-//! `a_ref = a(t)` and signed `W`. Neither variant has Umberger's 1 W/kg floor on the
-//! activation–maintenance heat or the cap on the slow-twitch shortening heat (energy.md
-//! keeps "the same heat terms" in both variants).
+//! shortening–lengthening heat. Where `haeufle2020` departs from Umberger's paper (fast-twitch
+//! fraction used as a fraction in `h_AM`, `f_FT = FT/100`, the whole muscle's `V_max` in `α_ST`,
+//! `a_ref = a(0)`, `|W|`) is kept as the authors ran it; `umberger2003` takes Umberger's `h_AM`,
+//! `f_FT = FT`, `α_ST = 100/v_max,ST`, `a_ref = a(t)` and signed `W`. Neither variant has
+//! Umberger's 1 W/kg floor on the activation–maintenance heat or the cap on the slow-twitch
+//! shortening heat (docs/reference/energy.md#how-haeufle2020-differs-from-umberger-2003 keeps "the
+//! same heat terms" in both variants).
 
 use crate::error::{Allowed, HillError};
 use crate::numeric::math;
 
-/// Which variant of the heat model to use (energy.md).
+/// Which variant of the heat model to use
+/// (docs/reference/energy.md#how-haeufle2020-differs-from-umberger-2003).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum EnergyModel {
     /// The authors' Simulink model of Haeufle et al. (2020), unit conventions included.
@@ -63,7 +65,7 @@ pub fn muscle_mass(rho: f64, volume: f64, pennation: f64) -> f64 {
     rho * volume * math::cos(pennation)
 }
 
-/// Parameters of the heat model of one muscle (energy.md, "Heat rate").
+/// Parameters of the heat model of one muscle (docs/reference/energy.md#heat-rate-and-work-rate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EnergyParams {
     /// Which variant (decides `a_ref`, the `S` of the lengthening term for `l_CE ≥ l_CE,opt`, and `E`).
@@ -214,8 +216,8 @@ impl EnergyParams {
     }
 }
 
-/// How to build [`EnergyParams`] for a muscle: the variant, its fibre composition and the
-/// constants that give the mass (energy.md, "Quantities" and "Parameter values").
+/// How to build [`EnergyParams`] for a muscle: the variant, its fibre composition and the constants
+/// that give the mass (docs/reference/energy.md#metabolic-quantities, #energy-parameters).
 ///
 /// The mass is `m = ρ · PCSA · l_CE,opt` with `PCSA = F_max / tension`, the relation the
 /// authors' parameter files use in reverse (`F_max = tension · PCSA`).

@@ -1,6 +1,6 @@
 //! Energy of the muscle–tendon complex (issue 13): the mechanical power and work of
 //! each element ([`mechanical`]) and the metabolic heat and work of the authors' 2020
-//! energy-expenditure model ([`metabolic`], energy.md).
+//! energy-expenditure model ([`metabolic`], docs/reference/energy.md).
 
 pub mod mechanical;
 pub mod metabolic;

@@ -1,8 +1,9 @@
 """The elbow-arm scenario written out from the reference texts alone, for SciPy.
 
-An independent implementation of shared/reference/model.md ("Evaluation order",
-steps 1-10, and the derived constants) and arm-scenario.md (Eq. 20, the path
-polynomials, the initial static equilibrium), in plain Python floats. It shares
+An independent implementation of docs/reference/model.md#evaluation-order (steps
+1-10, and the derived constants) and docs/reference/arm-scenario.md#arm-mechanics
+(Eq. 20, the path polynomials, the initial static equilibrium), in plain Python
+floats. It shares
 no code with hill: `make_reference.py` checks it against the authors' golden
 rows (crates/hill-core/tests/data/golden/mtc_reference.csv) before it integrates the arm with
 SciPy's ``solve_ivp``, and the Rust tests in crates/hill-core/tests/arm_scipy.rs
@@ -19,7 +20,8 @@ from scipy.optimize import brentq
 
 @dataclass(frozen=True)
 class Muscle:
-    """model.md's parameter table (SI units) and the derived constants."""
+    """The parameter table of docs/reference/model.md#muscle-parameters (SI units) and the
+    derived constants."""
 
     F_max: float
     l_CEopt: float
@@ -89,7 +91,7 @@ def f_see(m: Muscle, l_se: float) -> float:
 
 
 def evaluate(m: Muscle, l_ce: float, l_mtc: float, dl_mtc: float, q: float, eccentric: bool):
-    """model.md steps 1-10: return (dot_l_CE, F_MTC, F_CE)."""
+    """docs/reference/model.md#evaluation-order steps 1-10: return (dot_l_CE, F_MTC, F_CE)."""
     fi, fp, fs = f_isom(m, l_ce), f_pee(m, l_ce), f_see(m, abs(l_mtc - l_ce))
     a = m.A_rel0 * (1.0 if l_ce < m.l_CEopt else fi) * (1 + 3 * q) / 4
     b = m.B_rel0 * (3 + 4 * q) / 7
@@ -119,7 +121,8 @@ def equilibrium(m: Muscle, l_mtc: float, q: float) -> float:
 
 @dataclass(frozen=True)
 class Arm:
-    """arm-scenario.md's defaults; `eccentric=False` is the previous model."""
+    """The defaults of docs/reference/arm-scenario.md#arm-field-names; `eccentric=False` is the
+    previous model."""
 
     eccentric: bool
     inertia: float = 0.05

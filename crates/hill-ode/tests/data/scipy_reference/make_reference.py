@@ -88,7 +88,8 @@ ARM_TIMES = [0.05, 0.1, 0.2, 0.3, 0.5, 1.0]
 
 
 def arm_summary(arm, method, rtol, atol):
-    """Integrate 0..1 s with events; return arm-scenario.md's summary metrics."""
+    """Integrate 0..1 s with events; return the summary metrics of
+    docs/reference/arm-scenario.md#arm-outputs."""
     target = math.radians(arm.target_deg)
     reach = lambda t, y: y[0] - target  # noqa: E731
     reach.direction = 1
