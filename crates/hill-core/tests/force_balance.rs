@@ -62,7 +62,7 @@ fn params(k: usize) -> MuscleParams {
     [MuscleParams::flexor_2014(), MuscleParams::extensor_2014()][k]
 }
 
-/// A state over golden/README.md's domain: both limbs, slack to linear tendon, both signs of `l̇_MTC`.
+/// A state over the domain of tests/data/golden/README.md: both limbs, slack to linear tendon, both signs of `l̇_MTC`.
 fn state() -> impl Strategy<Value = (usize, MtcInput)> {
     (0usize..2, 0.5..1.6f64, 0.98..1.10f64, -2.0..2.0f64, -3.0..0.0f64).prop_map(
         |(k, l_rel, see_rel, v, log_q)| {
