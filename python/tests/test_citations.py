@@ -16,6 +16,8 @@ optional ``#anchor``. Rules, kept simple on purpose:
   repository root. A bare file name therefore resolves only when that file sits in one of
   those folders; there is no search by name, so a bare name of a page elsewhere fails even
   when it is unambiguous.
+- In Python, string literals joined by ``/`` (``ROOT / "docs" / "index.md"``) are read as
+  the one path they build.
 - An ``#anchor`` must be a MyST label ``(anchor)=`` of the target page or the GitHub
   anchor of one of its headings.
 - Tokens that are parts of URLs (``scheme://…``), placeholders written with ``<…>`` or
@@ -47,6 +49,7 @@ SUFFIXES = (".rs", ".py", ".pyi", ".md", ".toml", ".cpp", ".c", ".h", ".txt", ".
 # A path-like token ending in ".md" (at least one word character before the suffix, so
 # "<page>.md" and ".md" alone are not mentions), with its optional anchor.
 MENTION = re.compile(r"(?<![\w./:-])([\w./:-]*\w\.md)(?![\w-])(#[\w-]+)?")
+PATH_JOIN = re.compile(r"""["']\s*/\s*["']""")  # "docs" / "guide" -> docs/guide
 LABEL = re.compile(r"^\(([\w-]+)\)=\s*$", re.M)
 HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*#*\s*$", re.M)
 # Spelled in two pieces so this file does not match its own pattern.
@@ -107,9 +110,11 @@ def _read(path: str) -> str | None:
         return None
 
 
-def _mentions(text: str):
+def _mentions(text: str, python: bool):
     """(line number, target, anchor or None) of every .md mention in ``text``."""
     for number, line in enumerate(text.splitlines(), start=1):
+        if python:
+            line = PATH_JOIN.sub("/", line)
         for match in MENTION.finditer(line):
             target, anchor = match.group(1), match.group(2)
             start = match.start(1)
@@ -132,7 +137,7 @@ def test_every_cited_markdown_file_exists():
         text = _read(citing)
         if text is None:
             continue
-        for number, target, anchor in _mentions(text):
+        for number, target, anchor in _mentions(text, citing.endswith((".py", ".pyi"))):
             found = _resolve(citing, target, tracked)
             if found is None:
                 broken.append(f"{citing}:{number}: {target} is not a file of the repository")
