@@ -44,7 +44,7 @@ impl Default for Tolerances {
 
 impl Tolerances {
     /// Check the tolerances as the integrator will: `rtol` finite and at least
-    /// [`MIN_RTOL`], `atol` finite and ≥ 0.
+    /// 100 ε (`MIN_RTOL`), `atol` finite and ≥ 0.
     ///
     /// # Errors
     /// [`InvalidTolerance`] naming `rtol`, `atol` or `rtol + atol`.
@@ -116,7 +116,7 @@ impl<const N: usize> From<SVector<f64, N>> for Tolerance<N> {
 /// step is accepted, `Options::new(1e10, 1e10).with_max_step(h).with_first_step(h)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options<const N: usize> {
-    /// Relative tolerance (dimensionless, ≥ [`MIN_RTOL`]).
+    /// Relative tolerance (dimensionless, ≥ 100 ε, `MIN_RTOL`).
     pub rtol: Tolerance<N>,
     /// Absolute tolerance (units of `y`, ≥ 0; `atolᵢ + rtolᵢ > 0`).
     pub atol: Tolerance<N>,

@@ -178,7 +178,7 @@ impl Path<'_> {
 pub struct Report<'a> {
     /// `F_MTC` (N) at the start of the step: the tension an engine applies over it.
     pub f_mtc: Option<&'a mut [f64]>,
-    /// The union of the model [`Flags`] of every evaluation in the step.
+    /// The union of the model [`Flags`](crate::contraction::Flags) of every evaluation in the step.
     pub flags: Option<&'a mut [u8]>,
     /// The [`Limits`] bits of the safeguards that acted.
     pub limits: Option<&'a mut [u8]>,

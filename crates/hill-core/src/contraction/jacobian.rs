@@ -1,6 +1,6 @@
 //! Exact derivatives of one MTC evaluation: the Jacobian of `l̇_CE`, `F_MTC`, `F_SEE`
 //! and `F_CE` with respect to the inputs `(l_CE, l_MTC, l̇_MTC, q)`, from the model's own
-//! equations run on forward-mode dual numbers ([`crate::numeric::dual`]): every element, both
+//! equations run on forward-mode dual numbers (`numeric::dual`): every element, both
 //! hyperbolas, the eccentric parameters of Eq. 10–11 that depend on `F_isom(l_CE)` and `q`,
 //! and the root of Eq. 19 itself are differentiated as they are evaluated.
 //!
