@@ -18,7 +18,7 @@ FIELDS = hill.MtcResult.FIELDS
 
 
 def random_states(n: int, seed: int = 1) -> tuple[np.ndarray, ...]:
-    """Valid flexor states over the golden files' domain (golden/README.md)."""
+    """Valid flexor states over the golden files' domain (crates/hill-core/tests/data/golden/README.md)."""
     rng = np.random.default_rng(seed)
     l_ce = FLEXOR.l_CEopt * rng.uniform(0.55, 1.5, n)
     l_mtc = l_ce + FLEXOR.l_SEE0 * rng.uniform(0.99, 1.08, n)

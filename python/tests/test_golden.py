@@ -8,7 +8,7 @@ from conftest import MUSCLES
 
 import hill
 
-# golden/README.md: 1e-9 relative, absolute floors 1e-9 N and 1e-12 m/s.
+# crates/hill-core/tests/data/golden/README.md: 1e-9 relative, absolute floors 1e-9 N and 1e-12 m/s.
 OUTPUTS = {
     "F_MTC": ("f_mtc", 1e-9),
     "dot_l_CE": ("dot_l_ce", 1e-12),

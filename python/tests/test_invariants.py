@@ -17,7 +17,10 @@ unit = st.floats(0.0, 1.0, allow_nan=False)
 
 @st.composite
 def batches(draw: st.DrawFn) -> tuple[hill.Params, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """A muscle and a batch of valid states over golden/README.md's domain (and a bit beyond)."""
+    """A muscle and a batch of valid states over the golden domain (and a bit beyond).
+
+    The domain: crates/hill-core/tests/data/golden/README.md.
+    """
     p = MUSCLES[draw(st.integers(0, 1))]
     n = draw(st.integers(1, 40))
     u = np.array(draw(st.lists(st.tuples(unit, unit, unit, unit), min_size=n, max_size=n)))
