@@ -388,11 +388,11 @@ class MuscleSet:
         A dict of floats (J) per muscle: w_ce (CE work, integral of -F_CE dl_CE/dt),
         w_mtc (work the MTC did on the bodies, integral of -F_MTC dl_MTC/dt), d_sde
         (dissipated in the serial damper, >= 0), de_see, de_pee (change of the stored
-        elastic energies) and residual (w_ce - (w_mtc + de_see + de_pee + d_sde), zero up
-        to the muscle ODE's tolerance). The powers are integrated by 3-point
-        Gauss-Legendre quadrature on the dense output of every step of the muscle ODE
-        (hill-core's ``cosim::work``), along the step's Hermite path of l_MTC. Raises
-        HillError unless the set was built with ``work=True``.
+        elastic energies) and residual (w_ce - (w_mtc + de_see + de_pee + d_sde), O(dt^2)
+        in the step). The powers are integrated over every step by the trapezoidal rule
+        from the evaluations at both ends (hill-core's ``cosim::work``); the stored
+        energies are exact at the ends. Raises HillError unless the set was built with
+        ``work=True``.
         """
         return dict(zip(self.names, self._core.work(), strict=True))
 
