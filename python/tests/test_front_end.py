@@ -28,7 +28,7 @@ def mixed_states(n: int, seed: int = 3) -> tuple[np.ndarray, ...]:
     return l_ce, l_mtc, rng.uniform(-1.0, 1.0, n), rng.uniform(0.01, 1.0, n)
 
 
-# --- item 11: threads ----------------------------------------------------------
+# --- threads ---------------------------------------------------------
 
 
 @pytest.mark.parametrize("threads", [0, -1, 1025, 10**30])
@@ -54,7 +54,7 @@ def test_threads_none_and_huge_counts_give_the_serial_result() -> None:
     np.testing.assert_array_equal(rows[1024]["t_reach_s"], rows[1]["t_reach_s"])
 
 
-# --- item 12: TOML text and files ----------------------------------------------
+# --- TOML text and files ---------------------------------------------
 
 
 def test_from_toml_parses_text_and_load_reads_files(tmp_path: Path) -> None:
@@ -79,7 +79,7 @@ def test_from_toml_errors_are_hill_errors_with_the_line() -> None:
         hill.ArmScenario.from_toml(b"[arm]")  # type: ignore[arg-type]
 
 
-# --- item 13: branch and flag codes --------------------------------------------
+# --- branch and flag codes -------------------------------------------
 
 
 def test_branch_and_flag_enums_match_the_constants() -> None:
@@ -99,7 +99,7 @@ def test_branch_and_flag_enums_match_the_constants() -> None:
     assert not np.any(out.flags & hill.Flag.INVALID_INPUT)
 
 
-# --- item 14: errors="nan", masked / longdouble, broadcast memory --------------
+# --- errors="nan", masked / longdouble, broadcast memory -------------
 
 
 BAD = {1: ("l_ce", np.nan), 4: ("q", 2.0), 5: ("l_ce", 0.5), 9: ("dot_l_mtc", np.inf)}
@@ -191,7 +191,7 @@ def test_outputs_returns_only_the_requested_columns() -> None:
         hill.evaluate(FLEXOR, 0.09, 0.27, 0.0, 0.5, outputs=())
 
 
-# --- item 15: the arm model's arguments ----------------------------------------
+# --- the arm model's arguments ---------------------------------------
 
 
 def test_t_eval_must_be_non_decreasing() -> None:

@@ -1,4 +1,4 @@
-//! `hill drive` and `hill plantarflexion` run as processes (issue 13).
+//! `hill drive` and `hill plantarflexion` run as processes.
 //!
 //! Expected values are invariants (E = H + |W|, the energy balance of the element works, the
 //! documented columns) and the statements of docs/reference/plantarflexion.md about the experiment

@@ -54,7 +54,7 @@ fn eval_output_reads_back_unchanged() {
     let once = ok(&["eval"], Some(&input));
     let twice = ok(&["eval"], Some(&once));
     assert_eq!(once, twice);
-    // The slack-tendon state of issue 10 has a negative CE force; every row has 14 cells.
+    // A slack-tendon state has a negative CE force; every row has 14 cells.
     assert!(once.lines().all(|l| l.split(',').count() == 14), "{once}");
 }
 

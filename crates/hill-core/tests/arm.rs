@@ -179,7 +179,7 @@ fn tolerances_are_checked_as_the_integrator_checks_them() {
     assert!(Tolerances { rtol: f64::NAN, atol: 1e-9 }.validate().is_err());
 }
 
-/// Issue 13: along the arm runs of both models, the work done by the CEs equals the work
+/// Along the arm runs of both models, the work done by the CEs equals the work
 /// done on the load plus the change of stored elastic energy plus the dissipated energy
 /// (OpenSim's muscle tests check the same balance), to ≤ 1e-6 of the total work.
 ///

@@ -1,4 +1,4 @@
-//! The corner cases a simulation must report rather than hide (issue 10, items 1–5):
+//! The corner cases a simulation must report rather than hide:
 //! flags reaching the summary, non-physical forces, events at the start, up-front
 //! validation of the Hatze constants, pure relative tolerance, summary-only runs.
 

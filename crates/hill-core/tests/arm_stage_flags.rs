@@ -1,4 +1,4 @@
-//! Flags met only at Runge–Kutta stages reach the summary (issue 10, item 1).
+//! Flags met only at Runge–Kutta stages reach the summary.
 //!
 //! An independent record: the arm's right-hand side (`ArmModel::rhs`) driven by our own
 //! `hill_ode::solve` call with the driver's options, recording the flags of both muscles

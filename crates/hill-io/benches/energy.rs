@@ -1,4 +1,4 @@
-//! The plantarflexion experiment (issue 13): 60 s of 4 kHz input, GM muscle, Umberger
+//! The plantarflexion experiment: 60 s of 4 kHz input, GM muscle, Umberger
 //! activation, haeufle2020 energy, DOPRI5 interval by interval at rtol 1e-6.
 //!
 //! `cargo bench -p hill-io --bench energy -- --warm-up-time 1 --measurement-time 3`

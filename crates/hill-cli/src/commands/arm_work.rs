@@ -1,4 +1,4 @@
-//! `hill arm --work`: each muscle's element work along the arm run (issue 13, item 1),
+//! `hill arm --work`: each muscle's element work along the arm run,
 //! computed by hill-core's `ArmModel::simulate_with_work` (element powers integrated by
 //! Gauss–Legendre quadrature on the dense output, stored energies in closed form) and
 //! laid out here as named fields for the table, CSV and JSON.

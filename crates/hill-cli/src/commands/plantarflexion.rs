@@ -18,7 +18,7 @@ use crate::error::CliError;
 use crate::render::svg::{self as plot, Line, Panel};
 use crate::render::{Json, emit, table};
 
-/// Columns of the CSV output (issue 13).
+/// Columns of the CSV output.
 const CSV_SERIES: [&str; 7] = ["t", "energy", "heat", "work", "activation", "f_mtc", "l_ce"];
 
 /// Run `hill plantarflexion`.

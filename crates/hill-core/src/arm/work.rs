@@ -1,4 +1,4 @@
-//! Mechanical work of both arm muscles along a simulation (issue 13, item 1): the element
+//! Mechanical work of both arm muscles along a simulation: the element
 //! powers of `energy::mechanical` integrated by 3-point Gauss–Legendre quadrature on the
 //! dense output of every accepted step, and the stored energies in closed form at the
 //! start and the end. The integration itself is untouched (the step sequence, and so

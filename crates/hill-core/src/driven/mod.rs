@@ -1,4 +1,4 @@
-//! Driven simulations (issue 13, item 4): one MTC driven by a sampled length
+//! Driven simulations: one MTC driven by a sampled length
 //! `l_MTC(t)` and stimulation `u(t)`, with activation dynamics, element powers and
 //! the metabolic energy model integrated as extra states.
 //!

@@ -1,4 +1,4 @@
-//! Mechanical power and work of each element of the MTC (issue 13, item 1).
+//! Mechanical power and work of each element of the MTC.
 //!
 //! The elements of Eq. 1 exchange power at the two velocities of the model,
 //! `l̇_CE` and `l̇_SEE = l̇_MTC − l̇_CE` (the SEE and the SDE sit side by side

@@ -1,4 +1,4 @@
-//! Energy of the muscle–tendon complex (issue 13): the mechanical power and work of
+//! Energy of the muscle–tendon complex: the mechanical power and work of
 //! each element ([`mechanical`]) and the metabolic heat and work of the authors' 2020
 //! energy-expenditure model ([`metabolic`], docs/reference/energy.md).
 
