@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Build and run the branch-free C++ peer of the 2014 model (see README.md).
 #   benches/peer/run.sh [n=1000000] [passes=15]
-# Binaries go to <repo>/target/peer/{baseline,avx512}.
+# Binaries go to <repo>/target/peer/{baseline,avx512,native-no-trapping-math}.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -24,7 +24,14 @@ common=(-O3 -std=c++17 -fno-math-errno)
 "$CXX" "${common[@]}" -march=native -mprefer-vector-width=512 -fopenmp-simd -DLABEL=avx512 \
     "$src" -o "$out/avx512" -lmvec -lm
 
+# The same with -fno-trapping-math: without it GCC does not if-convert the loop's
+# divisions on CPUs without AVX-512 masking (AMD Zen 3: the avx512 build stays scalar),
+# with it the AVX2 loop vectorises. It changes no result (no trap is enabled).
+"$CXX" "${common[@]}" -march=native -fno-trapping-math -fopenmp-simd -DLABEL=native-no-trapping-math \
+    "$src" -o "$out/native-no-trapping-math" -lmvec -lm
+
 n="${1:-1000000}"
 passes="${2:-15}"
 "$out/baseline" "$n" "$passes"
 "$out/avx512" "$n" "$passes"
+"$out/native-no-trapping-math" "$n" "$passes"
