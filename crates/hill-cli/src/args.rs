@@ -441,6 +441,9 @@ pub enum Activation {
     Hatze,
     /// Umberger/He: a' = (u − a)(c₁ u + c₂), constants umberger_c1, umberger_c2.
     Umberger,
+    /// MuJoCo's muscle activation (Millard et al. 2013): first order, time constant
+    /// tau_act (0.5 + 1.5 a) rising and tau_deact / (0.5 + 1.5 a) falling.
+    Millard,
 }
 
 /// Metabolic energy model of `hill drive`.
@@ -501,6 +504,7 @@ impl From<Activation> for ActivationModel {
             Activation::FirstOrder => ActivationModel::FirstOrder,
             Activation::Hatze => ActivationModel::Hatze,
             Activation::Umberger => ActivationModel::Umberger,
+            Activation::Millard => ActivationModel::Millard,
         }
     }
 }

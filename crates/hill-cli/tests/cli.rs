@@ -359,7 +359,7 @@ fn arm_activation_dynamics_run() {
     // motion differs from the one with the activity held at its value.
     let t_reach = |v: &Value| v["runs"][0]["t_reach_s"].as_f64().unwrap();
     let held = t_reach(&json(&ok(&["arm", "--format", "json", "--activation", "none"])));
-    for a in ["first-order", "hatze", "umberger"] {
+    for a in ["first-order", "hatze", "umberger", "millard"] {
         let v = json(&ok(&["arm", "--format", "json", "--activation", a, "--series"]));
         assert_eq!(v["runs"].as_array().unwrap().len(), 2, "{a}");
         let q = nums(&v["runs"][0]["series"]["flexor_q"]);
