@@ -46,37 +46,27 @@ pub const USER_OFFSET: &str = "user_offset";
 
 /// Every configuration attribute, in registration order: the muscle parameters
 /// (`MuscleParams::NAMES`), then the instance settings.
-pub const ATTRIBUTES: [&str; 29] = [
-    "F_max",
-    "l_CEopt",
-    "DeltaW_limb_des",
-    "DeltaW_limb_asc",
-    "nu_CElimb_des",
-    "nu_CElimb_asc",
-    "A_rel0",
-    "B_rel0",
-    "S_eccentric",
-    "F_eccentric",
-    "L_PEE0",
-    "nu_PEE",
-    "F_PEE",
-    "l_SEE0",
-    "DeltaU_SEEnll",
-    "DeltaU_SEEl",
-    "DeltaF_SEE0",
-    "D_SE",
-    "R_SE",
-    "q_0",
-    VARIANT,
-    ACTIVATION,
-    TAU_ACT,
-    TAU_DEACT,
-    TAU_SMOOTH,
-    OFFSET,
-    SUBSTEPS,
-    PER_ACTUATOR,
-    USER_OFFSET,
-];
+pub const ATTRIBUTES: [&str; 29] = {
+    const SETTINGS: [&str; 9] = [
+        VARIANT,
+        ACTIVATION,
+        TAU_ACT,
+        TAU_DEACT,
+        TAU_SMOOTH,
+        OFFSET,
+        SUBSTEPS,
+        PER_ACTUATOR,
+        USER_OFFSET,
+    ];
+    let mut all = [""; 29];
+    let mut i = 0;
+    while i < all.len() {
+        let n = MuscleParams::NAMES.len();
+        all[i] = if i < n { MuscleParams::NAMES[i] } else { SETTINGS[i - n] };
+        i += 1;
+    }
+    all
+};
 
 /// The activation names the `activation` attribute accepts and the model each selects.
 const ACTIVATIONS: [(&str, ActivationModel); 3] = [
