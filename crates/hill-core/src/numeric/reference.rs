@@ -84,7 +84,9 @@ pub(crate) fn exp_correctly_rounded(x: f64) -> f64 {
     } else {
         n
     };
-    n * 2f64.powi(-1074)
+    // 2^-1074, the smallest subnormal, from its bits: `2f64.powi(-1074)` is exact only when
+    // the compiler folds it; at run time (unoptimised builds) it is `1 / 2^1074` = 0.
+    n * f64::from_bits(1)
 }
 
 /// The number of doubles between `a` and `b` (0 when equal; both finite or equal).
