@@ -8,7 +8,7 @@
 
 use crate::constants::Consts;
 use crate::contraction::ModelVariant;
-use crate::contraction::evaluation::{Input, evaluate, valid};
+use crate::contraction::evaluation::{evaluate, valid};
 use crate::contraction::jacobian::seeded;
 use crate::numeric::lanes::Lanes;
 use crate::numeric::real::{Mask, Real};
@@ -230,12 +230,7 @@ fn chunk<L: Lanes, P: Place>(
     partials: &mut Partials<'_>,
     place: P,
 ) -> bool {
-    let x = Input {
-        l_ce: place.load(t, inputs.l_ce),
-        l_mtc: place.load(t, inputs.l_mtc),
-        dot_l_mtc: place.load(t, inputs.dot_l_mtc),
-        q: place.load(t, inputs.q),
-    };
+    let x = place.inputs::<L>(t, inputs);
     if !valid::<L>(c, &x).all() {
         return false;
     }

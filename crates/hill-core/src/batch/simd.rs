@@ -20,6 +20,17 @@ pub(super) trait Place: Copy {
     fn load<L: Lanes>(self, t: L::Token, column: &[f64]) -> L;
     /// Write `v` to `column` at the chunk's states.
     fn store<L: Lanes>(self, v: L, column: &mut [f64]);
+
+    /// The four model inputs at the chunk's states.
+    #[cfg_attr(not(debug_assertions), inline(always))]
+    fn inputs<L: Lanes>(self, t: L::Token, inputs: &Inputs<'_>) -> Input<L> {
+        Input {
+            l_ce: self.load(t, inputs.l_ce),
+            l_mtc: self.load(t, inputs.l_mtc),
+            dot_l_mtc: self.load(t, inputs.dot_l_mtc),
+            q: self.load(t, inputs.q),
+        }
+    }
 }
 
 /// The contiguous states `i..i + L`.
@@ -77,12 +88,7 @@ pub(super) fn chunk<L: Lanes, P: Place>(
     out: &mut Selected<'_>,
     place: P,
 ) -> bool {
-    let x = Input {
-        l_ce: place.load(t, inputs.l_ce),
-        l_mtc: place.load(t, inputs.l_mtc),
-        dot_l_mtc: place.load(t, inputs.dot_l_mtc),
-        q: place.load(t, inputs.q),
-    };
+    let x = place.inputs::<L>(t, inputs);
     if !valid::<L>(m, &x).all() {
         return false;
     }
