@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import hill
+
+# The tests' helper modules beside this file (_close.py) import under every import mode:
+# `--import-mode=importlib`, with which scripts/test runs these tests against the installed
+# wheel, does not put the test folder on sys.path. The folder holds no package named hill,
+# so the installed one is still what the tests import.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "crates" / "hill-core" / "tests" / "data" / "golden"
