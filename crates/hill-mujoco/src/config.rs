@@ -46,27 +46,29 @@ pub const USER_OFFSET: &str = "user_offset";
 
 /// Every configuration attribute, in registration order: the muscle parameters
 /// (`MuscleParams::NAMES`), then the instance settings.
-pub const ATTRIBUTES: [&str; 29] = {
-    const SETTINGS: [&str; 9] = [
-        VARIANT,
-        ACTIVATION,
-        TAU_ACT,
-        TAU_DEACT,
-        TAU_SMOOTH,
-        OFFSET,
-        SUBSTEPS,
-        PER_ACTUATOR,
-        USER_OFFSET,
-    ];
-    let mut all = [""; 29];
+pub const ATTRIBUTES: [&str; MuscleParams::NAMES.len() + SETTINGS.len()] = {
+    let n = MuscleParams::NAMES.len();
+    let mut all = [""; MuscleParams::NAMES.len() + SETTINGS.len()];
     let mut i = 0;
     while i < all.len() {
-        let n = MuscleParams::NAMES.len();
         all[i] = if i < n { MuscleParams::NAMES[i] } else { SETTINGS[i - n] };
         i += 1;
     }
     all
 };
+
+/// The instance settings, after the muscle parameters in [`ATTRIBUTES`].
+const SETTINGS: [&str; 9] = [
+    VARIANT,
+    ACTIVATION,
+    TAU_ACT,
+    TAU_DEACT,
+    TAU_SMOOTH,
+    OFFSET,
+    SUBSTEPS,
+    PER_ACTUATOR,
+    USER_OFFSET,
+];
 
 /// The activation names the `activation` attribute accepts and the model each selects.
 const ACTIVATIONS: [(&str, ActivationModel); 3] = [
